@@ -1,0 +1,63 @@
+"""The `sandbox` command line: one subcommand per module in `sandbox.commands`.
+
+Each command module defines `add_arguments(parser)` and `run(args) -> int`. Modules are imported
+only when their command runs, so `sandbox --help` stays fast and heavy imports (warp, torch,
+meshcat) happen at their boundary. Bad input raises `UsageError`, which becomes one line on stderr
+and exit status 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from sandbox.errors import UsageError
+
+COMMANDS = {
+    "rollout": ("sandbox.commands.rollout", "simulate one creature with a built-in gait or a genome"),
+    "bench": ("sandbox.commands.bench", "measure simulator throughput"),
+    "evolve": ("sandbox.commands.evolve", "run Pareto-frontier Differential Evolution"),
+    "view": ("sandbox.commands.view", "replay a genome in meshcat (HTML file or live server)"),
+    "grad": ("sandbox.commands.grad", "distance and its gradient w.r.t. a genome's weights"),
+    "finetune": ("sandbox.commands.finetune", "gradient fine-tuning of a genome's weights"),
+    "compare": ("sandbox.commands.compare", "compare pure PDE with gradient hybrids"),
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2, as for every other bad input
+        raise UsageError(f"{self.prog}: {message}")
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    parser = _Parser(prog="sandbox", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name, (module_name, help_text) in COMMANDS.items():
+        command = sub.add_parser(name, help=help_text, description=help_text)
+        if only is None or only == name:
+            importlib.import_module(module_name).add_arguments(command)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    only = next((a for a in argv if not a.startswith("-")), None)
+    try:
+        if only not in COMMANDS:
+            only = None if not argv or argv[0].startswith("-") else "__none__"
+        args = build_parser(only).parse_args(argv)
+        if args.command is None:
+            build_parser("__none__").print_help()
+            return 2
+        return int(importlib.import_module(COMMANDS[args.command][0]).run(args) or 0)
+    except UsageError as exc:
+        print(f"sandbox: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("sandbox: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
