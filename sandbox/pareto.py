@@ -1,0 +1,84 @@
+"""Pareto dominance, the PDE survivor rule and the 2-D hypervolume, as pure NumPy over `F`.
+
+`F` is an objective matrix of shape (n, n_obj), one row per individual. ALL objectives are
+minimised here; callers negate what they maximise (the creature's distance enters as -distance,
+its hidden-unit count as is).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+FILLS = ("one", "front")  # how step 2(b) tops the labelled set up to three; see `pde_survivors`
+
+
+def dominates(a: np.ndarray, b: np.ndarray) -> bool:
+    """a is no worse than b in every objective and strictly better in at least one."""
+    a, b = np.asarray(a), np.asarray(b)
+    return bool(np.all(a <= b) and np.any(a < b))
+
+
+def dominance_matrix(F: np.ndarray) -> np.ndarray:
+    """D[i, j] is True when row i dominates row j, (n, n) bool. O(n^2 n_obj): populations are small."""
+    F = np.asarray(F, dtype=np.float64)
+    no_worse = np.all(F[:, None, :] <= F[None, :, :], axis=2)
+    better = np.any(F[:, None, :] < F[None, :, :], axis=2)
+    return no_worse & better
+
+
+def non_dominated(F: np.ndarray) -> np.ndarray:
+    """Mask of the rows no other row dominates, (n,) bool.
+
+    Identical rows do not dominate each other, so duplicates of a non-dominated point are all kept.
+    """
+    F = np.asarray(F, dtype=np.float64)
+    if len(F) == 0:
+        return np.zeros(0, dtype=bool)
+    return ~dominance_matrix(F).any(axis=0)
+
+
+def pde_survivors(F: np.ndarray, min_count: int = 3, fill: str = "one") -> np.ndarray:
+    """The paper's steps 2(a)-(c): mask of the individuals kept, (n,) bool; the rest are deleted.
+
+    (a) label the non-dominated; (b) while fewer than `min_count` are labelled (and some remain),
+    label non-dominated members of the unlabelled rest. The paper says "find a non-dominated
+    solution among those not labelled ... label it", one at a time, so the default `fill="one"`
+    labels a single one per pass: the one with the best (lowest) first objective, ties by index,
+    which makes the choice deterministic and, with F = (-distance, hidden units), keeps the
+    farthest walker of the next front. `fill="front"` labels that whole next front at once (the
+    NSGA-style reading); it may then keep more than `min_count`.
+    """
+    if fill not in FILLS:
+        raise ValueError(f"fill must be one of {FILLS}, not {fill!r}")
+    F = np.asarray(F, dtype=np.float64)
+    labelled = non_dominated(F)
+    while labelled.sum() < min(min_count, len(F)):
+        rest = np.flatnonzero(~labelled)
+        front = rest[non_dominated(F[rest])]
+        if fill == "front":
+            labelled[front] = True
+        else:
+            # `front` is in index order, so a stable sort breaks first-objective ties by index
+            labelled[front[np.argsort(F[front, 0], kind="stable")[0]]] = True
+    return labelled
+
+
+def hypervolume_2d(F: np.ndarray, ref: tuple[float, float]) -> float:
+    """Area dominated by the rows of F (n, 2) and bounded by the reference point `ref` (both minimised).
+
+    Points that do not strictly dominate `ref` in both objectives contribute nothing. For the
+    creature, F = (-distance [m], hidden units) and ref = (0, 16): the area is in metre-units.
+    """
+    F = np.asarray(F, dtype=np.float64).reshape(-1, 2)
+    ref0, ref1 = float(ref[0]), float(ref[1])
+    F = F[(F[:, 0] < ref0) & (F[:, 1] < ref1)]
+    if len(F) == 0:
+        return 0.0
+    F = F[non_dominated(F)]
+    F = F[np.lexsort((F[:, 1], F[:, 0]))]  # first objective ascending, so the second descends
+    # horizontal slabs: between consecutive second-objective levels the width runs to ref0
+    area, ceiling = 0.0, ref1
+    for f0, f1 in F:
+        area += (ref0 - f0) * (ceiling - f1)
+        ceiling = f1
+    return float(area)
