@@ -6,7 +6,7 @@ DIR/run.json        config (every setting, the simulator's included), front, his
 DIR/genomes/        the final population, one `<id>.npz` genome file each
 DIR/evaluations.csv one row per simulated individual: generation, id, parent_ids (space-separated
                     alpha_1 alpha_2 alpha_3), hidden_units, distance, valid, survived (into the
-                    next generation)
+                    next generation; for the last one: would survive)
 DIR is built in a temporary sibling and renamed at the end, so an interrupted run leaves no DIR.
 The simulator is imported only when no evaluator is given, so tests can drive a fake one.
 """

@@ -9,13 +9,16 @@ Organism", section "Controller Evolution Using PDE" (after Abbass 2001; 2002):
      crossover (eqs 1-6) then mutation (eqs 7-9);
   3. until the last generation.
 
+Parents: alpha_1 uniform among the survivors, alpha_2 and alpha_3 uniform among the others, all
+three distinct; that needs three survivors, which step 2(b) guarantees because M >= 3 is enforced.
+
 Objectives, both minimised internally (`objectives`): -distance (invalid creatures score distance 0)
 and the number of active hidden units sum(rho). Survivors keep their scores (the simulation is
 deterministic), so `ask` returns only the children to evaluate; the first `ask` returns the random
 initial population. `generations` counts evaluated populations, the initial one included (the
 paper's M x generations = 600 genotypes). Arithmetic is float64; children are cast to float32.
 
-The paper leaves three things open; each is a `PDEConfig` setting (the README repeats the reasons):
+The paper leaves four things open; each is a `PDEConfig` setting (the README repeats the reasons):
 - `step`: the N(0, 1) ratio of eqs 1, 2, 5 drawn per "unit" (default), per "child" or per
   "weight". The crossover decision is per unit, so one ratio per unit moves a unit's whole
   incoming weight vector (and its bit) along the supporting parents' difference, the
@@ -23,11 +26,16 @@ The paper leaves three things open; each is a `PDEConfig` setting (the README re
 - `force`: "At least one variable must be changed." "nonzero_cr" (default): a child for which no
   unit was picked gets one unit, chosen uniformly among the hidden and output units, crossed over,
   unless CR = 0, so that CR = 0 with MR = 0 generates no variation at all, as the paper states.
-  "always" forces even at CR = 0 (DE's j_rand); "never" does not force.
+  "always" forces even at CR = 0 (DE's j_rand); "never" does not force. A forced unit is
+  "changed" in the sense of crossed over: where alpha_2 and alpha_3 agree (often for a bit) its
+  value stays alpha_1's.
 - `mutation_scope`: the probability MR of eqs 7-9 applies per "weight" (default: every weight and
-  every bit independently, like the per-variable equations themselves), per "unit" (a unit's
-  column and its bit together) or per "child" (all of it). MR is also the standard deviation of
-  the added noise N(0, MR), so it lies in [0, 1].
+  every bit independently, like the per-variable equations themselves; per "child", eq 9 would
+  flip every bit of a mutated child at once, inverting its architecture), per "unit" (a unit's
+  column and its bit together) or per "child". The paper has one mutation rate, so MR is both
+  that probability and the standard deviation of the noise N(0, MR), and lies in [0, 1].
+- `fill`: step 2(b) labels one non-dominated member of the rest at a time ("one", the paper's
+  wording) or the whole next front ("front"); see `sandbox.pareto.pde_survivors`.
 """
 
 from __future__ import annotations
@@ -103,10 +111,10 @@ class PDEState:
     config: PDEConfig
     generation: int = 0  # evaluated populations so far
     X: Genomes | None = None  # the evaluated population, n = M after every tell
-    ids: np.ndarray = None  # int64 (n,): unique, in order of evaluation
-    distance: np.ndarray = None  # [m] float64 (n,), 0 where invalid
-    valid: np.ndarray = None  # bool (n,)
-    survived: np.ndarray = None  # bool (n,): kept by steps 2(a)-(c), the parents of the next brood
+    ids: np.ndarray | None = None  # int64 (n,): unique, in order of evaluation
+    distance: np.ndarray | None = None  # [m] float64 (n,), 0 where invalid
+    valid: np.ndarray | None = None  # bool (n,)
+    survived: np.ndarray | None = None  # bool (n,): kept by steps 2(a)-(c), the parents of the next brood
     next_id: int = 0
     records: tuple = ()  # one dict per evaluated individual, for evaluations.csv
 
