@@ -1,0 +1,94 @@
+"""Sensors and controllers evaluated inside the rollout kernel, once per control step.
+
+The network is the paper's: 12 sensors plus a bias input, up to 15 logistic hidden units each
+gated by its bit rho_h, 8 logistic outputs (with a bias) mapped to motor target velocities
+u = v_max (2 y - 1). With every hidden unit off the outputs are constants set by the output
+biases. Loops have constant bounds so Warp unrolls them, which keeps the adjoint exact.
+"""
+
+import warp as wp
+
+from sandbox.sim.dynamics import box_touches, leg_pose
+from sandbox.sim.model import Model, vec8
+
+GAIT_ZERO = 0  # hold zero target velocity (the servos act as dampers)
+GAIT_SINE = 2  # the built-in open-loop trot
+GAIT_NETWORK = 3  # the genome's neural network
+GAIT_TARGETS = 4  # open-loop targets given per control step (for gradients w.r.t. targets)
+HIDDEN_MAX = 15
+
+SINE_FREQUENCY = 1.0  # [Hz]
+SINE_KNEE_LAG = 1.5707963  # [rad] the knee leads the hip by a quarter period
+
+
+@wp.func
+def sense(model: Model, wg: int, w: int, slot: int, base_pos: wp.array2d(dtype=wp.vec3),
+          base_rot: wp.array2d(dtype=wp.quat), joint_q: wp.array2d(dtype=vec8)):
+    """The 12 sensors (angles, touch; zero for disabled legs) and the true foot contacts."""
+    p0 = base_pos[w, slot]
+    r0 = base_rot[w, slot]
+    q = joint_q[w, slot]
+    row_l = wg % model.leg_enabled.shape[0]
+    angles = vec8()
+    touch = wp.vec4()
+    contact = wp.vec4()
+    for l in range(4):
+        c_up, r_up, c_lo, r_lo, sh, sk = leg_pose(model, l, p0, r0, q[2 * l], q[2 * l + 1])
+        on = model.leg_enabled[row_l, l]
+        contact[l] = box_touches(c_lo, r_lo, model.body_half[2 + 2 * l])
+        touch[l] = on * contact[l]
+        angles[2 * l] = on * q[2 * l]
+        angles[2 * l + 1] = on * q[2 * l + 1]
+    return angles, touch, contact
+
+
+@wp.func
+def logistic(x: float) -> float:
+    return 1.0 / (1.0 + wp.exp(-x))
+
+
+@wp.func
+def network(model: Model, w: int, angles: vec8, touch: wp.vec4, w_ih: wp.array3d(dtype=float),
+            w_ho: wp.array3d(dtype=float), rho: wp.array2d(dtype=float)) -> vec8:
+    """Motor targets from the genome of world w: w_ih (13, 15), w_ho (16, 8), rho (15,)."""
+    out = vec8()
+    for o in range(8):
+        out[o] = w_ho[w, HIDDEN_MAX, o]
+    for j in range(HIDDEN_MAX):
+        a = w_ih[w, 12, j]
+        for i in range(8):
+            a = a + w_ih[w, i, j] * angles[i]
+        for i in range(4):
+            a = a + w_ih[w, 8 + i, j] * touch[i]
+        hidden = rho[w, j] * logistic(a)
+        for o in range(8):
+            out[o] = out[o] + hidden * w_ho[w, j, o]
+    u = vec8()
+    for o in range(8):
+        u[o] = model.motor_v_max[o] * (2.0 * logistic(out[o]) - 1.0)
+    return u
+
+
+@wp.func
+def sine_gait(model: Model, time: float) -> vec8:
+    """Open-loop trot: diagonal pairs (FL+BR, FR+BL) in antiphase.
+
+    u_hip = -v_max sin(2 pi f t + phi_leg), u_knee = v_max sin(2 pi f t + phi_leg - pi/2),
+    phi = 0 for FL and BR, pi for FR and BL; f = 1 Hz.
+    """
+    u = vec8()
+    for l in range(4):
+        phase = 2.0 * wp.pi * SINE_FREQUENCY * time
+        if l == 1 or l == 2:
+            phase = phase + wp.pi
+        u[2 * l] = -model.motor_v_max[2 * l] * wp.sin(phase)
+        u[2 * l + 1] = model.motor_v_max[2 * l + 1] * wp.sin(phase - SINE_KNEE_LAG)
+    return u
+
+
+@wp.func
+def clamp_targets(model: Model, u: vec8) -> vec8:
+    out = vec8()
+    for j in range(8):
+        out[j] = wp.clamp(u[j], -model.motor_v_max[j], model.motor_v_max[j])
+    return out

@@ -1,0 +1,186 @@
+"""One physics step of one creature, as Warp functions.
+
+Coordinates: torso position p and quaternion r, hinge angles q (8). Velocities: the torso's spatial
+velocity v_b (world frame at the origin) and hinge rates qd. The state stores the total spatial
+momentum h about the world origin instead of v_b: each step recovers v_b from h (h = A v_b +
+sum_j F_j qd_j) and advances h by the external wrench only (gravity, contacts), so the discrete
+scheme conserves linear and angular momentum exactly when no external force acts, whatever the
+motors do. Then, per step (semi-implicit Euler, sim_dt):
+
+  1. kinematics: poses, motion subspaces S_j, composite inertias, F_j = I^c_j S_j
+  2. contacts: spring-damper normal force at every box corner below z = 0; Coulomb friction by a
+     tangential stick spring whose anchor slides when the force reaches mu * f_n (true static
+     friction: no creep under a sub-critical load)
+  3. bias forces C(q, qd) by the recursive Newton-Euler algorithm, external forces included
+  4. joint torques: velocity servo clamp(kv (u - qd), +-tau_max) and limit springs, both implicit
+     in joint space (their stiffness goes on the diagonal of the mass matrix)
+  5. M qdd = tau - C, solved by a Schur complement on the 2 x 2 leg blocks and the 6 x 6 base block
+  6. qd += dt qdd, h += dt f_ext, then positions with the new velocities
+
+Legs are handled in unrolled loops over l = 0..3; per-leg values live in small local matrices.
+"""
+
+import warp as wp
+
+from sandbox.sim.model import Model, vec8
+from sandbox.sim.spatial import (
+    body_inertia_about_origin,
+    bottom,
+    cross_force,
+    cross_motion,
+    force_at,
+    hinge_motion,
+    inertia_apply,
+    point_velocity,
+    skew,
+    spatial,
+    top,
+)
+
+mat46 = wp.types.matrix(shape=(4, 6), dtype=wp.float32)  # one spatial vector per leg
+vec4 = wp.vec4
+
+
+@wp.func
+def world_inertia(r: wp.quat, principal: wp.vec3) -> wp.mat33:
+    rot = wp.quat_to_matrix(r)
+    return rot * wp.diag(principal) * wp.transpose(rot)
+
+
+@wp.func
+def leg_pose(model: Model, l: int, p0: wp.vec3, r0: wp.quat, q_hip: float, q_knee: float):
+    """Centres and orientations of leg l's upper and lower limbs, and its two hinge subspaces."""
+    hip = p0 + wp.quat_rotate(r0, model.hip_offset[l])
+    r_up = r0 * wp.quat_from_axis_angle(model.hip_axis[l], q_hip)
+    c_up = hip + wp.quat_rotate(r_up, model.upper_com[l])
+    knee = hip + wp.quat_rotate(r_up, model.knee_offset[l])
+    r_lo = r_up * wp.quat_from_axis_angle(model.knee_axis[l], q_knee)
+    c_lo = knee + wp.quat_rotate(r_lo, model.lower_com[l])
+    s_hip = hinge_motion(wp.quat_rotate(r0, model.hip_axis[l]), hip)
+    s_knee = hinge_motion(wp.quat_rotate(r_up, model.knee_axis[l]), knee)
+    return c_up, r_up, c_lo, r_lo, s_hip, s_knee
+
+
+@wp.func
+def box_corner(half: wp.vec3, i: int) -> wp.vec3:
+    sx = float((i & 1) * 2 - 1)
+    sy = float(((i >> 1) & 1) * 2 - 1)
+    sz = float(((i >> 2) & 1) * 2 - 1)
+    return wp.vec3(sx * half[0], sy * half[1], sz * half[2])
+
+
+@wp.func
+def box_touches(c: wp.vec3, r: wp.quat, half: wp.vec3) -> float:
+    """1.0 if any corner of the box is below the ground plane z = 0, else 0.0."""
+    touch = float(0.0)
+    for i in range(8):
+        x = c + wp.quat_rotate(r, box_corner(half, i))
+        if x[2] < 0.0:
+            touch = 1.0
+    return touch
+
+
+@wp.func
+def softplus(x: float, width: float) -> float:
+    z = x / width
+    if z > 20.0:
+        return x
+    return width * wp.log(1.0 + wp.exp(z))
+
+
+@wp.func
+def corner_force(model: Model, mu: float, x: wp.vec3, v: wp.vec3, anchor: wp.vec3):
+    """Ground force on a corner at x moving with v, and the corner's new friction anchor.
+
+    anchor = (x, y, active): the stick point on the ground and whether the corner was in contact.
+    """
+    pen = -x[2]
+    width = model.contact_smoothing
+    in_contact = pen > 0.0
+    if width > 0.0:
+        in_contact = pen > -8.0 * width
+    if model.ground == 0 or not in_contact:
+        return wp.vec3(0.0, 0.0, 0.0), wp.vec3(x[0], x[1], 0.0)
+    fn = float(0.0)
+    if width > 0.0:
+        gate = 1.0 / (1.0 + wp.exp(-pen / width))
+        fn = model.contact_stiffness * softplus(pen, width) - model.contact_damping * v[2] * gate
+    else:
+        fn = model.contact_stiffness * pen - model.contact_damping * v[2]
+    fn = wp.max(fn, 0.0)
+    ax = x[0]
+    ay = x[1]
+    if anchor[2] > 0.5:
+        ax = anchor[0]
+        ay = anchor[1]
+    fx = -model.friction_stiffness * (x[0] - ax) - model.friction_damping * v[0]
+    fy = -model.friction_stiffness * (x[1] - ay) - model.friction_damping * v[1]
+    ft = wp.sqrt(fx * fx + fy * fy)
+    cap = mu * fn
+    if ft > cap:
+        # Sliding: the force sits on the friction cone and the anchor follows the corner.
+        scale = cap / ft
+        fx = fx * scale
+        fy = fy * scale
+        ax = x[0] + fx / model.friction_stiffness
+        ay = x[1] + fy / model.friction_stiffness
+    return wp.vec3(fx, fy, fn), wp.vec3(ax, ay, 1.0)
+
+
+@wp.func
+def box_contact(model: Model, mu: float, c: wp.vec3, r: wp.quat, v: wp.spatial_vector, half: wp.vec3,
+                anchors_in: wp.array3d(dtype=wp.vec3), anchors_out: wp.array3d(dtype=wp.vec3),
+                w: int, slot_in: int, slot_out: int, first: int) -> wp.spatial_vector:
+    """Total ground wrench (about the origin) on one box from its 8 corners; updates anchors."""
+    wrench = wp.spatial_vector()
+    for i in range(8):
+        x = c + wp.quat_rotate(r, box_corner(half, i))
+        f, anchor = corner_force(model, mu, x, point_velocity(v, x), anchors_in[w, slot_in, first + i])
+        anchors_out[w, slot_out, first + i] = anchor
+        wrench = wrench + force_at(f, x)
+    return wrench
+
+
+@wp.func
+def joint_drive(model: Model, j: int, q: float, qd: float, u: float, motor_on: float, dt: float):
+    """Explicit torque and implicit diagonal term of joint j's servo, limit and damping.
+
+    A torque tau(qd_new, q_new) linear in the new state is split into its value at the current
+    state (returned first) and the coefficient of -qdd (returned second, added to M_jj).
+    """
+    tau = -model.joint_damping * qd
+    diag = dt * model.joint_damping
+    if motor_on > 0.5:
+        kv = model.motor_kv[j]
+        tau_max = model.motor_tau_max[j]
+        demand = kv * (u - qd)
+        if wp.abs(demand) <= tau_max:
+            tau = tau + demand
+            diag = diag + dt * kv
+        else:
+            tau = tau + wp.clamp(demand, -tau_max, tau_max)
+    k = model.limit_stiffness
+    c = model.limit_damping
+    lower = model.joint_lower[j]
+    upper = model.joint_upper[j]
+    if q < lower:
+        tau = tau + k * (lower - q - dt * qd) - c * qd
+        diag = diag + dt * c + dt * dt * k
+    elif q > upper:
+        tau = tau + k * (upper - q - dt * qd) - c * qd
+        diag = diag + dt * c + dt * dt * k
+    return tau, diag
+
+
+@wp.func
+def solve_spd6(p: wp.mat33, q: wp.mat33, r: wp.mat33, b: wp.spatial_vector) -> wp.spatial_vector:
+    """Solve [[P, Q], [Q^T, R]] x = b for a symmetric positive definite 6 x 6 matrix.
+
+    The linear block R is eliminated first: it is well conditioned (about M 1) wherever the
+    creature is, while P (inertia about the origin) grows with the distance from the origin.
+    """
+    r_inv = wp.inverse(r)
+    schur = p - q * r_inv * wp.transpose(q)
+    x_ang = wp.inverse(schur) * (top(b) - q * (r_inv * bottom(b)))
+    x_lin = r_inv * (bottom(b) - wp.transpose(q) * x_ang)
+    return spatial(x_ang, x_lin)

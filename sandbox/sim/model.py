@@ -1,0 +1,134 @@
+"""The static `Model` handed to every kernel: morphology constants plus per-world parameters.
+
+Per-world arrays follow one rule: an array of leading size 1 is shared by every world, one of
+leading size W holds a value per world; kernels read `p[w % p.shape[0]]`. Perturbation
+experiments (friction, gravity, masses, disabled legs) therefore cost no extra code.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import warp as wp
+
+from sandbox.config import MASS_GROUPS, SimConfig
+from sandbox.morphology import BODY_NAMES, LEG_COUNT, LEG_NAMES, Morphology, load_morphology
+
+vec8 = wp.types.vector(length=8, dtype=wp.float32)
+
+
+@wp.struct
+class Model:
+    # Leg geometry at q = 0 (body frames are world-aligned there), (4,) each.
+    hip_offset: wp.array(dtype=wp.vec3)  # [m] hip anchor from the torso centre, torso frame
+    hip_axis: wp.array(dtype=wp.vec3)  # unit axis, torso frame
+    upper_com: wp.array(dtype=wp.vec3)  # [m] upper-limb centre from the hip anchor, upper frame
+    knee_offset: wp.array(dtype=wp.vec3)  # [m] knee anchor from the hip anchor, upper frame
+    knee_axis: wp.array(dtype=wp.vec3)  # unit axis, upper frame
+    lower_com: wp.array(dtype=wp.vec3)  # [m] lower-limb centre from the knee anchor, lower frame
+    body_half: wp.array(dtype=wp.vec3)  # [m] (9,) box half extents
+    joint_lower: vec8  # [rad]
+    joint_upper: vec8  # [rad]
+    motor_kv: vec8  # [N m s/rad]
+    motor_tau_max: vec8  # [N m]
+    motor_v_max: vec8  # [rad/s]
+    # Per world (leading size 1 or W).
+    body_mass: wp.array2d(dtype=float)  # [kg] (Wm, 9)
+    body_inertia: wp.array2d(dtype=wp.vec3)  # [kg m^2] (Wm, 9) principal moments, body frame
+    gravity: wp.array(dtype=wp.vec3)  # [m/s^2] (Wg,) gravity vector
+    friction: wp.array(dtype=float)  # (Wf,) Coulomb coefficient
+    leg_enabled: wp.array2d(dtype=float)  # (Wl, 4) 1 = working, 0 = sensors read 0, motors off
+    # Scalars.
+    sim_dt: float  # [s]
+    substeps: int
+    contact_stiffness: float
+    contact_damping: float
+    friction_stiffness: float
+    friction_damping: float
+    contact_smoothing: float
+    limit_stiffness: float
+    limit_damping: float
+    joint_damping: float
+    max_position: float
+    max_speed: float
+    ground: int
+    fixed_base: int
+    motors: int
+
+
+def mass_scale_factors(cfg: SimConfig) -> np.ndarray:
+    """Per-body mass factors (9,) from the config's (part, factor) pairs."""
+    factors = np.ones(len(BODY_NAMES))
+    for part, factor in cfg.mass_scale:
+        for body in MASS_GROUPS[part]:
+            factors[BODY_NAMES.index(body)] *= factor
+    return factors
+
+
+def _per_world(values: list[np.ndarray]) -> np.ndarray:
+    """Stack per-world values, collapsing to one shared row when all worlds agree."""
+    stacked = np.stack(values)
+    return stacked[:1] if np.all(stacked == stacked[:1]) else stacked
+
+
+def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | None = None,
+                gravity_vectors: np.ndarray | None = None) -> Model:
+    """Build the Model for one config (shared by all worlds) or one config per world.
+
+    `gravity_vectors` (W, 3) overrides the configs' vertical gravity, e.g. to tilt it as on an
+    incline. Settings that are scalars in the kernel (step, contact, flags) must agree across
+    worlds.
+    """
+    configs = [configs] if isinstance(configs, SimConfig) else list(configs)
+    cfg = configs[0]
+    morph = morphology or load_morphology(cfg.mjcf)
+    scalar_fields = ("control_dt", "substeps", "contact_stiffness", "contact_damping", "friction_stiffness",
+                     "friction_damping", "contact_smoothing", "limit_stiffness", "limit_damping", "joint_damping",
+                     "motors", "ground", "fixed_base", "max_position", "max_speed", "mjcf")
+    for other in configs[1:]:
+        for name in scalar_fields:
+            if getattr(other, name) != getattr(cfg, name):
+                raise ValueError(f"per-world configs must share {name}")
+
+    com, anchor = morph.body_com, morph.joint_anchor
+    legs = range(LEG_COUNT)
+    m = Model()
+    m.hip_offset = wp.array([anchor[2 * l] - com[0] for l in legs], dtype=wp.vec3)
+    m.hip_axis = wp.array([morph.joint_axis[2 * l] for l in legs], dtype=wp.vec3)
+    m.upper_com = wp.array([com[1 + 2 * l] - anchor[2 * l] for l in legs], dtype=wp.vec3)
+    m.knee_offset = wp.array([anchor[2 * l + 1] - anchor[2 * l] for l in legs], dtype=wp.vec3)
+    m.knee_axis = wp.array([morph.joint_axis[2 * l + 1] for l in legs], dtype=wp.vec3)
+    m.lower_com = wp.array([com[2 + 2 * l] - anchor[2 * l + 1] for l in legs], dtype=wp.vec3)
+    m.body_half = wp.array(morph.body_half_extents, dtype=wp.vec3)
+    m.joint_lower = vec8(*morph.joint_range[:, 0])
+    m.joint_upper = vec8(*morph.joint_range[:, 1])
+    m.motor_kv = vec8(*morph.motor_kv)
+    m.motor_tau_max = vec8(*morph.motor_tau_max)
+    m.motor_v_max = vec8(*morph.motor_v_max)
+
+    factors = [mass_scale_factors(c) for c in configs]
+    m.body_mass = wp.array(_per_world([morph.body_mass * f for f in factors]), dtype=float)
+    # Uniform density: inertia scales with mass.
+    m.body_inertia = wp.array(_per_world([morph.body_inertia * f[:, None] for f in factors]), dtype=wp.vec3)
+    if gravity_vectors is None:
+        gravity_vectors = np.array([[0.0, 0.0, -c.gravity] for c in configs])
+    m.gravity = wp.array(_per_world(list(np.asarray(gravity_vectors, dtype=np.float64))), dtype=wp.vec3)
+    m.friction = wp.array(_per_world([np.array(c.friction) for c in configs]).reshape(-1), dtype=float)
+    enabled = [np.array([0.0 if leg in c.disabled_legs else 1.0 for leg in LEG_NAMES]) for c in configs]
+    m.leg_enabled = wp.array(_per_world(enabled), dtype=float)
+
+    m.sim_dt = cfg.sim_dt
+    m.substeps = cfg.substeps
+    m.contact_stiffness = cfg.contact_stiffness
+    m.contact_damping = cfg.contact_damping
+    m.friction_stiffness = cfg.friction_stiffness
+    m.friction_damping = cfg.friction_damping
+    m.contact_smoothing = cfg.contact_smoothing
+    m.limit_stiffness = cfg.limit_stiffness
+    m.limit_damping = cfg.limit_damping
+    m.joint_damping = cfg.joint_damping
+    m.max_position = cfg.max_position
+    m.max_speed = cfg.max_speed
+    m.ground = int(cfg.ground)
+    m.fixed_base = int(cfg.fixed_base)
+    m.motors = int(cfg.motors)
+    return m

@@ -1,0 +1,206 @@
+"""The physics step of one creature: state slot `slot_in` -> state slot `slot_out`.
+
+State arrays are world first, then slot: (W, slots, ...). A differentiable rollout keeps every
+slot (nothing is overwritten, so the tape's adjoint is exact); a forward-only rollout ping-pongs
+between two slots with the very same code, so both compute bitwise the same trajectory.
+"""
+
+import warp as wp
+
+from sandbox.sim.dynamics import box_contact, joint_drive, leg_pose, mat46, solve_spd6, world_inertia
+from sandbox.sim.model import Model, vec8
+from sandbox.sim.spatial import (
+    body_inertia_about_origin,
+    bottom,
+    cross_force,
+    cross_motion,
+    force_at,
+    inertia_apply,
+    skew,
+    top,
+)
+
+
+@wp.func
+def outer_blocks(a: wp.spatial_vector, b: wp.spatial_vector, k: float, p: wp.mat33, q: wp.mat33, r: wp.mat33):
+    """Subtract k a b^T from the 6 x 6 matrix held as its blocks [[P, Q], [., R]]."""
+    return (p - k * wp.outer(top(a), top(b)), q - k * wp.outer(top(a), bottom(b)), r - k * wp.outer(bottom(a), bottom(b)))
+
+
+@wp.func
+def copy_state(w: int, slot_in: int, slot_out: int,
+               base_pos: wp.array2d(dtype=wp.vec3), base_rot: wp.array2d(dtype=wp.quat),
+               joint_q: wp.array2d(dtype=vec8), joint_qd: wp.array2d(dtype=vec8),
+               momentum: wp.array2d(dtype=wp.spatial_vector), anchors: wp.array3d(dtype=wp.vec3),
+               alive: wp.array2d(dtype=int)):
+    """Freeze an invalid creature: its state no longer changes."""
+    base_pos[w, slot_out] = base_pos[w, slot_in]
+    base_rot[w, slot_out] = base_rot[w, slot_in]
+    joint_q[w, slot_out] = joint_q[w, slot_in]
+    joint_qd[w, slot_out] = joint_qd[w, slot_in]
+    momentum[w, slot_out] = momentum[w, slot_in]
+    for i in range(anchors.shape[2]):
+        anchors[w, slot_out, i] = anchors[w, slot_in, i]
+    alive[w, slot_out] = 0
+
+
+@wp.func
+def state_is_sane(model: Model, p: wp.vec3, r: wp.quat, q: vec8, qd: vec8, v: wp.spatial_vector) -> bool:
+    finite = wp.isfinite(p) and wp.isfinite(r) and wp.isfinite(q) and wp.isfinite(qd) and wp.isfinite(v)
+    if not finite:
+        return False
+    speed = wp.max(wp.length(top(v)), wp.length(bottom(v) + wp.cross(top(v), p)))
+    for j in range(8):
+        speed = wp.max(speed, wp.abs(qd[j]))
+    return wp.length(p) < model.max_position and speed < model.max_speed
+
+
+@wp.func
+def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
+            base_pos: wp.array2d(dtype=wp.vec3), base_rot: wp.array2d(dtype=wp.quat),
+            joint_q: wp.array2d(dtype=vec8), joint_qd: wp.array2d(dtype=vec8),
+            momentum: wp.array2d(dtype=wp.spatial_vector), anchors: wp.array3d(dtype=wp.vec3),
+            alive: wp.array2d(dtype=int)):
+    if alive[w, slot_in] == 0:
+        copy_state(w, slot_in, slot_out, base_pos, base_rot, joint_q, joint_qd, momentum, anchors, alive)
+        return
+    dt = model.sim_dt
+    p0 = base_pos[w, slot_in]
+    r0 = base_rot[w, slot_in]
+    q = joint_q[w, slot_in]
+    qd = joint_qd[w, slot_in]
+    h = momentum[w, slot_in]
+    row_m = wg % model.body_mass.shape[0]
+    row_i = wg % model.body_inertia.shape[0]
+    row_l = wg % model.leg_enabled.shape[0]
+    mu = model.friction[wg % model.friction.shape[0]]
+    g = model.gravity[wg % model.gravity.shape[0]]
+    identity = wp.identity(n=3, dtype=float)
+
+    # 1. Kinematics and composite inertias; the torso's velocity from the momentum.
+    m0 = model.body_mass[row_m, 0]
+    j0 = body_inertia_about_origin(m0, p0, world_inertia(r0, model.body_inertia[row_i, 0]))
+    mass_total = m0
+    moment_total = m0 * p0
+    inertia_total = j0
+    joint_momentum = wp.spatial_vector()
+    s_hip = mat46()
+    s_knee = mat46()
+    f_hip = mat46()
+    f_knee = mat46()
+    for l in range(4):
+        c_up, r_up, c_lo, r_lo, sh, sk = leg_pose(model, l, p0, r0, q[2 * l], q[2 * l + 1])
+        m_up = model.body_mass[row_m, 1 + 2 * l]
+        m_lo = model.body_mass[row_m, 2 + 2 * l]
+        j_up = body_inertia_about_origin(m_up, c_up, world_inertia(r_up, model.body_inertia[row_i, 1 + 2 * l]))
+        j_lo = body_inertia_about_origin(m_lo, c_lo, world_inertia(r_lo, model.body_inertia[row_i, 2 + 2 * l]))
+        fh = inertia_apply(m_up + m_lo, m_up * c_up + m_lo * c_lo, j_up + j_lo, sh)
+        fk = inertia_apply(m_lo, m_lo * c_lo, j_lo, sk)
+        s_hip[l] = sh
+        s_knee[l] = sk
+        f_hip[l] = fh
+        f_knee[l] = fk
+        mass_total = mass_total + m_up + m_lo
+        moment_total = moment_total + m_up * c_up + m_lo * c_lo
+        inertia_total = inertia_total + j_up + j_lo
+        joint_momentum = joint_momentum + fh * qd[2 * l] + fk * qd[2 * l + 1]
+    v0 = wp.spatial_vector()
+    if model.fixed_base == 0:
+        v0 = solve_spd6(inertia_total, skew(moment_total), mass_total * identity, h - joint_momentum)
+
+    # 2-4. Contacts, bias forces (RNEA, base acceleration 0) and joint torques, leg by leg,
+    # folding each leg's 2 x 2 block into the base block (Schur complement).
+    f_ext0 = box_contact(model, mu, p0, r0, v0, model.body_half[0], anchors, anchors, w, slot_in, slot_out, 0)
+    f_ext0 = f_ext0 + force_at(m0 * g, p0)
+    f_ext_total = f_ext0
+    f_base = cross_force(v0, inertia_apply(m0, m0 * p0, j0, v0)) - f_ext0
+    block_p = inertia_total
+    block_q = skew(moment_total)
+    block_r = mass_total * identity
+    rhs_base = wp.spatial_vector()
+    inv_hh = wp.vec4()
+    inv_hk = wp.vec4()
+    inv_kk = wp.vec4()
+    y = vec8()
+    for l in range(4):
+        c_up, r_up, c_lo, r_lo, sh, sk = leg_pose(model, l, p0, r0, q[2 * l], q[2 * l + 1])
+        m_up = model.body_mass[row_m, 1 + 2 * l]
+        m_lo = model.body_mass[row_m, 2 + 2 * l]
+        j_up = body_inertia_about_origin(m_up, c_up, world_inertia(r_up, model.body_inertia[row_i, 1 + 2 * l]))
+        j_lo = body_inertia_about_origin(m_lo, c_lo, world_inertia(r_lo, model.body_inertia[row_i, 2 + 2 * l]))
+        motion_h = sh * qd[2 * l]
+        motion_k = sk * qd[2 * l + 1]
+        v_up = v0 + motion_h
+        v_lo = v_up + motion_k
+        fe_up = box_contact(model, mu, c_up, r_up, v_up, model.body_half[1 + 2 * l], anchors, anchors, w, slot_in, slot_out, 8 * (1 + 2 * l))
+        fe_up = fe_up + force_at(m_up * g, c_up)
+        fe_lo = box_contact(model, mu, c_lo, r_lo, v_lo, model.body_half[2 + 2 * l], anchors, anchors, w, slot_in, slot_out, 8 * (2 + 2 * l))
+        fe_lo = fe_lo + force_at(m_lo * g, c_lo)
+        f_ext_total = f_ext_total + fe_up + fe_lo
+        a_up = cross_motion(v_up, motion_h)
+        a_lo = a_up + cross_motion(v_lo, motion_k)
+        f_lo = inertia_apply(m_lo, m_lo * c_lo, j_lo, a_lo) + cross_force(v_lo, inertia_apply(m_lo, m_lo * c_lo, j_lo, v_lo)) - fe_lo
+        f_up = inertia_apply(m_up, m_up * c_up, j_up, a_up) + cross_force(v_up, inertia_apply(m_up, m_up * c_up, j_up, v_up)) - fe_up + f_lo
+        f_base = f_base + f_up
+
+        motor_on = float(model.motors) * model.leg_enabled[row_l, l]
+        tau_h, d_h = joint_drive(model, 2 * l, q[2 * l], qd[2 * l], u[2 * l], motor_on, dt)
+        tau_k, d_k = joint_drive(model, 2 * l + 1, q[2 * l + 1], qd[2 * l + 1], u[2 * l + 1], motor_on, dt)
+        r_h = tau_h - wp.dot(sh, f_up)
+        r_k = tau_k - wp.dot(sk, f_lo)
+        fh = f_hip[l]
+        fk = f_knee[l]
+        d_hh = wp.dot(sh, fh) + d_h
+        d_hk = wp.dot(sh, fk)
+        d_kk = wp.dot(sk, fk) + d_k
+        det = d_hh * d_kk - d_hk * d_hk
+        i_hh = d_kk / det
+        i_hk = -d_hk / det
+        i_kk = d_hh / det
+        inv_hh[l] = i_hh
+        inv_hk[l] = i_hk
+        inv_kk[l] = i_kk
+        y_h = i_hh * r_h + i_hk * r_k
+        y_k = i_hk * r_h + i_kk * r_k
+        y[2 * l] = y_h
+        y[2 * l + 1] = y_k
+        block_p, block_q, block_r = outer_blocks(fh, fh, i_hh, block_p, block_q, block_r)
+        block_p, block_q, block_r = outer_blocks(fh, fk, i_hk, block_p, block_q, block_r)
+        block_p, block_q, block_r = outer_blocks(fk, fh, i_hk, block_p, block_q, block_r)
+        block_p, block_q, block_r = outer_blocks(fk, fk, i_kk, block_p, block_q, block_r)
+        rhs_base = rhs_base - fh * y_h - fk * y_k
+
+    # 5. Base acceleration from the reduced 6 x 6 system, then each leg's joint accelerations.
+    a0 = wp.spatial_vector()
+    if model.fixed_base == 0:
+        a0 = solve_spd6(block_p, block_q, block_r, rhs_base - f_base)
+    qdd = vec8()
+    for l in range(4):
+        b_h = wp.dot(f_hip[l], a0)
+        b_k = wp.dot(f_knee[l], a0)
+        qdd[2 * l] = y[2 * l] - (inv_hh[l] * b_h + inv_hk[l] * b_k)
+        qdd[2 * l + 1] = y[2 * l + 1] - (inv_hk[l] * b_h + inv_kk[l] * b_k)
+
+    # 6. Semi-implicit Euler: velocities first, then positions with the new velocities.
+    qd_new = qd + dt * qdd
+    q_new = q + dt * qd_new
+    p_new = p0
+    r_new = r0
+    h_new = h
+    v_new = v0
+    if model.fixed_base == 0:
+        v_new = v0 + dt * a0
+        omega = top(v_new)
+        p_new = p0 + dt * (bottom(v_new) + wp.cross(omega, p0))
+        spin = wp.quat(omega[0], omega[1], omega[2], 0.0) * r0
+        r_new = wp.normalize(r0 + (0.5 * dt) * spin)
+        h_new = h + dt * f_ext_total
+    if not state_is_sane(model, p_new, r_new, q_new, qd_new, v_new):
+        copy_state(w, slot_in, slot_out, base_pos, base_rot, joint_q, joint_qd, momentum, anchors, alive)
+        return
+    base_pos[w, slot_out] = p_new
+    base_rot[w, slot_out] = r_new
+    joint_q[w, slot_out] = q_new
+    joint_qd[w, slot_out] = qd_new
+    momentum[w, slot_out] = h_new
+    alive[w, slot_out] = 1
