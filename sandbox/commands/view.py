@@ -1,0 +1,113 @@
+"""`sandbox view`: replay a genome in meshcat, as one offline HTML file or on a live server.
+
+    sandbox view (GENOME.npz | RUN_DIR [--member K] | TRAJ.npz) [--steps N] [--friction ...]
+                 [--gravity ...] [--mass-scale PART=K ...] [--disable-leg LEG ...] (--html OUT.html | --serve)
+
+A genome is re-simulated deterministically under the given options (the frames are those of
+`sandbox rollout --genome GENOME.npz --out` with the same options). RUN_DIR is a `sandbox evolve`
+output: `--member K` picks the K-th member (from 0) of its final front sorted by hidden units, and
+the run's own simulator settings are the base that the options change. A trajectory file
+(`sandbox rollout --out`) is shown as recorded, so it takes no simulator option.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+
+import numpy as np
+
+from sandbox.errors import UsageError
+from sandbox.trajectory import FIELDS, Trajectory
+
+DEFAULT_STEPS = 500
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from sandbox.config import add_sim_arguments
+
+    parser.add_argument("source", metavar="GENOME.npz|RUN_DIR|TRAJ.npz", help="what to replay")
+    parser.add_argument("--member", type=int, default=None, metavar="K",
+                        help="with RUN_DIR: the K-th member of the final front, sorted by hidden units (default 0)")
+    parser.add_argument("--steps", type=int, default=None, help=f"control steps to simulate (default {DEFAULT_STEPS}, or the run's)")
+    add_sim_arguments(parser)
+    out = parser.add_mutually_exclusive_group(required=True)
+    out.add_argument("--html", metavar="OUT.html", help="write one self-contained page that plays offline")
+    out.add_argument("--serve", action="store_true", help="serve the replay on a meshcat server until Ctrl-C")
+    parser.add_argument("--duration", type=float, default=None, help=argparse.SUPPRESS)  # --serve for N s (tests)
+
+
+def _is_trajectory_file(path: pathlib.Path) -> bool:
+    try:
+        with np.load(path) as data:
+            return set(FIELDS) <= set(data.files)
+    except Exception:  # not an .npz at all: load_genome will say so
+        return False
+
+
+def _sim_options_given(args) -> bool:
+    return any([args.friction is not None, args.gravity is not None, args.mass_scale, args.disable_leg,
+                args.drop_height is not None, args.substeps is not None,
+                getattr(args, "contact_smoothing", None) is not None, args.steps is not None])
+
+
+def front_member(run_dir: pathlib.Path, member: int) -> tuple[pathlib.Path, dict]:
+    """(genome path, run config) of the member-th front entry of `run.json`, sorted by hidden units."""
+    try:
+        run = json.loads((run_dir / "run.json").read_text())
+        front = sorted(run["front"], key=lambda entry: entry["hidden_units"])  # stable: ties keep run order
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise UsageError(f"{run_dir} is not a run directory with a readable run.json front: {exc}") from None
+    if not 0 <= member < len(front):
+        raise UsageError(f"--member {member}: the front of {run_dir} has {len(front)} members (0..{len(front) - 1})")
+    return run_dir / front[member]["genome"], run.get("config", {})
+
+
+def _run_sim_base(config: dict):
+    """The run's own simulator settings, if `run.json` records them under config["sim"]."""
+    from sandbox.config import SimConfig
+
+    sim = config.get("sim") if isinstance(config, dict) else None
+    return SimConfig.from_dict(sim) if isinstance(sim, dict) else None
+
+
+def load_source(args) -> Trajectory:
+    """The trajectory to show: read from a trajectory file, or re-simulated from a genome."""
+    from sandbox.config import sim_config_from_args
+
+    source = pathlib.Path(args.source)
+    if args.member is not None and not source.is_dir():
+        raise UsageError("--member needs a run directory")
+    if source.is_file() and _is_trajectory_file(source):
+        if _sim_options_given(args):
+            raise UsageError(f"{source} is a recorded trajectory; simulator options and --steps apply to genomes only")
+        return Trajectory.load(source)
+    steps, base = args.steps, None
+    if source.is_dir():
+        source, config = front_member(source, args.member or 0)
+        base = _run_sim_base(config)
+        steps = steps if steps is not None else config.get("steps")
+    steps = DEFAULT_STEPS if steps is None else int(steps)
+    if steps < 1:
+        raise UsageError(f"--steps must be at least 1, got {steps}")
+    from sandbox.genome import load_genome
+    from sandbox.viewer.notebook import replay
+
+    return replay(load_genome(source), steps=steps, sim=sim_config_from_args(args, base))
+
+
+def run(args) -> int:
+    from sandbox.viewer.scene import creature_views
+
+    views = creature_views([load_source(args)])
+    if args.serve:
+        from sandbox.viewer.serve import serve
+
+        serve(views, duration=args.duration)
+        return 0
+    from sandbox.viewer.html import views_html, write_html
+
+    path = write_html(args.html, views_html(views))
+    print(f"wrote {path}")
+    return 0
