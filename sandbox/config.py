@@ -44,6 +44,7 @@ class SimConfig:
     mass_scale: tuple[tuple[str, float], ...] = ()  # (part, factor) pairs, applied in order
     disabled_legs: tuple[str, ...] = ()  # legs whose sensors read 0 and whose motors give no torque
     drop_height: float = 0.0  # [m] start this far above the standing pose
+    start_fold: float = 0.0  # [rad] start with hips at -fold, knees at +fold (feet stay flat)
     motors: bool = True  # False: every joint is passive (the "off" gait)
     ground: bool = True  # False: no ground plane (free flight)
     fixed_base: bool = False  # True: the torso is pinned where it starts
@@ -92,7 +93,7 @@ def validate(cfg: SimConfig) -> SimConfig:
         value = getattr(cfg, name)
         if not (math.isfinite(value) and value > 0):
             raise UsageError(f"{name} must be a positive number, got {value}")
-    for name in ("gravity", "friction", "drop_height", "contact_damping", "friction_damping", "limit_damping", "joint_damping", "contact_smoothing"):
+    for name in ("gravity", "friction", "drop_height", "start_fold", "contact_damping", "friction_damping", "limit_damping", "joint_damping", "contact_smoothing"):
         value = getattr(cfg, name)
         if not (math.isfinite(value) and value >= 0):
             raise UsageError(f"{name} must be a non-negative number, got {value}")

@@ -5,3 +5,9 @@ variable) plus eight hinge angles. Contacts are compliant springs at the 72 box 
 Coulomb friction by tangential stick springs; joint limits and velocity servos are integrated
 implicitly in joint space. See `dynamics.py` for the physics, `kernel.py` for the rollout loop.
 """
+
+import warp as _wp
+
+# Warp prints its start-up banner and module loads to stdout, which would corrupt --json output.
+_wp.config.quiet = True
+_wp.config.log_level = _wp.LOG_WARNING

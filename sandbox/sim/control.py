@@ -18,7 +18,7 @@ GAIT_TARGETS = 4  # open-loop targets given per control step (for gradients w.r.
 HIDDEN_MAX = 15
 
 SINE_FREQUENCY = 1.0  # [Hz]
-SINE_KNEE_LAG = 1.5707963  # [rad] the knee leads the hip by a quarter period
+SINE_KNEE_LEAD = 1.5707963  # [rad] the knee leads the hip by a quarter period
 
 
 @wp.func
@@ -48,21 +48,25 @@ def logistic(x: float) -> float:
 
 
 @wp.func
+def weight_row(w_ho: wp.array3d(dtype=float), w: int, j: int) -> vec8:
+    return vec8(w_ho[w, j, 0], w_ho[w, j, 1], w_ho[w, j, 2], w_ho[w, j, 3],
+                w_ho[w, j, 4], w_ho[w, j, 5], w_ho[w, j, 6], w_ho[w, j, 7])
+
+
+@wp.func
 def network(model: Model, w: int, angles: vec8, touch: wp.vec4, w_ih: wp.array3d(dtype=float),
             w_ho: wp.array3d(dtype=float), rho: wp.array2d(dtype=float)) -> vec8:
     """Motor targets from the genome of world w: w_ih (13, 15), w_ho (16, 8), rho (15,)."""
-    out = vec8()
-    for o in range(8):
-        out[o] = w_ho[w, HIDDEN_MAX, o]
+    # Accumulate whole vectors: Warp 1.19 double-counts the adjoint of in-place component
+    # updates such as out[o] = out[o] + x, so every component is assigned at most once.
+    out = weight_row(w_ho, w, HIDDEN_MAX)
     for j in range(HIDDEN_MAX):
         a = w_ih[w, 12, j]
         for i in range(8):
             a = a + w_ih[w, i, j] * angles[i]
         for i in range(4):
             a = a + w_ih[w, 8 + i, j] * touch[i]
-        hidden = rho[w, j] * logistic(a)
-        for o in range(8):
-            out[o] = out[o] + hidden * w_ho[w, j, o]
+        out = out + (rho[w, j] * logistic(a)) * weight_row(w_ho, w, j)
     u = vec8()
     for o in range(8):
         u[o] = model.motor_v_max[o] * (2.0 * logistic(out[o]) - 1.0)
@@ -73,7 +77,7 @@ def network(model: Model, w: int, angles: vec8, touch: wp.vec4, w_ih: wp.array3d
 def sine_gait(model: Model, time: float) -> vec8:
     """Open-loop trot: diagonal pairs (FL+BR, FR+BL) in antiphase.
 
-    u_hip = -v_max sin(2 pi f t + phi_leg), u_knee = v_max sin(2 pi f t + phi_leg - pi/2),
+    u_hip = -v_max sin(2 pi f t + phi_leg), u_knee = v_max sin(2 pi f t + phi_leg + pi/2),
     phi = 0 for FL and BR, pi for FR and BL; f = 1 Hz.
     """
     u = vec8()
@@ -82,7 +86,7 @@ def sine_gait(model: Model, time: float) -> vec8:
         if l == 1 or l == 2:
             phase = phase + wp.pi
         u[2 * l] = -model.motor_v_max[2 * l] * wp.sin(phase)
-        u[2 * l + 1] = model.motor_v_max[2 * l + 1] * wp.sin(phase - SINE_KNEE_LAG)
+        u[2 * l + 1] = model.motor_v_max[2 * l + 1] * wp.sin(phase + SINE_KNEE_LEAD)
     return u
 
 

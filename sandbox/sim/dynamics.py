@@ -12,8 +12,8 @@ motors do. Then, per step (semi-implicit Euler, sim_dt):
      tangential stick spring whose anchor slides when the force reaches mu * f_n (true static
      friction: no creep under a sub-critical load)
   3. bias forces C(q, qd) by the recursive Newton-Euler algorithm, external forces included
-  4. joint torques: velocity servo clamp(kv (u - qd), +-tau_max) and limit springs, both implicit
-     in joint space (their stiffness goes on the diagonal of the mass matrix)
+  4. joint torques: velocity servo clamp(kv (u - qd), +-tau_max) (explicit) and limit springs
+     (implicit in joint space: their stiffness goes on the diagonal of the mass matrix)
   5. M qdd = tau - C, solved by a Schur complement on the 2 x 2 leg blocks and the 6 x 6 base block
   6. qd += dt qdd, h += dt f_ext, then positions with the new velocities
 
@@ -153,12 +153,9 @@ def joint_drive(model: Model, j: int, q: float, qd: float, u: float, motor_on: f
     if motor_on > 0.5:
         kv = model.motor_kv[j]
         tau_max = model.motor_tau_max[j]
-        demand = kv * (u - qd)
-        if wp.abs(demand) <= tau_max:
-            tau = tau + demand
-            diag = diag + dt * kv
-        else:
-            tau = tau + wp.clamp(demand, -tau_max, tau_max)
+        # Explicit, as specified: continuous in (u, qd), so gradients see no jump where the
+        # servo saturates (kv dt / I is about 0.5 at the default step: stable).
+        tau = tau + wp.clamp(kv * (u - qd), -tau_max, tau_max)
     k = model.limit_stiffness
     c = model.limit_damping
     lower = model.joint_lower[j]

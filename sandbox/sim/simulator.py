@@ -22,7 +22,7 @@ from sandbox.sim import control
 from sandbox.sim.kernel import horizontal_distance_kernel, rollout_kernel
 from sandbox.sim.model import build_model, vec8
 
-wp.config.quiet = True
+
 
 
 @dataclasses.dataclass
@@ -118,7 +118,8 @@ class Simulator:
         p = self.morphology.body_com[0][None].repeat(W, 0) + np.outer(drop, [0.0, 0.0, 1.0])
         p = p if base_pos is None else np.asarray(base_pos, dtype=np.float64)
         r = np.tile([0.0, 0.0, 0.0, 1.0], (W, 1)) if base_rot is None else np.asarray(base_rot, dtype=np.float64)
-        q = np.zeros((W, 8)) if joint_q is None else np.asarray(joint_q, dtype=np.float64)
+        fold = np.array([c.start_fold for c in self.configs])[:, None] * np.tile([-1.0, 1.0], 4)[None]
+        q = fold if joint_q is None else np.asarray(joint_q, dtype=np.float64)
         qd = np.zeros((W, 8)) if joint_qd is None else np.asarray(joint_qd, dtype=np.float64)
         vb = np.zeros((W, 6)) if base_velocity is None else np.asarray(base_velocity, dtype=np.float64)
         masses = self.model.body_mass.numpy()
