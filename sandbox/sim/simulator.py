@@ -139,6 +139,25 @@ class Simulator:
         self.alive.assign(alive)
         self.start.assign(p.astype(np.float32))
 
+    STATE_FIELDS = ("base_pos", "base_rot", "joint_q", "joint_qd", "momentum", "anchors", "alive")
+
+    def get_state(self, slot: int | None = None) -> dict:
+        """Host copy of every world's physics state at `slot` (default: after the last step)."""
+        slot = self.final_slot if slot is None else slot
+        return {name: getattr(self, name).numpy()[:, slot].copy() for name in self.STATE_FIELDS}
+
+    def set_state(self, state: dict, start: np.ndarray | None = None) -> None:
+        """Make `state` (from `get_state`, any simulator with the same worlds) the start state.
+
+        The distance is then measured from `start` (W, 3), by default the torso position given.
+        """
+        for name in self.STATE_FIELDS:
+            array = getattr(self, name)
+            host = array.numpy()
+            host[:, 0] = state[name]
+            array.assign(host)
+        self.start.assign(np.asarray(state["base_pos"] if start is None else start, dtype=np.float32))
+
     # -- running -------------------------------------------------------------------------
     def _launch(self, controller: "_DeviceController", begin: int, end: int, lo: int, hi: int) -> None:
         wp.launch(
