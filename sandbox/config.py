@@ -50,9 +50,9 @@ class SimConfig:
     fixed_base: bool = False  # True: the torso is pinned where it starts
     # Compliant contact at the box corners, per corner.
     contact_stiffness: float = 5000.0  # [N/m]
-    contact_damping: float = 50.0  # [N s/m]
+    contact_damping: float = 20.0  # [N s/m] explicit: 50 chatters at the default step
     friction_stiffness: float = 5000.0  # [N/m] tangential stick spring
-    friction_damping: float = 50.0  # [N s/m]
+    friction_damping: float = 20.0  # [N s/m]
     contact_smoothing: float = 0.0  # [m] 0: exact contact; > 0: softplus width for gradients
     # Joint limits (implicit penalty in joint space).
     limit_stiffness: float = 5000.0  # [N m/rad]

@@ -55,6 +55,7 @@ def rollout_kernel(
     momentum: wp.array2d(dtype=wp.spatial_vector),  # (W, slots) total momentum about the origin
     anchors: wp.array3d(dtype=wp.vec3),  # (W, slots, 72) friction anchors (x, y, active)
     alive: wp.array2d(dtype=int),  # (W, slots) 1 while the state is valid
+    base_vel: wp.array2d(dtype=wp.spatial_vector),  # (W, slots) out: torso velocity (w, v_O) per state
     motor_u: wp.array2d(dtype=vec8),  # [rad/s] (W, T) out: targets applied at each control step
     record: int,  # 1: fill the rec_* arrays at every control step
     rec_body_pos: wp.array3d(dtype=wp.vec3),  # (W, T+1, 9)
@@ -83,7 +84,7 @@ def rollout_kernel(
                 write_record(model, wg, w, slot_in, t, base_pos, base_rot, joint_q,
                              rec_body_pos, rec_body_quat, rec_joint, rec_touch)
         substep(model, wg, w, slot_in, (k + 1) % slot_count, motor_u[w, t],
-                base_pos, base_rot, joint_q, joint_qd, momentum, anchors, alive)
+                base_pos, base_rot, joint_q, joint_qd, momentum, anchors, alive, base_vel)
     if record != 0:
         write_record(model, wg, w, (step_end * substeps) % slot_count, step_end, base_pos, base_rot, joint_q,
                      rec_body_pos, rec_body_quat, rec_joint, rec_touch)

@@ -93,6 +93,7 @@ class Simulator:
         self.momentum = wp.zeros(shape, dtype=wp.spatial_vector, requires_grad=grad)
         self.anchors = wp.zeros(shape + (CORNER_COUNT,), dtype=wp.vec3, requires_grad=grad)
         self.alive = wp.zeros(shape, dtype=int)
+        self.base_vel = wp.zeros(shape, dtype=wp.spatial_vector)  # diagnostics, see step.substep
         self.motor_u = wp.zeros((world_count, max(steps, 1)), dtype=vec8, requires_grad=grad)
         self.start = wp.zeros(world_count, dtype=wp.vec3)
         self.distance = wp.zeros(world_count, dtype=float, requires_grad=grad)
@@ -170,7 +171,7 @@ class Simulator:
                 controller.rho[lo:hi] if controller.per_world else controller.rho,
                 controller.targets[lo:hi] if controller.per_world_targets else controller.targets,
                 self.base_pos[lo:hi], self.base_rot[lo:hi], self.joint_q[lo:hi], self.joint_qd[lo:hi],
-                self.momentum[lo:hi], self.anchors[lo:hi], self.alive[lo:hi], self.motor_u[lo:hi],
+                self.momentum[lo:hi], self.anchors[lo:hi], self.alive[lo:hi], self.base_vel[lo:hi], self.motor_u[lo:hi],
                 int(self.recording),
                 self.rec_body_pos[lo:hi] if self.recording else self.rec_body_pos,
                 self.rec_body_quat[lo:hi] if self.recording else self.rec_body_quat,

@@ -60,7 +60,7 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
             base_pos: wp.array2d(dtype=wp.vec3), base_rot: wp.array2d(dtype=wp.quat),
             joint_q: wp.array2d(dtype=vec8), joint_qd: wp.array2d(dtype=vec8),
             momentum: wp.array2d(dtype=wp.spatial_vector), anchors: wp.array3d(dtype=wp.vec3),
-            alive: wp.array2d(dtype=int)):
+            alive: wp.array2d(dtype=int), base_vel: wp.array2d(dtype=wp.spatial_vector)):
     if alive[w, slot_in] == 0:
         copy_state(w, slot_in, slot_out, base_pos, base_rot, joint_q, joint_qd, momentum, anchors, alive)
         return
@@ -107,6 +107,7 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
     v0 = wp.spatial_vector()
     if model.fixed_base == 0:
         v0 = solve_spd6(inertia_total, skew(moment_total), mass_total * identity, h - joint_momentum)
+    base_vel[w, slot_in] = v0  # diagnostics only: the velocity this state's momentum implies
 
     # 2-4. Contacts, bias forces (RNEA, base acceleration 0) and joint torques, leg by leg,
     # folding each leg's 2 x 2 block into the base block (Schur complement).
