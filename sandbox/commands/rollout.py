@@ -24,6 +24,8 @@ def run(args) -> int:
     from sandbox.genome import load_genome
     from sandbox.rollout import rollout
 
+    if args.out is not None and not args.out.endswith(".npz"):
+        raise UsageError(f"--out must name an .npz file, got {args.out!r}")
     sim = sim_config_from_args(args)
     if args.genome is not None:
         controller = load_genome(args.genome)
@@ -31,8 +33,6 @@ def run(args) -> int:
         controller = args.gait or "zero"
     result = rollout(controller, steps=args.steps, sim=sim, record=args.out is not None)
     if args.out is not None:
-        if not args.out.endswith(".npz"):
-            raise UsageError(f"--out must name an .npz file, got {args.out!r}")
         result.trajectory.save(args.out)
     summary = result.summary()
     summary["controller"] = args.genome if args.genome is not None else controller
