@@ -9,6 +9,16 @@ DIR/evaluations.csv one row per simulated individual: generation, id, parent_ids
                     next generation; for the last one: would survive)
 DIR is built in a temporary sibling and renamed at the end, so an interrupted run leaves no DIR.
 The simulator is imported only when no evaluator is given, so tests can drive a fake one.
+
+Counting generations. `generations` G is the number of evaluated populations, the random initial
+one included: G asks and G tells, so the final population is the one bred in round G - 1 and
+evaluated in generation G - 1. The paper runs M = 30 for 20 generations and M = 20 for 30 and
+keeps "the total number of genotypes over the entire span of the evolutionary process ... constant
+at 600": M x G = 600 for both only if the initial population is one of the G (20 breeding rounds
+after it would make 21 populations, 630 genotypes). Survivors keep their scores, so a run
+simulates fewer than M x G creatures: the initial M plus M - survivors per later generation, about
+500 at the paper's settings (`run.json`'s `evaluations` is the exact count, and the benchmark
+gives random search that same count).
 """
 
 from __future__ import annotations

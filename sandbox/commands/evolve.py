@@ -11,6 +11,7 @@ import json
 import sys
 
 from sandbox import pde
+from sandbox.config import add_sim_arguments, sim_config_from_args
 from sandbox.pareto import FILLS
 
 
@@ -18,7 +19,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     paper = parser.add_argument_group("the paper's settings")
     paper.add_argument("--population", metavar="M", type=int, default=30, help="M, at least 3 (default 30)")
     paper.add_argument("--generations", metavar="G", type=int, default=20,
-                       help="evaluated populations, the initial one included (default 20)")
+                       help="evaluated populations, the initial one included, so M x G = 600 genotypes as "
+                            "in the paper; about 500 simulations, since survivors are not re-simulated "
+                            "(default 20)")
     paper.add_argument("--crossover", metavar="CR", type=float, default=0.2, help="CR in [0, 1] (default 0.2)")
     paper.add_argument("--mutation", metavar="MR", type=float, default=0.1,
                        help="MR in [0, 1]: probability and noise std (default 0.1)")
@@ -37,6 +40,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                          help="MR applies per weight, unit or child (default weight)")
     choices.add_argument("--fill", choices=FILLS, default="one",
                          help="top the survivors up to 3 one at a time or by whole fronts (default one)")
+    add_sim_arguments(parser)
     parser.add_argument("--threads", metavar="K", type=int, default=1, help="simulator CPU threads (default 1)")
     parser.add_argument("--out", required=True, metavar="DIR", help="run directory to create (new or empty)")
     parser.add_argument("--json", action="store_true", help="print the run's summary as JSON on stdout")
@@ -72,7 +76,7 @@ def run(args: argparse.Namespace) -> int:
         pde=pde.PDEConfig(population=args.population, generations=args.generations, crossover=args.crossover,
                           mutation=args.mutation, hidden_max=args.hidden_max, seed=args.seed, step=args.step,
                           force=args.force, mutation_scope=args.mutation_scope, fill=args.fill),
-        steps=args.steps, threads=args.threads,
+        steps=args.steps, threads=args.threads, sim=sim_config_from_args(args),
     )
     bar = ProgressBar()
     try:
