@@ -43,6 +43,9 @@ vec4 = wp.vec4
 
 @wp.func
 def world_inertia(r: wp.quat, principal: wp.vec3) -> wp.mat33:
+    """R diag(I) R^T; a cube's inertia is isotropic, the same in every frame (8 of 9 bodies)."""
+    if principal[0] == principal[1] and principal[1] == principal[2]:
+        return wp.diag(principal)
     rot = wp.quat_to_matrix(r)
     return rot * wp.diag(principal) * wp.transpose(rot)
 
@@ -89,55 +92,65 @@ def softplus(x: float, width: float) -> float:
 
 
 @wp.func
-def corner_force(model: Model, mu: float, x: wp.vec3, v: wp.vec3, anchor: wp.vec3):
-    """Ground force on a corner at x moving with v, and the corner's new friction anchor.
-
-    anchor = (x, y, active): the stick point on the ground and whether the corner was in contact.
-    """
-    pen = -x[2]
-    width = model.contact_smoothing
-    in_contact = pen > 0.0
-    if width > 0.0:
-        in_contact = pen > -8.0 * width
-    if model.ground == 0 or not in_contact:
-        return wp.vec3(0.0, 0.0, 0.0), wp.vec3(x[0], x[1], 0.0)
-    fn = float(0.0)
-    if width > 0.0:
-        gate = 1.0 / (1.0 + wp.exp(-pen / width))
-        fn = model.contact_stiffness * softplus(pen, width) - model.contact_damping * v[2] * gate
-    else:
-        fn = model.contact_stiffness * pen - model.contact_damping * v[2]
-    fn = wp.max(fn, 0.0)
-    ax = x[0]
-    ay = x[1]
-    if anchor[2] > 0.5:
-        ax = anchor[0]
-        ay = anchor[1]
-    fx = -model.friction_stiffness * (x[0] - ax) - model.friction_damping * v[0]
-    fy = -model.friction_stiffness * (x[1] - ay) - model.friction_damping * v[1]
-    ft = wp.sqrt(fx * fx + fy * fy)
-    cap = mu * fn
-    if ft > cap:
-        # Sliding: the force sits on the friction cone and the anchor follows the corner.
-        scale = cap / ft
-        fx = fx * scale
-        fy = fy * scale
-        ax = x[0] + fx / model.friction_stiffness
-        ay = x[1] + fy / model.friction_stiffness
-    return wp.vec3(fx, fy, fn), wp.vec3(ax, ay, 1.0)
-
-
-@wp.func
 def box_contact(model: Model, mu: float, c: wp.vec3, r: wp.quat, v: wp.spatial_vector, half: wp.vec3,
                 anchors_in: wp.array3d(dtype=wp.vec3), anchors_out: wp.array3d(dtype=wp.vec3),
                 w: int, slot_in: int, slot_out: int, first: int) -> wp.spatial_vector:
-    """Total ground wrench (about the origin) on one box from its 8 corners; updates anchors."""
+    """Total ground wrench (about the origin) on one box from its 8 corners; updates anchors.
+
+    Per corner below z = 0: normal force k_n pen - c_n v_z (>= 0; softplus of pen when
+    contact_smoothing > 0) and a tangential stick spring to the corner's anchor (x, y, active),
+    capped at mu f_n; when capped the anchor slides along with the corner. The corner code is
+    written inline, not as a function: each level of function nesting costs Warp's reverse
+    pass one more forward evaluation.
+    """
     wrench = wp.spatial_vector()
+    width = model.contact_smoothing
+    if model.ground == 0 or c[2] - wp.length(half) > 8.0 * width:
+        # No corner can reach the ground: skip the corners (most bodies, most of the time).
+        for i in range(8):
+            anchors_out[w, slot_out, first + i] = wp.vec3(0.0, 0.0, 0.0)
+        return wrench
+    rot = wp.quat_to_matrix(r)
+    ex = wp.vec3(rot[0, 0], rot[1, 0], rot[2, 0]) * half[0]
+    ey = wp.vec3(rot[0, 1], rot[1, 1], rot[2, 1]) * half[1]
+    ez = wp.vec3(rot[0, 2], rot[1, 2], rot[2, 2]) * half[2]
+    kn = model.contact_stiffness
+    kt = model.friction_stiffness
     for i in range(8):
-        x = c + wp.quat_rotate(r, box_corner(half, i))
-        f, anchor = corner_force(model, mu, x, point_velocity(v, x), anchors_in[w, slot_in, first + i])
-        anchors_out[w, slot_out, first + i] = anchor
-        wrench = wrench + force_at(f, x)
+        x = c + float((i & 1) * 2 - 1) * ex + float(((i >> 1) & 1) * 2 - 1) * ey + float(((i >> 2) & 1) * 2 - 1) * ez
+        pen = -x[2]
+        touching = pen > 0.0
+        if width > 0.0:
+            touching = pen > -8.0 * width
+        if touching:
+            xv = point_velocity(v, x)
+            fn = kn * pen - model.contact_damping * xv[2]
+            if width > 0.0:
+                gate = 1.0 / (1.0 + wp.exp(-pen / width))
+                fn = kn * softplus(pen, width) - model.contact_damping * xv[2] * gate
+            fn = wp.max(fn, 0.0)
+            anchor = anchors_in[w, slot_in, first + i]
+            ax = x[0]
+            ay = x[1]
+            if anchor[2] > 0.5:
+                ax = anchor[0]
+                ay = anchor[1]
+            fx = -kt * (x[0] - ax) - model.friction_damping * xv[0]
+            fy = -kt * (x[1] - ay) - model.friction_damping * xv[1]
+            cap = mu * fn
+            ft2 = fx * fx + fy * fy
+            if ft2 > cap * cap:
+                # Sliding: the force sits on the friction cone and the anchor follows the corner.
+                # (sqrt only here, where ft2 > 0: its adjoint is infinite at 0.)
+                scale = cap / wp.sqrt(ft2)
+                fx = fx * scale
+                fy = fy * scale
+                ax = x[0] + fx / kt
+                ay = x[1] + fy / kt
+            anchors_out[w, slot_out, first + i] = wp.vec3(ax, ay, 1.0)
+            wrench = wrench + force_at(wp.vec3(fx, fy, fn), x)
+        else:
+            anchors_out[w, slot_out, first + i] = wp.vec3(0.0, 0.0, 0.0)
     return wrench
 
 

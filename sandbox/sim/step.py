@@ -205,3 +205,15 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
     joint_qd[w, slot_out] = qd_new
     momentum[w, slot_out] = h_new
     alive[w, slot_out] = 1
+
+
+@wp.func_replay(substep)
+def replay_substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
+                   base_pos: wp.array2d(dtype=wp.vec3), base_rot: wp.array2d(dtype=wp.quat),
+                   joint_q: wp.array2d(dtype=vec8), joint_qd: wp.array2d(dtype=vec8),
+                   momentum: wp.array2d(dtype=wp.spatial_vector), anchors: wp.array3d(dtype=wp.vec3),
+                   alive: wp.array2d(dtype=int), base_vel: wp.array2d(dtype=wp.spatial_vector)):
+    # The reverse pass replays each loop iteration before differentiating it. A step's results
+    # are already in its output slot and its adjoint recomputes its own forward pass, so the
+    # replay has nothing to restore: skipping it saves one forward evaluation per step.
+    return
