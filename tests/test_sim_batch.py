@@ -117,3 +117,17 @@ def test_tape_gradient_wrt_network_weights_matches_finite_differences():
             tape = device.w_ho.grad.numpy()[index]
             assert abs(tape - fd) <= 1e-2 * max(abs(fd), 1e-4), (component, index, tape, fd)
         assert max(abs(fd) for fd, _, _ in pairs) > 1e-3  # not a vacuous zero gradient
+
+
+def test_differentiable_rollout_computes_bitwise_the_fitness_simulation():
+    """The tape path keeps every state but runs the same kernel: same distances, bit for bit."""
+    genomes = Genomes.random(np.random.default_rng(9), 3)
+    steps = 60
+    forward = Simulator(SimConfig(), world_count=3, steps=steps).run(Controller.network(genomes))
+    tape_sim = Simulator(SimConfig(), world_count=3, steps=steps, differentiable=True)
+    tape_sim.reset()
+    tape = wp.Tape()
+    with tape:
+        tape_sim.simulate(tape_sim.upload(Controller.network(genomes), requires_grad=True))
+    assert np.array_equal(tape_sim.distance.numpy(), forward.distance.astype(np.float32))
+    assert np.all(forward.distance > 0)
