@@ -1,0 +1,76 @@
+"""notebooks/03_gait_viewer.ipynb runs headless at a tiny size and shows what it promises: the
+shipped champion inline, each of the paper's perturbations side by side with Earth, path plots."""
+
+import pathlib
+
+import html as html_escapes
+
+import nbformat
+import pytest
+from nbclient import NotebookClient
+
+from sandbox.viewer import html
+
+NOTEBOOK = pathlib.Path(__file__).resolve().parent.parent / "notebooks" / "03_gait_viewer.ipynb"
+TINY_SIZES = "STEPS = 20\nPATH_STEPS = 30\nHEIGHT = 200\n"
+PERTURBATIONS = ("friction 0", "friction 5", "the Moon", "Jupiter", "front-right leg disabled")
+
+
+def stdout_of(cell) -> str:
+    return "".join(o.get("text", "") for o in cell.get("outputs", []) if o.get("name") == "stdout")
+
+
+def outputs_with(cell, mime: str) -> list[str]:
+    return [o["data"][mime] for o in cell.get("outputs", []) if mime in o.get("data", {})]
+
+
+def creatures_in(viewer: str) -> list[str]:
+    """The creatures whose torso the inline viewer's page (the iframe's srcdoc) animates."""
+    page = html_escapes.unescape(viewer.split('srcdoc="', 1)[1].split('" style=', 1)[0])
+    tracks = html.animation_tracks(html.read_commands(page))
+    return sorted(path.split("/")[2] for path in tracks if path.endswith("/bodies/torso"))
+
+
+@pytest.fixture(scope="module")
+def executed():
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    sizes = [c for c in nb.cells if "parameters" in c.get("metadata", {}).get("tags", [])]
+    assert len(sizes) == 1, "the notebook takes its sizes from one cell tagged 'parameters'"
+    sizes[0].source = TINY_SIZES
+    NotebookClient(nb, kernel_name="python3", timeout=300,
+                   resources={"metadata": {"path": str(NOTEBOOK.parent)}}).execute()
+    return [c for c in nb.cells if c.cell_type == "code"]
+
+
+def test_stored_notebook_is_small_and_has_no_outputs():
+    """Stored without outputs: each inline viewer would add about 1 MB."""
+    nb = nbformat.read(NOTEBOOK, as_version=4)
+    assert all(not c.get("outputs") for c in nb.cells if c.cell_type == "code")
+    assert NOTEBOOK.stat().st_size < 20_000
+
+
+def test_runs_without_error(executed):
+    assert not [o for c in executed for o in c.outputs if o.output_type == "error"]
+
+
+def test_shows_the_champion_then_every_perturbation_beside_earth(executed):
+    """One inline viewer of the champion alone, then one two-creature viewer per perturbation,
+    each labelled; every viewer is meshcat's offline page at the size the cell asked for."""
+    viewers = [html for c in executed for html in outputs_with(c, "text/html")]
+    assert len(viewers) == 1 + len(PERTURBATIONS)
+    for page in viewers:
+        assert "<iframe srcdoc=" in page and "MeshCat.Viewer" in page and "height: 200px" in page
+    assert creatures_in(viewers[0]) == ["creature"]
+    assert all(creatures_in(page) == ["creature_0", "creature_1"] for page in viewers[1:])
+    notes = "\n".join(md for c in executed for md in outputs_with(c, "text/markdown"))
+    assert all(f"**{label}**" in notes for label in PERTURBATIONS)
+
+
+def test_prints_distances_and_draws_the_plots(executed):
+    text = "\n".join(stdout_of(c) for c in executed)
+    assert "champion:" in text and "evolved by: sandbox evolve" in text
+    assert "Earth: distance" in text and "after 20 steps" in text  # the size cell was honoured
+    assert "distance after 30 steps" in text
+    assert all(label in text for label in ("Earth", *PERTURBATIONS))
+    # the replay summary (path, joints, contacts), the three path panels, the two gait diagrams
+    assert sum(len(outputs_with(c, "image/png")) for c in executed) == 3
