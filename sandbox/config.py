@@ -36,7 +36,7 @@ MASS_GROUPS = {
 class SimConfig:
     """Everything that determines a simulation, apart from the controller."""
 
-    mjcf: str = str(DEFAULT_MJCF)  # morphology file
+    mjcf: str = DEFAULT_MJCF  # morphology file (relative: to the project directory)
     control_dt: float = 1.0 / 60.0  # [s] one paper timestep; motor targets are held this long
     substeps: int = 8  # physics steps per control step (sim_dt = control_dt / substeps)
     gravity: float = 9.81  # [m/s^2] along -z; presets moon, mars, earth, jupiter

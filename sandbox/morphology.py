@@ -18,8 +18,9 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-ASSETS_DIR = pathlib.Path(__file__).resolve().parent.parent / "assets"
-DEFAULT_MJCF = ASSETS_DIR / "quadruped.xml"
+PROJECT_DIR = pathlib.Path(__file__).resolve().parent.parent
+ASSETS_DIR = PROJECT_DIR / "assets"
+DEFAULT_MJCF = "assets/quadruped.xml"  # relative paths resolve against the project directory
 
 LEG_NAMES = ("FL", "FR", "BL", "BR")
 BODY_NAMES = ("torso",) + tuple(f"{leg}_{part}" for leg in LEG_NAMES for part in ("upper", "lower"))
@@ -90,6 +91,8 @@ def _attr(node: ET.Element, root: ET.Element, attr: str) -> str | None:
 def load_morphology(path: str | pathlib.Path = DEFAULT_MJCF) -> Morphology:
     """Parse the MJCF file into a `Morphology`; raise `MorphologyError` on anything unsupported."""
     path = pathlib.Path(path)
+    if not path.is_absolute() and not path.exists():
+        path = PROJECT_DIR / path
     try:
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as exc:
