@@ -141,6 +141,7 @@ def evolve_vs_random(config, seeds: list[int], out_dir: pathlib.Path, random_cou
         "warmup_seconds": warmup,
         "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,  # others' CPU use
         "source": source,
+        "source_changed_during_run": source_state() != source,  # someone edited the code meanwhile
         "versions": versions(),
     }
 
@@ -173,6 +174,8 @@ def report(result: dict) -> str:
                      f"({s['iqr']:.3f})  range {s['min']:.3f}..{s['max']:.3f}")
     lines.append(f"PDE beats random search (same simulations) in {result['pde_beats_random_same']} of {n} seeds, "
                  f"random search ({count}) in {result[f'pde_beats_random_{count}']} of {n}")
+    if result["source_changed_during_run"]:
+        lines.append("WARNING: the sandbox sources changed during the benchmark; its figures mix versions")
     lines.append(f"warm-up (kernel load) {result['warmup_seconds']:.2f} s, not counted in any run")
     return "\n".join(lines)
 
