@@ -1,0 +1,68 @@
+"""`sandbox finetune`: gradient fine-tuning of a genome's weights (Adam on tape gradients).
+
+Before and after are the ordinary 500-step (--steps) forward distances, unsmoothed, whatever
+--contact-smoothing the gradients used.
+"""
+
+from __future__ import annotations
+
+import json
+import pathlib
+
+import numpy as np
+
+from sandbox.config import add_sim_arguments, sim_config_from_args
+from sandbox.errors import UsageError
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("--genome", required=True, metavar="FILE.npz", help="the genome to tune")
+    parser.add_argument("--iterations", type=int, default=10, help="optimiser steps (default 10)")
+    parser.add_argument("--horizon", type=int, default=50,
+                        help="window length H: the episode is split into windows of H steps, each differentiated "
+                             "from its start state; 0 or >= --steps: the whole episode (default 50)")
+    parser.add_argument("--steps", type=int, default=500, help="episode length (default 500)")
+    parser.add_argument("--lr", type=float, default=0.01, help="learning rate (default 0.01)")
+    parser.add_argument("--optimizer", choices=("adam", "sgd"), default="adam", help="torch optimiser (default adam)")
+    parser.add_argument("--clip", type=float, default=1.0, help="max gradient norm, 0 for none (default 1)")
+    parser.add_argument("--no-keep-best", action="store_true",
+                        help="write the tuned weights even if the 500-step distance got worse")
+    add_sim_arguments(parser)
+    parser.add_argument("--out", required=True, metavar="G2.npz", help="write the tuned genome here")
+    parser.add_argument("--json", action="store_true", help="print JSON")
+
+
+def run(args) -> int:
+    from sandbox.finetune import FinetuneConfig, finetune
+    from sandbox.genome import load_genome, save_genome
+    from sandbox.rollout import check_steps, versions
+
+    if not args.out.endswith(".npz"):
+        raise UsageError(f"--out must name an .npz file, got {args.out!r}")
+    if args.horizon < 0 or args.clip < 0:
+        raise UsageError("--horizon and --clip must be >= 0")
+    steps = check_steps(args.steps)
+    sim = sim_config_from_args(args)
+    config = FinetuneConfig(iterations=args.iterations, horizon=args.horizon or None, steps=steps, lr=args.lr,
+                            optimizer=args.optimizer, clip=args.clip or None, smoothing=sim.contact_smoothing,
+                            keep_best=not args.no_keep_best)
+    genome = load_genome(args.genome)
+    result = finetune(genome, config, sim.replace(contact_smoothing=0.0))
+    save_genome(pathlib.Path(args.out), result.genomes)
+    report = {
+        "genome": args.genome, "out": args.out, "config": {**config.__dict__}, "sim": sim.to_dict(),
+        "before": float(result.before[0]), "after": float(result.after[0]), "kept_tuned": bool(result.kept[0]),
+        "grad_norms": result.grad_norms[:, 0].tolist(), "objective": result.objective[:, 0].tolist(),
+        "non_finite_share": result.non_finite[:, 0].tolist(),
+        "forward_steps": result.forward_steps, "differentiated_steps": result.differentiated_steps,
+        "versions": versions(),
+    }
+    if args.json:
+        print(json.dumps(report, indent=2, sort_keys=True))
+        return 0
+    norms = result.grad_norms[:, 0]
+    print(f"{args.genome}: {steps}-step distance {report['before']:.4f} m -> {report['after']:.4f} m after "
+          f"{args.iterations} iterations (horizon {config.horizon or steps}, lr {args.lr}); "
+          f"{'tuned weights' if report['kept_tuned'] else 'original weights (tuning did not help)'} written to {args.out}; "
+          f"median |grad| {np.nanmedian(norms) if np.isfinite(norms).any() else float('nan'):.3g}")
+    return 0

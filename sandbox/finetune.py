@@ -1,0 +1,137 @@
+"""Gradient fine-tuning of a genome's weights through the differentiable simulator.
+
+    result = finetune(genomes, FinetuneConfig(iterations=20, horizon=50, lr=0.01))
+    result.genomes, result.before, result.after, result.grad_norms
+
+A torch optimiser (Adam by default) maximises the distance with the Warp tape's gradients
+(`sandbox.torch_rollout`). With a horizon H shorter than the episode, every iteration runs the
+episode forward once, takes the state at each window start and differentiates every window of H
+steps from its start (all windows batched as worlds), maximising the sum of window distances:
+truncated back-propagation, which keeps gradients from exploding through hundreds of contact
+events (SHAC, Xu et al. 2022). Each genome's gradient is clipped to a maximum norm; non-finite
+gradient entries are set to zero (and counted). The rho switches are never touched, and the
+weights of switched-off units get zero gradient, so Adam leaves them exactly as they were.
+
+`before` and `after` are the ordinary fitness: the unsmoothed forward simulation of `steps` (500)
+steps with the given SimConfig, whatever smoothing the gradients used. With `keep_best` a genome
+whose `after` is below its `before` keeps its original weights (both are measured anyway).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from sandbox.config import SimConfig
+from sandbox.errors import UsageError
+from sandbox.genome import Genomes
+
+OPTIMIZERS = ("adam", "sgd")
+
+
+@dataclasses.dataclass(frozen=True)
+class FinetuneConfig:
+    iterations: int = 10  # optimiser steps, >= 0
+    horizon: int | None = 50  # window length in control steps, >= 1; None: the whole episode
+    steps: int = 500  # episode length for before/after and for the windows (paper: 500)
+    lr: float = 0.01  # learning rate, > 0
+    optimizer: str = "adam"  # "adam" | "sgd"
+    clip: float | None = 1.0  # max gradient norm per genome [m per unit weight]; None: no clipping
+    smoothing: float = 0.0  # [m] contact_smoothing of the gradient simulations (0: exact)
+    keep_best: bool = True  # keep the original weights where tuning lowered the 500-step distance
+
+    def __post_init__(self):
+        checks = [
+            (self.iterations >= 0, f"iterations must be >= 0, not {self.iterations}"),
+            (self.horizon is None or self.horizon >= 1, f"horizon must be >= 1, not {self.horizon}"),
+            (self.steps >= 1, f"steps must be >= 1, not {self.steps}"),
+            (self.lr > 0 and np.isfinite(self.lr), f"lr must be a positive number, not {self.lr}"),
+            (self.optimizer in OPTIMIZERS, f"optimizer must be one of {OPTIMIZERS}, not {self.optimizer!r}"),
+            (self.clip is None or self.clip > 0, f"clip must be positive, not {self.clip}"),
+            (self.smoothing >= 0 and np.isfinite(self.smoothing), f"smoothing must be >= 0, not {self.smoothing}"),
+        ]
+        for ok, message in checks:
+            if not ok:
+                raise UsageError(message)
+
+
+@dataclasses.dataclass
+class FinetuneResult:
+    genomes: Genomes  # tuned (or, with keep_best, original where tuning did not help)
+    before: np.ndarray  # [m] (n,) ordinary `steps`-step distance of the input
+    after: np.ndarray  # [m] (n,) the same for the tuned weights (before keep_best)
+    kept: np.ndarray  # (n,) bool: tuned weights kept in `genomes`
+    objective: np.ndarray  # [m] (K, n) differentiated objective (sum of window distances) per iteration
+    grad_norms: np.ndarray  # (K, n) gradient norm before clipping (nan where non-finite)
+    non_finite: np.ndarray  # (K, n) share of gradient entries that were non-finite
+    forward_steps: int  # creature-steps run forward only (window starts, before, after)
+    differentiated_steps: int  # creature-steps run on the tape and back
+
+    def summary(self) -> dict:
+        return {
+            "before": self.before.tolist(), "after": self.after.tolist(), "kept": self.kept.tolist(),
+            "objective": self.objective.tolist(), "grad_norms": self.grad_norms.tolist(),
+            "non_finite_share": self.non_finite.tolist(),
+            "forward_steps": self.forward_steps, "differentiated_steps": self.differentiated_steps,
+        }
+
+
+def finetune(genomes: Genomes, config: FinetuneConfig = FinetuneConfig(), sim: SimConfig | None = None,
+             before: np.ndarray | None = None) -> FinetuneResult:
+    """Tune the weights of every genome (independently, batched); `before` if already measured."""
+    import torch
+
+    from sandbox.rollout import evaluate_genomes
+    from sandbox.torch_rollout import TorchRollout
+
+    sim = sim or SimConfig()
+    ordinary = sim.replace(contact_smoothing=0.0)
+    n = len(genomes)
+    forward_steps = 0
+    if before is None:
+        before = evaluate_genomes(genomes, config.steps, ordinary).distance
+        forward_steps += n * config.steps
+    w_ih = torch.tensor(genomes.w_ih, requires_grad=True)
+    w_ho = torch.tensor(genomes.w_ho, requires_grad=True)
+    optimizer = (torch.optim.Adam if config.optimizer == "adam" else torch.optim.SGD)([w_ih, w_ho], lr=config.lr)
+    rollout = TorchRollout(genomes.rho, config.steps, sim.replace(contact_smoothing=config.smoothing), config.horizon)
+    objective, norms, non_finite, differentiated = [], [], [], 0
+    for _ in range(config.iterations):
+        optimizer.zero_grad()
+        distance = rollout(w_ih, w_ho)
+        (-distance.sum()).backward()  # maximise: minimise the negated distance
+        norms.append(_sanitize_and_clip([w_ih.grad, w_ho.grad], config.clip, non_finite))
+        optimizer.step()
+        objective.append(distance.detach().numpy().astype(np.float64))
+        forward_steps += rollout.last.forward_steps
+        differentiated += rollout.last.differentiated_steps
+    tuned = Genomes(w_ih.detach().numpy(), w_ho.detach().numpy(), genomes.rho)
+    after = evaluate_genomes(tuned, config.steps, ordinary).distance if config.iterations else before.copy()
+    forward_steps += n * config.steps if config.iterations else 0
+    kept = (after >= before) if config.keep_best else np.ones(n, dtype=bool)
+    final = Genomes(np.where(kept[:, None, None], tuned.w_ih, genomes.w_ih),
+                    np.where(kept[:, None, None], tuned.w_ho, genomes.w_ho), genomes.rho)
+    shape = (len(objective), n)
+    return FinetuneResult(final, np.asarray(before, np.float64), after, kept,
+                          np.array(objective).reshape(shape), np.array(norms).reshape(shape),
+                          np.array(non_finite).reshape(shape), forward_steps, differentiated)
+
+
+def _sanitize_and_clip(grads, clip: float | None, non_finite: list) -> np.ndarray:
+    """Zero non-finite entries, clip each genome's gradient norm to `clip`; the norms before clipping."""
+    import torch
+
+    n = grads[0].shape[0]
+    bad = sum((~torch.isfinite(g)).reshape(n, -1).sum(1) for g in grads)
+    total = sum(g[0].numel() for g in grads)
+    non_finite.append((bad.double() / total).numpy())
+    norm = torch.sqrt(sum((g.nan_to_num(nan=0.0, posinf=0.0, neginf=0.0) ** 2).reshape(n, -1).sum(1) for g in grads))
+    for g in grads:
+        g.nan_to_num_(nan=0.0, posinf=0.0, neginf=0.0)
+        if clip is not None:
+            scale = torch.clamp(clip / (norm + 1e-12), max=1.0)
+            g.mul_(scale.reshape((n,) + (1,) * (g.dim() - 1)))
+    reported = norm.double().numpy().copy()
+    reported[bad.numpy() > 0] = np.nan
+    return reported

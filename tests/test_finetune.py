@@ -1,0 +1,59 @@
+"""Fine-tuning: a small step improves the short-horizon distance; the torch wrapper; the CLI."""
+
+import json
+
+import numpy as np
+import torch
+
+from sandbox import cli, gradients
+from sandbox.config import SimConfig
+from sandbox.finetune import FinetuneConfig, finetune
+from sandbox.genome import Genomes, load_genome, save_genome
+from sandbox.torch_rollout import TorchRollout
+
+
+def random_genome(seed=3):
+    return Genomes.random(np.random.default_rng(seed), 1)
+
+
+def test_a_small_learning_rate_improves_the_short_horizon_distance_of_a_random_genome():
+    g = gradients.small_weights(random_genome(), 0.3)
+    config = FinetuneConfig(iterations=5, horizon=None, steps=30, lr=0.01, clip=None, keep_best=False)
+    result = finetune(g, config, SimConfig(ground=False))
+    assert result.after[0] > result.before[0]
+    assert result.objective.shape == result.grad_norms.shape == (5, 1)
+    assert np.all(result.genomes.rho == g.rho)
+
+
+def test_switched_off_units_keep_their_weights():
+    g = random_genome(4)
+    g.rho[0, :5] = 0
+    result = finetune(g, FinetuneConfig(iterations=2, horizon=20, steps=40, lr=0.05, keep_best=False))
+    assert np.array_equal(result.genomes.w_ih[0, :, :5], g.w_ih[0, :, :5])
+    assert np.array_equal(result.genomes.w_ho[0, :5], g.w_ho[0, :5])
+    assert result.differentiated_steps == 2 * 40 and result.forward_steps == 2 * 20 + 2 * 40
+
+
+def test_torch_rollout_backward_matches_the_tape_gradient_scaled_by_grad_output():
+    g = gradients.small_weights(random_genome(5), 0.3)
+    module = TorchRollout(g.rho, steps=20, sim=SimConfig(ground=False))
+    w_ih = torch.tensor(g.w_ih, requires_grad=True)
+    w_ho = torch.tensor(g.w_ho, requires_grad=True)
+    (3.0 * module(w_ih, w_ho).sum()).backward()
+    reference = gradients.distance_grad(g, steps=20, sim=SimConfig(ground=False))
+    np.testing.assert_allclose(w_ih.grad.numpy(), 3.0 * reference.d_w_ih, rtol=1e-5, atol=1e-7)
+    np.testing.assert_allclose(w_ho.grad.numpy(), 3.0 * reference.d_w_ho, rtol=1e-5, atol=1e-7)
+
+
+def test_finetune_command_writes_the_genome_and_reports_before_after(tmp_path, capsys):
+    src, dst = tmp_path / "g.npz", tmp_path / "g2.npz"
+    save_genome(src, random_genome(6))
+    assert cli.main(["finetune", "--genome", str(src), "--iterations", "2", "--horizon", "10", "--steps", "30",
+                     "--out", str(dst), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert len(report["grad_norms"]) == 2 and {"before", "after"} <= set(report)
+    assert load_genome(dst).w_ih.shape == (1, 13, 15)
+    assert report["after"] >= report["before"] or not report["kept_tuned"]
+    assert cli.main(["finetune", "--genome", str(src), "--out", str(tmp_path / "x.txt")]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+    assert cli.main(["finetune", "--genome", str(src), "--lr", "-1", "--out", str(dst)]) == 2
