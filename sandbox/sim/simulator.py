@@ -102,7 +102,7 @@ class Simulator:
         self.rec_body_quat = wp.zeros(rec + (BODY_COUNT,), dtype=wp.quat)
         self.rec_joint = wp.zeros(rec, dtype=vec8)
         self.rec_touch = wp.zeros(rec, dtype=wp.vec4)
-        self.reset()
+        self.reset()  # run() resets again; this makes a fresh simulator usable by simulate()
 
     # -- state ---------------------------------------------------------------------------
     def reset(self, base_pos=None, base_rot=None, joint_q=None, base_velocity=None, joint_qd=None) -> None:
@@ -125,8 +125,10 @@ class Simulator:
         vb = np.zeros((W, 6)) if base_velocity is None else np.asarray(base_velocity, dtype=np.float64)
         masses = self.model.body_mass.numpy()
         inertias = self.model.body_inertia.numpy()
-        h = np.stack([spatial_momentum(self.morphology, p[w], r[w], q[w], vb[w], qd[w],
-                                       masses[w % len(masses)], inertias[w % len(inertias)]) for w in range(W)])
+        h = np.zeros((W, 6))
+        for w in np.flatnonzero(np.any(vb != 0, axis=1) | np.any(qd != 0, axis=1) | ~np.isfinite(q).all(axis=1)):
+            h[w] = spatial_momentum(self.morphology, p[w], r[w], q[w], vb[w], qd[w],
+                                    masses[w % len(masses)], inertias[w % len(inertias)])
         if self.config.fixed_base:
             h[:] = 0.0
         for array, value in ((self.base_pos, p), (self.base_rot, r), (self.joint_q, q), (self.joint_qd, qd), (self.momentum, h)):
