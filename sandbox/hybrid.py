@@ -129,6 +129,9 @@ def run(config: HybridConfig, pde_config: pde.PDEConfig, budget: float, grad_cos
         if config.strategy != "pde" and state.pde.generation % config.every == 0:
             worst += tune_cost(config, steps, grad_cost, min(config.tune_count, children))
         if state.spent(grad_cost) + worst > budget:
+            if state.pde.X is None:
+                raise UsageError(f"a budget of {budget:g} creature-steps cannot pay for the first generation "
+                                 f"({worst:g} at a differentiated-step cost of {grad_cost:.3g})")
             break
         state = generation(rng, state, config, evaluator, steps, sim)
         F = pde.state_objectives(state.pde)

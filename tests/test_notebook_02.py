@@ -11,7 +11,8 @@ HORIZONS = [10, 20]
 FD_STEPS = 15
 FT_ITERATIONS, FT_HORIZON, FT_LR = 2, 10, 0.02
 STEPS = 20
-CMP_SEEDS, CMP_BUDGET, CMP_POPULATION = 2, 600, 4
+CMP_SEEDS, CMP_BUDGET, CMP_POPULATION = 2, 2000, 4
+CMP_GRAD_COST = 5.0  # fixed, so the tiny budget does not depend on the machine's load
 SHOW_VIEWER = True"""
 
 
