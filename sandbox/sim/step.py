@@ -124,6 +124,8 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
     inv_kk = wp.vec4()
     y = vec8()
     for l in range(4):
+        # Poses and inertias again: recomputing them is cheaper than carrying 8 bodies' worth of
+        # values across the phases in single-assignment containers.
         c_up, r_up, c_lo, r_lo, sh, sk = leg_pose(model, l, p0, r0, q[2 * l], q[2 * l + 1])
         m_up = model.body_mass[row_m, 1 + 2 * l]
         m_lo = model.body_mass[row_m, 2 + 2 * l]
