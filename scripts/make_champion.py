@@ -1,8 +1,14 @@
-"""Evolve the shipped champion: `sandbox evolve` for a few seeds, keep the farthest walker of all
-the final fronts, copy it to assets/champion.npz and record how it was made in assets/champion.json.
+"""Evolve the shipped champion: `sandbox evolve` for a few seeds, watch every member of the final
+fronts for the paper's 5000 timesteps, keep the farthest one that is still moving at the end, copy
+it to assets/champion.npz and record how it was made in assets/champion.json.
 
     .venv/bin/python scripts/make_champion.py                      # the settings assets/champion.json records
-    .venv/bin/python scripts/make_champion.py --seeds 0 1 2 3 --generations 100 --work /tmp/champ
+    .venv/bin/python scripts/make_champion.py --seeds 0 1 --steps 2500 --crossover 0.5 --mutation 0.2 --work /tmp/champ
+
+Selection: each distinct front genome is re-simulated alone for --watch-steps (5000) steps; a
+member is "still moving" when its torso travels more than --moving-min (1 m) horizontally over
+the last --moving-window (1000) steps. The farthest still-moving member at --watch-steps wins
+(the smaller network on a tie); if none is still moving, the farthest at --watch-steps wins.
 
 Run it again whenever the simulator changes (tests/test_champion.py then fails: the recorded
 distance no longer re-simulates). A run directory already in --work made with the same settings is
@@ -20,12 +26,15 @@ import subprocess
 import sys
 import tempfile
 
+import numpy as np
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SANDBOX = [sys.executable, "-m", "sandbox.cli"]
 
 
 def evolve_command(seed: int, args, out: pathlib.Path) -> list[str]:
     return ["sandbox", "evolve", "--population", str(args.population), "--generations", str(args.generations),
+            "--crossover", str(args.crossover), "--mutation", str(args.mutation),
             "--steps", str(args.steps), "--seed", str(seed), "--threads", str(args.threads), "--out", str(out)]
 
 
@@ -37,8 +46,9 @@ def run_seed(seed: int, args, work: pathlib.Path) -> tuple[list[str], dict, path
     if run_json.is_file():
         run = json.loads(run_json.read_text())
         pde = run["config"]["pde"]
-        same = (pde["population"], pde["generations"], pde["seed"], run["config"]["steps"]) == (
-            args.population, args.generations, seed, args.steps)
+        same = (pde["population"], pde["generations"], pde["seed"], pde["crossover"], pde["mutation"],
+                run["config"]["steps"]) == (args.population, args.generations, seed, args.crossover,
+                                            args.mutation, args.steps)
         if same:
             return command, run, out
         raise SystemExit(f"{out} holds a run with other settings; choose another --work")
@@ -46,9 +56,33 @@ def run_seed(seed: int, args, work: pathlib.Path) -> tuple[list[str], dict, path
     return command, json.loads(run_json.read_text()), out
 
 
-def best_member(run: dict) -> dict:
-    """The farthest front member; the smaller network wins a tie."""
-    return max(run["front"], key=lambda entry: (entry["distance"], -entry["hidden_units"]))
+def watch(genome_path: pathlib.Path, args) -> dict:
+    """Re-simulate one genome alone for --watch-steps: distances at 500 and at the end, and how far
+    the torso moved over the last --moving-window steps."""
+    from sandbox.genome import load_genome
+    from sandbox.rollout import rollout
+
+    torso = rollout(load_genome(genome_path), steps=args.watch_steps).trajectory.torso_pos[:, :2]
+    return {"distance_500": float(np.linalg.norm(torso[500] - torso[0])),
+            "distance_watch": float(np.linalg.norm(torso[-1] - torso[0])),
+            "moved_last_window": float(np.linalg.norm(torso[-1] - torso[-1 - args.moving_window]))}
+
+
+def watch_front(run: dict, out: pathlib.Path, args) -> list[dict]:
+    """Every front member with its watch figures; identical genomes are simulated once."""
+    seen: dict[bytes, dict] = {}
+    members = []
+    for entry in run["front"]:
+        key = (out / entry["genome"]).read_bytes()
+        if key not in seen:
+            seen[key] = watch(out / entry["genome"], args)
+        members.append({**entry, **seen[key], "still_moving": seen[key]["moved_last_window"] > args.moving_min})
+    return members
+
+
+def selection_key(member: dict) -> tuple:
+    """Still moving first, then the farthest at --watch-steps, then the smaller network."""
+    return (member["still_moving"], member["distance_watch"], -member["hidden_units"])
 
 
 def recheck(genome: pathlib.Path, steps: int) -> dict:
@@ -63,43 +97,65 @@ def git_commit() -> str | None:
     return done.stdout.strip() or None
 
 
-def main() -> int:
+def parse_args() -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2, 3])
     parser.add_argument("--population", type=int, default=30)
     parser.add_argument("--generations", type=int, default=100)
-    parser.add_argument("--steps", type=int, default=500)
+    parser.add_argument("--crossover", type=float, default=0.2)
+    parser.add_argument("--mutation", type=float, default=0.1)
+    parser.add_argument("--steps", type=int, default=500, help="control steps per rollout during evolution")
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--watch-steps", type=int, default=5000, help="steps each front member is watched for")
+    parser.add_argument("--moving-window", type=int, default=1000, help="last steps of the watch that must move")
+    parser.add_argument("--moving-min", type=float, default=1.0, help="[m] travel over that window to count as moving")
     parser.add_argument("--work", type=pathlib.Path, default=None, help="run directories (default: a temporary one)")
     parser.add_argument("--assets", type=pathlib.Path, default=ROOT / "assets")
-    args = parser.parse_args()
+    return parser.parse_args()
+
+
+def main() -> int:
+    args = parse_args()
     work = args.work or pathlib.Path(tempfile.mkdtemp(prefix="champion-"))
     tried = []
     for seed in args.seeds:
         command, run, out = run_seed(seed, args, work)
-        member = best_member(run)
+        member = max(watch_front(run, out, args), key=selection_key)
         tried.append({"seed": seed, "command": " ".join(command), "run": run, "out": out, "member": member})
-        print(f"seed {seed}: best {member['distance']:.4f} m with {member['hidden_units']} hidden units")
-    best = max(tried, key=lambda t: (t["member"]["distance"], -t["member"]["hidden_units"]))
+        print(f"seed {seed}: pick {member['distance_watch']:.3f} m at {args.watch_steps} steps "
+              f"({member['moved_last_window']:.3f} m in the last {args.moving_window}), "
+              f"{member['hidden_units']} hidden units")
+    best = max(tried, key=lambda t: selection_key(t["member"]))
+    member = best["member"]
     genome = args.assets / "champion.npz"
-    shutil.copyfile(best["out"] / best["member"]["genome"], genome)
+    shutil.copyfile(best["out"] / member["genome"], genome)
     check = recheck(genome, args.steps)
-    long = recheck(genome, 10 * args.steps)  # the paper watches its controllers for 5000 timesteps
+    short = recheck(genome, 500)  # the paper's evaluation window
+    long = recheck(genome, args.watch_steps)  # the paper watches its controllers for 5000 timesteps
     record = {
         "command": best["command"].replace(str(best["out"]), "RUN_DIR"),
-        "member": f"RUN_DIR/{best['member']['genome']} (run.json front id {best['member']['id']}, the farthest)",
+        "member": f"RUN_DIR/{member['genome']} (run.json front id {member['id']})",
+        "selection": (f"every final-front member of every seed watched alone for {args.watch_steps} steps; the "
+                      f"farthest at {args.watch_steps} among those moving > {args.moving_min} m over the last "
+                      f"{args.moving_window} steps (else the farthest), the smaller network on a tie"),
         "seed": best["seed"],
         "evolve_config": best["run"]["config"],
-        "hidden_units": best["member"]["hidden_units"],
-        "distance": check["distance"],  # [m] re-simulated alone: sandbox rollout --genome assets/champion.npz --json
-        "distance_in_run": best["member"]["distance"],
+        "hidden_units": member["hidden_units"],
+        "distance": check["distance"],  # [m] after `steps`, re-simulated alone: the recheck_command
+        "distance_in_run": member["distance"],
         "steps": check["steps"],
         "sim": check["sim"],
-        "distance_10x_steps": long["distance"],  # [m] after 10 x steps: does it keep walking?
+        "distance_500_steps": short["distance"],  # [m] the paper's 500-step window
+        "distance_5000_steps": long["distance"],  # [m] after watch_steps: does it keep walking?
+        "watch_steps": args.watch_steps,
+        "moved_last_window": member["moved_last_window"],  # [m] torso travel over the watch's last steps
+        "moving_window": args.moving_window,
+        "still_moving": member["still_moving"],
         "recheck_command": f"sandbox rollout --genome assets/champion.npz --steps {args.steps} --json",
         "front": [{"hidden_units": e["hidden_units"], "distance": e["distance"]} for e in best["run"]["front"]],
-        "seeds_tried": {str(t["seed"]): {"best_distance": t["member"]["distance"],
-                                         "hidden_units": t["member"]["hidden_units"]} for t in tried},
+        "seeds_tried": {str(t["seed"]): {k: t["member"][k] for k in (
+            "hidden_units", "distance", "distance_500", "distance_watch", "moved_last_window", "still_moving")}
+            for t in tried},
         "made_with": "scripts/make_champion.py " + " ".join(sys.argv[1:]),
         "made_at_commit": git_commit(),
         "made_on": datetime.date.today().isoformat(),
@@ -107,8 +163,9 @@ def main() -> int:
         "wall_seconds": best["run"]["wall_seconds"],
     }
     (args.assets / "champion.json").write_text(json.dumps(record, indent=2, sort_keys=True) + "\n")
-    print(f"champion: seed {best['seed']}, {record['hidden_units']} hidden units, {record['distance']:.4f} m "
-          f"(in the run {record['distance_in_run']:.4f} m) -> {genome}")
+    print(f"champion: seed {best['seed']}, {record['hidden_units']} hidden units, {record['distance']:.4f} m in "
+          f"{args.steps} steps, {record['distance_500_steps']:.3f} m in 500, {record['distance_5000_steps']:.3f} m "
+          f"in {args.watch_steps} -> {genome}")
     return 0
 
 

@@ -1,5 +1,5 @@
 """The shipped champion (assets/champion.npz) re-simulates to the distance assets/champion.json
-records, exactly, and walks. If the simulator changes on purpose, make it again with
+records, exactly, and keeps walking for 5000 steps. If the simulator changes on purpose, make it again with
 `.venv/bin/python scripts/make_champion.py` (the settings are in champion.json's "made_with")."""
 
 import json
@@ -48,11 +48,18 @@ def test_champion_resimulates_to_its_recorded_distance_exactly(record):
     assert record["distance_in_run"] == record["distance"]
 
 
-def test_champion_walks(record):
-    """Several metres in 500 steps (8.3 s), moving forward most of the way, never falling through."""
-    assert record["distance"] > 4.0
-    traj = rollout(load_genome(ASSETS / "champion.npz"), steps=record["steps"], sim=recorded_sim(record)).trajectory
-    torso = traj.torso_pos
-    step_lengths = np.linalg.norm(np.diff(torso[:, :2], axis=0), axis=1)
-    assert step_lengths.sum() < 3 * record["distance"], "it wanders rather than walks"
-    assert torso[:, 2].min() > 0.0
+def test_champion_keeps_walking(record):
+    """Over the paper's 5000-step watch it re-simulates to the recorded distance exactly, ends far beyond
+    its 500-step distance, is still moving over the last 1000 steps, stays upright, and its path is a
+    walk (curved, as the paper's U-shaped ones are), not a jitter in place."""
+    steps = record["watch_steps"]
+    assert steps == 5000 and record["still_moving"]
+    result = rollout(load_genome(ASSETS / "champion.npz"), steps=steps, sim=recorded_sim(record))
+    assert result.distance == record["distance_5000_steps"]
+    assert record["distance_5000_steps"] > 10.0 and record["distance_5000_steps"] > 3 * record["distance_500_steps"]
+    torso = result.trajectory.torso_pos
+    moved = float(np.linalg.norm(torso[-1, :2] - torso[-1 - record["moving_window"], :2]))
+    assert moved == pytest.approx(record["moved_last_window"]) and moved > 1.0, "it has stopped"
+    path = np.linalg.norm(np.diff(torso[::60, :2], axis=0), axis=1).sum()  # sampled once a second
+    assert path < 4 * result.distance, "it wanders rather than walks"
+    assert torso[:, 2].min() > 1.0, "the torso sank to the ground"
