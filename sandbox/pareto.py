@@ -37,7 +37,10 @@ def non_dominated(F: np.ndarray) -> np.ndarray:
     return ~dominance_matrix(F).any(axis=0)
 
 
-def pde_survivors(F: np.ndarray, min_count: int = 3, fill: str = "one") -> np.ndarray:
+DUPLICATES = ("keep", "drop")
+
+
+def pde_survivors(F: np.ndarray, min_count: int = 3, fill: str = "one", duplicates: str = "keep") -> np.ndarray:
     """The paper's steps 2(a)-(c): mask of the individuals kept, (n,) bool; the rest are deleted.
 
     (a) label the non-dominated; (b) while fewer than `min_count` are labelled (and some remain),
@@ -47,11 +50,23 @@ def pde_survivors(F: np.ndarray, min_count: int = 3, fill: str = "one") -> np.nd
     which makes the choice deterministic and, with F = (-distance, hidden units), keeps the
     farthest walker of the next front. `fill="front"` labels that whole next front at once (the
     NSGA-style reading); it may then keep more than `min_count`.
+
+    Identical objective vectors do not dominate each other, so the paper's rule keeps every copy
+    (`duplicates="keep"`). Copies with the same distance and size can flood the population in long
+    runs (genomes that differ only in unused weights); `duplicates="drop"` labels only the first
+    of each group of identical rows in step (a), the others staying available to step (b).
     """
     if fill not in FILLS:
         raise ValueError(f"fill must be one of {FILLS}, not {fill!r}")
+    if duplicates not in DUPLICATES:
+        raise ValueError(f"duplicates must be one of {DUPLICATES}, not {duplicates!r}")
     F = np.asarray(F, dtype=np.float64)
-    labelled = non_dominated(F)
+    if duplicates == "keep":
+        labelled = non_dominated(F)
+    else:
+        first = np.sort(np.unique(F, axis=0, return_index=True)[1])
+        labelled = np.zeros(len(F), dtype=bool)
+        labelled[first[non_dominated(F[first])]] = True
     while labelled.sum() < min(min_count, len(F)):
         rest = np.flatnonzero(~labelled)
         front = rest[non_dominated(F[rest])]

@@ -36,6 +36,9 @@ The paper leaves four things open; each is a `PDEConfig` setting (the README rep
   that probability and the standard deviation of the noise N(0, MR), and lies in [0, 1].
 - `fill`: step 2(b) labels one non-dominated member of the rest at a time ("one", the paper's
   wording) or the whole next front ("front"); see `sandbox.pareto.pde_survivors`.
+- `duplicates`: members with identical objectives are all non-dominated and all kept ("keep", the
+  paper's rule) or only the first (oldest) of them is labelled in step 2(a) ("drop"), which stops
+  copies that differ only in unused weights from flooding long runs.
 """
 
 from __future__ import annotations
@@ -46,7 +49,7 @@ import numpy as np
 
 from sandbox.errors import UsageError
 from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes
-from sandbox.pareto import FILLS, non_dominated, pde_survivors
+from sandbox.pareto import DUPLICATES, FILLS, non_dominated, pde_survivors
 
 STEPS = ("unit", "child", "weight")
 FORCES = ("nonzero_cr", "always", "never")
@@ -66,6 +69,7 @@ class PDEConfig:
     force: str = "nonzero_cr"  # at least one variable changed: "nonzero_cr" | "always" | "never"
     mutation_scope: str = "weight"  # MR applies per: "weight" | "unit" | "child"
     fill: str = "one"  # step 2(b) labels: "one" at a time | the whole next "front"
+    duplicates: str = "keep"  # identical objective vectors: "keep" all (paper) | "drop" all but the first
 
     def __post_init__(self):
         checks = [
@@ -81,6 +85,7 @@ class PDEConfig:
             (self.mutation_scope in MUTATION_SCOPES,
              f"mutation_scope must be one of {MUTATION_SCOPES}, not {self.mutation_scope!r}"),
             (self.fill in FILLS, f"fill must be one of {FILLS}, not {self.fill!r}"),
+            (self.duplicates in DUPLICATES, f"duplicates must be one of {DUPLICATES}, not {self.duplicates!r}"),
         ]
         for ok, message in checks:
             if not ok:
@@ -170,7 +175,8 @@ def tell(state: PDEState, genomes: Genomes, scores) -> PDEState:
         ids = np.concatenate([state.ids[keep], new_ids])
         all_distance = np.concatenate([state.distance[keep], distance])
         all_valid = np.concatenate([state.valid[keep], valid])
-    survived = pde_survivors(objectives(all_distance, X.hidden_units), SURVIVOR_COUNT, state.config.fill)
+    survived = pde_survivors(objectives(all_distance, X.hidden_units), SURVIVOR_COUNT, state.config.fill,
+                             state.config.duplicates)
     parent_ids = getattr(genomes, "parent_ids", np.full((len(genomes), 3), -1))
     records = _records(state.generation, new_ids, parent_ids, told.hidden_units, distance, valid,
                        survived[len(X) - len(told):])

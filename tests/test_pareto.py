@@ -101,3 +101,17 @@ def test_hypervolume_matches_counting_unit_cells_on_integer_points():
             for x in range(-10, ref[0]) for y in range(0, ref[1])
         )
         assert hypervolume_2d(F, ref) == cells
+
+
+def test_duplicates_drop_labels_one_of_each_identical_point_and_keep_labels_all():
+    F = np.array([[-3.0, 2.0], [-3.0, 2.0], [-1.0, 0.0], [-1.0, 0.0], [-1.0, 0.0], [-0.5, 5.0], [-2.0, 1.0]])
+    keep = pde_survivors(F, min_count=3, duplicates="keep")
+    assert keep.tolist() == [True, True, True, True, True, False, True]
+    drop = pde_survivors(F, min_count=3, duplicates="drop")
+    assert drop.tolist() == [True, False, True, False, False, False, True]  # the first of each copy
+
+
+def test_duplicates_drop_still_tops_up_to_three_with_copies():
+    F = np.array([[-1.0, 0.0], [-1.0, 0.0], [-1.0, 0.0], [-1.0, 0.0]])
+    assert pde_survivors(F, min_count=3, duplicates="drop").sum() == 3
+    assert pde_survivors(F, min_count=3, duplicates="keep").sum() == 4

@@ -12,7 +12,7 @@ import sys
 
 from sandbox import pde
 from sandbox.config import add_sim_arguments, sim_config_from_args
-from sandbox.pareto import FILLS
+from sandbox.pareto import DUPLICATES, FILLS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -40,6 +40,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                          help="MR applies per weight, unit or child (default weight)")
     choices.add_argument("--fill", choices=FILLS, default="one",
                          help="top the survivors up to 3 one at a time or by whole fronts (default one)")
+    choices.add_argument("--duplicates", choices=DUPLICATES, default="keep",
+                         help="members with identical objectives: keep all (the paper) or drop all but the oldest")
     add_sim_arguments(parser)
     parser.add_argument("--threads", metavar="K", type=int, default=1, help="simulator CPU threads (default 1)")
     parser.add_argument("--out", required=True, metavar="DIR", help="run directory to create (new or empty)")
@@ -75,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
     config = EvolveConfig(
         pde=pde.PDEConfig(population=args.population, generations=args.generations, crossover=args.crossover,
                           mutation=args.mutation, hidden_max=args.hidden_max, seed=args.seed, step=args.step,
-                          force=args.force, mutation_scope=args.mutation_scope, fill=args.fill),
+                          force=args.force, mutation_scope=args.mutation_scope, fill=args.fill,
+                          duplicates=args.duplicates),
         steps=args.steps, threads=args.threads, sim=sim_config_from_args(args),
     )
     bar = ProgressBar()

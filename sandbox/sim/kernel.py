@@ -100,3 +100,23 @@ def horizontal_distance_kernel(base_pos: wp.array2d(dtype=wp.vec3), alive: wp.ar
         distance[w] = 0.0
     else:
         distance[w] = wp.sqrt(d[0] * d[0] + d[1] * d[1] + 1.0e-12)
+
+
+@wp.kernel
+def set_start_state_kernel(pos: wp.array(dtype=wp.vec3), rot: wp.array(dtype=wp.quat), q: wp.array(dtype=vec8),
+                           qd: wp.array(dtype=vec8), h: wp.array(dtype=wp.spatial_vector),
+                           anchors0: wp.array2d(dtype=wp.vec3), alive0: wp.array(dtype=int),
+                           base_pos: wp.array2d(dtype=wp.vec3), base_rot: wp.array2d(dtype=wp.quat),
+                           joint_q: wp.array2d(dtype=vec8), joint_qd: wp.array2d(dtype=vec8),
+                           momentum: wp.array2d(dtype=wp.spatial_vector), anchors: wp.array3d(dtype=wp.vec3),
+                           alive: wp.array2d(dtype=int)):
+    """Write slot 0 of every world; the rollout writes every later slot before reading it."""
+    w = wp.tid()
+    base_pos[w, 0] = pos[w]
+    base_rot[w, 0] = rot[w]
+    joint_q[w, 0] = q[w]
+    joint_qd[w, 0] = qd[w]
+    momentum[w, 0] = h[w]
+    for i in range(anchors.shape[2]):
+        anchors[w, 0, i] = anchors0[w, i]
+    alive[w, 0] = alive0[w]

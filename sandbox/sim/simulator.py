@@ -19,7 +19,7 @@ import warp as wp
 from sandbox.config import SimConfig
 from sandbox.morphology import BODY_COUNT, CORNER_COUNT, load_morphology
 from sandbox.sim import control
-from sandbox.sim.kernel import horizontal_distance_kernel, rollout_kernel
+from sandbox.sim.kernel import horizontal_distance_kernel, rollout_kernel, set_start_state_kernel
 from sandbox.sim.model import build_model, vec8
 
 
@@ -131,15 +131,8 @@ class Simulator:
                                     masses[w % len(masses)], inertias[w % len(inertias)])
         if self.config.fixed_base:
             h[:] = 0.0
-        for array, value in ((self.base_pos, p), (self.base_rot, r), (self.joint_q, q), (self.joint_qd, qd), (self.momentum, h)):
-            host = np.zeros(array.shape + (array.dtype._length_,), dtype=np.float32)
-            host[:, 0] = value
-            array.assign(host)
-        anchors = np.zeros(self.anchors.shape + (3,), dtype=np.float32)
-        self.anchors.assign(anchors)
-        alive = np.zeros(self.alive.shape, dtype=np.int32)
-        alive[:, 0] = 1
-        self.alive.assign(alive)
+        self._write_start({"base_pos": p, "base_rot": r, "joint_q": q, "joint_qd": qd, "momentum": h,
+                           "anchors": np.zeros((W, CORNER_COUNT, 3)), "alive": np.ones(W, dtype=np.int32)})
         self.start.assign(p.astype(np.float32))
 
     STATE_FIELDS = ("base_pos", "base_rot", "joint_q", "joint_qd", "momentum", "anchors", "alive")
@@ -154,12 +147,19 @@ class Simulator:
 
         The distance is then measured from `start` (W, 3), by default the torso position given.
         """
-        for name in self.STATE_FIELDS:
-            array = getattr(self, name)
-            host = array.numpy()
-            host[:, 0] = state[name]
-            array.assign(host)
+        self._write_start(state)
         self.start.assign(np.asarray(state["base_pos"] if start is None else start, dtype=np.float32))
+
+    def _write_start(self, state: dict) -> None:
+        """Write every world's state into slot 0 (only slot 0: the rollout writes the rest)."""
+        def device(name, dtype):
+            return wp.array(np.asarray(state[name], dtype=np.int32 if dtype is int else np.float32), dtype=dtype)
+
+        wp.launch(set_start_state_kernel, dim=self.world_count, inputs=[
+            device("base_pos", wp.vec3), device("base_rot", wp.quat), device("joint_q", vec8),
+            device("joint_qd", vec8), device("momentum", wp.spatial_vector), device("anchors", wp.vec3),
+            device("alive", int), self.base_pos, self.base_rot, self.joint_q, self.joint_qd, self.momentum,
+            self.anchors, self.alive])
 
     # -- running -------------------------------------------------------------------------
     def _launch(self, controller: "_DeviceController", begin: int, end: int, lo: int, hi: int) -> None:
