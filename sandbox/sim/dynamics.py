@@ -186,11 +186,58 @@ def joint_drive(model: Model, j: int, q: float, qd: float, u: float, motor_on: f
 def solve_spd6(p: wp.mat33, q: wp.mat33, r: wp.mat33, b: wp.spatial_vector) -> wp.spatial_vector:
     """Solve [[P, Q], [Q^T, R]] x = b for a symmetric positive definite 6 x 6 matrix.
 
-    The linear block R is eliminated first: it is well conditioned (about M 1) wherever the
-    creature is, while P (inertia about the origin) grows with the distance from the origin.
+    A Cholesky factorisation written out in scalars (generated from the lower triangle), whose
+    adjoint is plain scalar arithmetic: about a quarter of the reverse-pass cost of a block
+    elimination with two 3 x 3 inverses. The linear block R (about M 1 wherever the creature is)
+    is eliminated first, the angular block P (inertia about the origin, growing with the distance
+    from it) last.
     """
-    r_inv = wp.inverse(r)
-    schur = p - q * r_inv * wp.transpose(q)
-    x_ang = wp.inverse(schur) * (top(b) - q * (r_inv * bottom(b)))
-    x_lin = r_inv * (bottom(b) - wp.transpose(q) * x_ang)
-    return spatial(x_ang, x_lin)
+    l00 = wp.sqrt(r[0, 0])
+    l10 = (r[1, 0]) / l00
+    l20 = (r[2, 0]) / l00
+    l30 = (q[0, 0]) / l00
+    l40 = (q[1, 0]) / l00
+    l50 = (q[2, 0]) / l00
+    l11 = wp.sqrt(r[1, 1] - l10 * l10)
+    l21 = (r[2, 1] - l20 * l10) / l11
+    l31 = (q[0, 1] - l30 * l10) / l11
+    l41 = (q[1, 1] - l40 * l10) / l11
+    l51 = (q[2, 1] - l50 * l10) / l11
+    l22 = wp.sqrt(r[2, 2] - l20 * l20 - l21 * l21)
+    l32 = (q[0, 2] - l30 * l20 - l31 * l21) / l22
+    l42 = (q[1, 2] - l40 * l20 - l41 * l21) / l22
+    l52 = (q[2, 2] - l50 * l20 - l51 * l21) / l22
+    l33 = wp.sqrt(p[0, 0] - l30 * l30 - l31 * l31 - l32 * l32)
+    l43 = (p[1, 0] - l40 * l30 - l41 * l31 - l42 * l32) / l33
+    l53 = (p[2, 0] - l50 * l30 - l51 * l31 - l52 * l32) / l33
+    l44 = wp.sqrt(p[1, 1] - l40 * l40 - l41 * l41 - l42 * l42 - l43 * l43)
+    l54 = (p[2, 1] - l50 * l40 - l51 * l41 - l52 * l42 - l53 * l43) / l44
+    l55 = wp.sqrt(p[2, 2] - l50 * l50 - l51 * l51 - l52 * l52 - l53 * l53 - l54 * l54)
+    y0 = (b[3]) / l00
+    y1 = (b[4] - l10 * y0) / l11
+    y2 = (b[5] - l20 * y0 - l21 * y1) / l22
+    y3 = (b[0] - l30 * y0 - l31 * y1 - l32 * y2) / l33
+    y4 = (b[1] - l40 * y0 - l41 * y1 - l42 * y2 - l43 * y3) / l44
+    y5 = (b[2] - l50 * y0 - l51 * y1 - l52 * y2 - l53 * y3 - l54 * y4) / l55
+    x5 = (y5) / l55
+    x4 = (y4 - l54 * x5) / l44
+    x3 = (y3 - l43 * x4 - l53 * x5) / l33
+    x2 = (y2 - l32 * x3 - l42 * x4 - l52 * x5) / l22
+    x1 = (y1 - l21 * x2 - l31 * x3 - l41 * x4 - l51 * x5) / l11
+    x0 = (y0 - l10 * x1 - l20 * x2 - l30 * x3 - l40 * x4 - l50 * x5) / l00
+    return wp.spatial_vector(x3, x4, x5, x0, x1, x2)
+
+
+@wp.func
+def velocity_from_momentum(inertia_origin: wp.mat33, moment: wp.vec3, mass: float, h: wp.spatial_vector) -> wp.spatial_vector:
+    """The motion v = (w, v_O) with composite inertia (M, s = M c, J_O) times v equal to h.
+
+    From M v_O - s x w = p and J_O w + s x v_O = L: (J_O + [s]^2 / M) w = L - s x p / M, where
+    J_O + [s]^2 / M is the inertia about the centre of mass (well conditioned anywhere); one 3 x 3
+    inverse instead of the two of `solve_spd6`.
+    """
+    p = bottom(h)
+    s_cross = skew(moment)
+    inertia_com = inertia_origin + (s_cross * s_cross) / mass
+    omega = wp.inverse(inertia_com) * (top(h) - wp.cross(moment, p) / mass)
+    return spatial(omega, (p + wp.cross(moment, omega)) / mass)

@@ -70,5 +70,14 @@ def inertia_apply(mass: float, first_moment: wp.vec3, inertia_origin: wp.mat33, 
 
 
 @wp.func
+def body_apply(mass: float, com: wp.vec3, inertia_com: wp.mat33, v: wp.spatial_vector) -> wp.spatial_vector:
+    """One body's momentum for motion v: p = m v_c, L_O = J_c w + c x p (no inertia about O,
+    which the bias forces do not need and whose adjoint is costly)."""
+    w = top(v)
+    p = mass * (bottom(v) + wp.cross(w, com))
+    return spatial(inertia_com * w + wp.cross(com, p), p)
+
+
+@wp.func
 def skew(a: wp.vec3) -> wp.mat33:
     return wp.mat33(0.0, -a[2], a[1], a[2], 0.0, -a[0], -a[1], a[0], 0.0)

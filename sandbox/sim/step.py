@@ -7,9 +7,10 @@ between two slots with the very same code, so both compute bitwise the same traj
 
 import warp as wp
 
-from sandbox.sim.dynamics import box_contact, joint_drive, leg_pose, mat46, solve_spd6, world_inertia
+from sandbox.sim.dynamics import box_contact, joint_drive, leg_pose, mat46, solve_spd6, velocity_from_momentum, world_inertia
 from sandbox.sim.model import Model, vec8
 from sandbox.sim.spatial import (
+    body_apply,
     body_inertia_about_origin,
     bottom,
     cross_force,
@@ -22,9 +23,9 @@ from sandbox.sim.spatial import (
 
 
 @wp.func
-def outer_blocks(a: wp.spatial_vector, b: wp.spatial_vector, k: float, p: wp.mat33, q: wp.mat33, r: wp.mat33):
-    """Subtract k a b^T from the 6 x 6 matrix held as its blocks [[P, Q], [., R]]."""
-    return (p - k * wp.outer(top(a), top(b)), q - k * wp.outer(top(a), bottom(b)), r - k * wp.outer(bottom(a), bottom(b)))
+def outer_blocks(a: wp.spatial_vector, b: wp.spatial_vector, p: wp.mat33, q: wp.mat33, r: wp.mat33):
+    """Subtract a b^T from the 6 x 6 matrix held as its blocks [[P, Q], [., R]]."""
+    return (p - wp.outer(top(a), top(b)), q - wp.outer(top(a), bottom(b)), r - wp.outer(bottom(a), bottom(b)))
 
 
 @wp.func
@@ -106,7 +107,7 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
         joint_momentum = joint_momentum + fh * qd[2 * l] + fk * qd[2 * l + 1]
     v0 = wp.spatial_vector()
     if model.fixed_base == 0:
-        v0 = solve_spd6(inertia_total, skew(moment_total), mass_total * identity, h - joint_momentum)
+        v0 = velocity_from_momentum(inertia_total, moment_total, mass_total, h - joint_momentum)
     base_vel[w, slot_in] = v0  # diagnostics only: the velocity this state's momentum implies
 
     # 2-4. Contacts, bias forces (RNEA, base acceleration 0) and joint torques, leg by leg,
@@ -114,7 +115,7 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
     f_ext0 = box_contact(model, mu, p0, r0, v0, model.body_half[0], anchors, anchors, w, slot_in, slot_out, 0)
     f_ext0 = f_ext0 + force_at(m0 * g, p0)
     f_ext_total = f_ext0
-    f_base = cross_force(v0, inertia_apply(m0, m0 * p0, j0, v0)) - f_ext0
+    f_base = cross_force(v0, body_apply(m0, p0, world_inertia(r0, model.body_inertia[row_i, 0]), v0)) - f_ext0
     block_p = inertia_total
     block_q = skew(moment_total)
     block_r = mass_total * identity
@@ -129,8 +130,8 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
         c_up, r_up, c_lo, r_lo, sh, sk = leg_pose(model, l, p0, r0, q[2 * l], q[2 * l + 1])
         m_up = model.body_mass[row_m, 1 + 2 * l]
         m_lo = model.body_mass[row_m, 2 + 2 * l]
-        j_up = body_inertia_about_origin(m_up, c_up, world_inertia(r_up, model.body_inertia[row_i, 1 + 2 * l]))
-        j_lo = body_inertia_about_origin(m_lo, c_lo, world_inertia(r_lo, model.body_inertia[row_i, 2 + 2 * l]))
+        jc_up = world_inertia(r_up, model.body_inertia[row_i, 1 + 2 * l])
+        jc_lo = world_inertia(r_lo, model.body_inertia[row_i, 2 + 2 * l])
         motion_h = sh * qd[2 * l]
         motion_k = sk * qd[2 * l + 1]
         v_up = v0 + motion_h
@@ -142,8 +143,8 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
         f_ext_total = f_ext_total + fe_up + fe_lo
         a_up = cross_motion(v_up, motion_h)
         a_lo = a_up + cross_motion(v_lo, motion_k)
-        f_lo = inertia_apply(m_lo, m_lo * c_lo, j_lo, a_lo) + cross_force(v_lo, inertia_apply(m_lo, m_lo * c_lo, j_lo, v_lo)) - fe_lo
-        f_up = inertia_apply(m_up, m_up * c_up, j_up, a_up) + cross_force(v_up, inertia_apply(m_up, m_up * c_up, j_up, v_up)) - fe_up + f_lo
+        f_lo = body_apply(m_lo, c_lo, jc_lo, a_lo) + cross_force(v_lo, body_apply(m_lo, c_lo, jc_lo, v_lo)) - fe_lo
+        f_up = body_apply(m_up, c_up, jc_up, a_up) + cross_force(v_up, body_apply(m_up, c_up, jc_up, v_up)) - fe_up + f_lo
         f_base = f_base + f_up
 
         motor_on = float(model.motors) * model.leg_enabled[row_l, l]
@@ -167,10 +168,12 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
         y_k = i_hk * r_h + i_kk * r_k
         y[2 * l] = y_h
         y[2 * l + 1] = y_k
-        block_p, block_q, block_r = outer_blocks(fh, fh, i_hh, block_p, block_q, block_r)
-        block_p, block_q, block_r = outer_blocks(fh, fk, i_hk, block_p, block_q, block_r)
-        block_p, block_q, block_r = outer_blocks(fk, fh, i_hk, block_p, block_q, block_r)
-        block_p, block_q, block_r = outer_blocks(fk, fk, i_kk, block_p, block_q, block_r)
+        # B D^-1 B^T = g_h F_h^T + g_k F_k^T with g = F D^-1: half the outer products of the
+        # four-term sum, which matters most in the reverse pass.
+        g_h = i_hh * fh + i_hk * fk
+        g_k = i_hk * fh + i_kk * fk
+        block_p, block_q, block_r = outer_blocks(g_h, fh, block_p, block_q, block_r)
+        block_p, block_q, block_r = outer_blocks(g_k, fk, block_p, block_q, block_r)
         rhs_base = rhs_base - fh * y_h - fk * y_k
 
     # 5. Base acceleration from the reduced 6 x 6 system, then each leg's joint accelerations.
