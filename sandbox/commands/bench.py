@@ -2,15 +2,15 @@
 
 Throughput is reported as creature-seconds per wall second (simulated seconds of one creature per
 second of wall time) and creature control steps per second, for a population of random genomes
-(seed 0). Each figure is the median of --repeats timed runs after one warm-up run (which also
-loads or compiles the kernels and is reported as `first_run_seconds`).
+(seed 0). Each figure is the best of --repeats timed runs after one warm-up run (which also loads
+or compiles the kernels and is reported as `first_run_seconds`): on a shared machine other work
+only ever adds time, so the minimum is the stable estimate.
 """
 
 from __future__ import annotations
 
 import json
 import resource
-import statistics
 import time
 
 import numpy as np
@@ -23,7 +23,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--population", type=int, default=30, help="creatures simulated together (default 30)")
     parser.add_argument("--steps", type=int, default=500, help="control steps per rollout (default 500)")
     parser.add_argument("--threads", type=int, default=1, help="worker threads, each with a chunk of the population")
-    parser.add_argument("--repeats", type=int, default=3, help="timed runs; the median is reported (default 3)")
+    parser.add_argument("--repeats", type=int, default=3, help="timed runs; the best is reported (default 3)")
     parser.add_argument("--grad", action="store_true", help="also time forward + backward of one genome's rollout")
     add_sim_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print JSON")
@@ -38,7 +38,7 @@ def _timed(fn, repeats: int) -> tuple[float, float]:
         start = time.perf_counter()
         fn()
         times.append(time.perf_counter() - start)
-    return first, statistics.median(times)
+    return first, min(times)
 
 
 def bench_forward(sim_cfg, population: int, steps: int, threads: int, repeats: int) -> dict:
