@@ -1,17 +1,13 @@
 """notebooks/01_explore.ipynb runs headless at a tiny size and shows what it promises."""
 
-import pathlib
 
 import nbformat
 import pytest
-from nbclient import NotebookClient
 
-NOTEBOOK = pathlib.Path(__file__).resolve().parent.parent / "notebooks" / "01_explore.ipynb"
+from notebook_runner import NOTEBOOKS, execute_at_size, stdout_of
+
+NOTEBOOK = NOTEBOOKS / "01_explore.ipynb"
 TINY_SIZES = "POPULATION = 5\nGENERATIONS = 3\nSTEPS = 40\nSEED = 0\nTHREADS = 1\n"
-
-
-def stdout_of(cell) -> str:
-    return "".join(o.get("text", "") for o in cell.get("outputs", []) if o.get("name") == "stdout")
 
 
 def images_of(cell) -> int:
@@ -20,12 +16,7 @@ def images_of(cell) -> int:
 
 @pytest.fixture(scope="module")
 def executed():
-    nb = nbformat.read(NOTEBOOK, as_version=4)
-    sizes = [c for c in nb.cells if "parameters" in c.get("metadata", {}).get("tags", [])]
-    assert len(sizes) == 1, "the notebook takes its sizes from one cell tagged 'parameters'"
-    sizes[0].source = TINY_SIZES
-    NotebookClient(nb, kernel_name="python3", timeout=300,
-                   resources={"metadata": {"path": str(NOTEBOOK.parent)}}).execute()
+    nb = execute_at_size("01_explore.ipynb", TINY_SIZES)
     return nb
 
 

@@ -1,11 +1,7 @@
 """notebooks/02_evolution_vs_gradients.ipynb runs top to bottom at a tiny size, headless."""
 
-import pathlib
+from notebook_runner import execute_at_size
 
-import nbformat
-from nbclient import NotebookClient
-
-NOTEBOOK = pathlib.Path(__file__).parent.parent / "notebooks" / "02_evolution_vs_gradients.ipynb"
 TINY = """GENOMES = 2
 HORIZONS = [10, 20]
 FD_STEPS = 15
@@ -17,11 +13,7 @@ SHOW_VIEWER = True"""
 
 
 def test_notebook_runs_at_a_tiny_size(tmp_path):
-    nb = nbformat.read(NOTEBOOK, as_version=4)
-    sizes = next(cell for cell in nb.cells if cell.cell_type == "code")
-    assert sizes.source.startswith("# sizes")
-    sizes.source = TINY
-    NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    nb = execute_at_size("02_evolution_vs_gradients.ipynb", TINY, tmp_path)
     outputs = [o for cell in nb.cells if cell.cell_type == "code" for o in cell.get("outputs", [])]
     assert not [o for o in outputs if o.output_type == "error"]
     assert any("before" in o.get("text", "") for o in outputs)

@@ -1,23 +1,19 @@
 """notebooks/03_gait_viewer.ipynb runs headless at a tiny size and shows what it promises: the
 shipped champion inline, each of the paper's perturbations side by side with Earth, path plots."""
 
-import pathlib
 
 import html as html_escapes
 
 import nbformat
 import pytest
-from nbclient import NotebookClient
 
 from sandbox.viewer import html
 
-NOTEBOOK = pathlib.Path(__file__).resolve().parent.parent / "notebooks" / "03_gait_viewer.ipynb"
+from notebook_runner import NOTEBOOKS, execute_at_size, stdout_of
+
+NOTEBOOK = NOTEBOOKS / "03_gait_viewer.ipynb"
 TINY_SIZES = "STEPS = 20\nPATH_STEPS = 30\nHEIGHT = 200\n"
 PERTURBATIONS = ("friction 0", "friction 5", "the Moon", "Jupiter", "front-right leg disabled")
-
-
-def stdout_of(cell) -> str:
-    return "".join(o.get("text", "") for o in cell.get("outputs", []) if o.get("name") == "stdout")
 
 
 def outputs_with(cell, mime: str) -> list[str]:
@@ -33,12 +29,7 @@ def creatures_in(viewer: str) -> list[str]:
 
 @pytest.fixture(scope="module")
 def executed():
-    nb = nbformat.read(NOTEBOOK, as_version=4)
-    sizes = [c for c in nb.cells if "parameters" in c.get("metadata", {}).get("tags", [])]
-    assert len(sizes) == 1, "the notebook takes its sizes from one cell tagged 'parameters'"
-    sizes[0].source = TINY_SIZES
-    NotebookClient(nb, kernel_name="python3", timeout=300,
-                   resources={"metadata": {"path": str(NOTEBOOK.parent)}}).execute()
+    nb = execute_at_size("03_gait_viewer.ipynb", TINY_SIZES)
     return [c for c in nb.cells if c.cell_type == "code"]
 
 

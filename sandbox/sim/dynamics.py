@@ -22,15 +22,11 @@ Legs are handled in unrolled loops over l = 0..3; per-leg values live in small l
 
 import warp as wp
 
-from sandbox.sim.model import Model, vec8
+from sandbox.sim.model import Model
 from sandbox.sim.spatial import (
-    body_inertia_about_origin,
     bottom,
-    cross_force,
-    cross_motion,
     force_at,
     hinge_motion,
-    inertia_apply,
     point_velocity,
     skew,
     spatial,
@@ -38,7 +34,6 @@ from sandbox.sim.spatial import (
 )
 
 mat46 = wp.types.matrix(shape=(4, 6), dtype=wp.float32)  # one spatial vector per leg
-vec4 = wp.vec4
 
 
 @wp.func

@@ -55,6 +55,12 @@ class Model:
     motors: int
 
 
+# SimConfig fields copied into the Model's scalars (flags become 0/1 ints).
+SCALAR_FIELDS = ("substeps", "contact_stiffness", "contact_damping", "friction_stiffness", "friction_damping",
+                 "contact_smoothing", "limit_stiffness", "limit_damping", "joint_damping", "max_position",
+                 "max_speed", "ground", "fixed_base", "motors")
+
+
 def mass_scale_factors(cfg: SimConfig) -> np.ndarray:
     """Per-body mass factors (9,) from the config's (part, factor) pairs."""
     factors = np.ones(len(BODY_NAMES))
@@ -81,11 +87,8 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
     configs = [configs] if isinstance(configs, SimConfig) else list(configs)
     cfg = configs[0]
     morph = morphology or load_morphology(cfg.mjcf)
-    scalar_fields = ("control_dt", "substeps", "contact_stiffness", "contact_damping", "friction_stiffness",
-                     "friction_damping", "contact_smoothing", "limit_stiffness", "limit_damping", "joint_damping",
-                     "motors", "ground", "fixed_base", "max_position", "max_speed", "mjcf")
     for other in configs[1:]:
-        for name in scalar_fields:
+        for name in ("control_dt", "mjcf") + SCALAR_FIELDS:
             if getattr(other, name) != getattr(cfg, name):
                 raise ValueError(f"per-world configs must share {name}")
 
@@ -117,18 +120,7 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
     m.leg_enabled = wp.array(_per_world(enabled), dtype=float)
 
     m.sim_dt = cfg.sim_dt
-    m.substeps = cfg.substeps
-    m.contact_stiffness = cfg.contact_stiffness
-    m.contact_damping = cfg.contact_damping
-    m.friction_stiffness = cfg.friction_stiffness
-    m.friction_damping = cfg.friction_damping
-    m.contact_smoothing = cfg.contact_smoothing
-    m.limit_stiffness = cfg.limit_stiffness
-    m.limit_damping = cfg.limit_damping
-    m.joint_damping = cfg.joint_damping
-    m.max_position = cfg.max_position
-    m.max_speed = cfg.max_speed
-    m.ground = int(cfg.ground)
-    m.fixed_base = int(cfg.fixed_base)
-    m.motors = int(cfg.motors)
+    for name in SCALAR_FIELDS:
+        value = getattr(cfg, name)
+        setattr(m, name, int(value) if isinstance(value, (bool, int)) else float(value))
     return m
