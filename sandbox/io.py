@@ -1,0 +1,238 @@
+"""Files, directories and versions: the one home of every result's writing.
+
+Everything the sandbox writes goes through here, so that
+- nothing is ever half-written: a file is written to a temporary sibling and renamed over its
+  target (`atomic_file`, `write_text`, `write_json`, `save_figure`); a directory is built in a
+  temporary sibling and renamed when complete (`atomic_dir`), and a temporary left behind by a
+  killed process is removed by the next writer of the same target;
+- written files and directories get ordinary permissions (0666 / 0777 less the umask), not the
+  0600 / 0700 of `tempfile`;
+- output locations are checked before any work is done (`check_output_dir`, `check_output_file`),
+  so a long run never ends in a lost result;
+- two commands never write one directory at once (`DirectoryLock`);
+- JSON is strict: non-finite floats become null (`to_json`), since strict parsers reject NaN;
+- every result records the same `versions()`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import json
+import math
+import os
+import pathlib
+import platform
+import shutil
+import tempfile
+from importlib import metadata
+
+from sandbox.errors import UsageError
+
+TEMP_MARK = ".tmp-"  # temporaries are hidden siblings: .NAME.tmp-PID-RANDOM
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def _ordinary(path: pathlib.Path, directory: bool) -> None:
+    os.chmod(path, (0o777 if directory else 0o666) & ~_umask())
+
+
+def _temp_prefix(path: pathlib.Path) -> str:
+    return f".{path.name}{TEMP_MARK}{os.getpid()}-"
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def remove_orphans(path: pathlib.Path) -> None:
+    """Delete temporaries of `path` whose writing process is gone (killed mid-write)."""
+    parent = path.parent
+    if not parent.is_dir():
+        return
+    for sibling in parent.glob(f".{path.name}{TEMP_MARK}*"):
+        pid = sibling.name[len(f".{path.name}{TEMP_MARK}"):].split("-", 1)[0]
+        if pid.isdigit() and int(pid) != os.getpid() and not _pid_alive(int(pid)):
+            shutil.rmtree(sibling, ignore_errors=True) if sibling.is_dir() else sibling.unlink(missing_ok=True)
+
+
+@contextlib.contextmanager
+def atomic_file(path: str | os.PathLike, mode: str = "w"):
+    """Open a temporary sibling of `path` for writing; rename it over `path` on success."""
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    remove_orphans(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_temp_prefix(path), suffix=path.suffix)
+    try:
+        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as handle:
+            yield handle
+        _ordinary(pathlib.Path(tmp), directory=False)
+        os.replace(tmp, path)
+    except BaseException:  # Ctrl-C included: no temporary left behind
+        pathlib.Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def write_text(path: str | os.PathLike, text: str) -> None:
+    with atomic_file(path) as handle:
+        handle.write(text)
+
+
+def write_bytes(path: str | os.PathLike, data: bytes) -> None:
+    with atomic_file(path, "wb") as handle:
+        handle.write(data)
+
+
+def _finite(value):
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_finite(v) for v in value]
+    return value
+
+
+def to_json(data, indent: int | None = 2) -> str:
+    """Strict JSON, keys sorted: NaN and infinities become null (the field's meaning says why)."""
+    return json.dumps(_finite(data), sort_keys=True, indent=indent, allow_nan=False)
+
+
+def write_json(path: str | os.PathLike, data) -> None:
+    write_text(path, to_json(data) + "\n")
+
+
+def read_json(path: str | os.PathLike, what: str = "file"):
+    """Parse a JSON file the sandbox wrote; a missing or corrupt one is a one-line UsageError."""
+    try:
+        return json.loads(pathlib.Path(path).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise UsageError(f"{what} {path} not found") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise UsageError(f"{what} {path} is unreadable or corrupt: {exc}") from None
+
+
+def save_figure(fig, path: str | os.PathLike, dpi: int = 100) -> None:
+    with atomic_file(path, "wb") as handle:
+        fig.savefig(handle, dpi=dpi, format=pathlib.Path(path).suffix.lstrip(".") or "png")
+
+
+@contextlib.contextmanager
+def atomic_dir(path: str | os.PathLike):
+    """Build a directory in a temporary sibling (yielded) and rename it to `path` when complete.
+
+    `path` must be new or an empty directory (rename(2) replaces an empty one).
+    """
+    path = pathlib.Path(path)
+    check_output_dir(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    remove_orphans(path)
+    tmp = pathlib.Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path)))
+    try:
+        _ordinary(tmp, directory=True)
+        yield tmp
+        os.rename(tmp, path)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+
+
+def _nearest_existing(path: pathlib.Path) -> pathlib.Path:
+    path = path.absolute()
+    while not path.exists():
+        path = path.parent
+    return path
+
+
+def _check_parent(path: pathlib.Path) -> None:
+    base = _nearest_existing(path.parent)
+    if not base.is_dir():
+        raise UsageError(f"cannot write {path}: {base} is not a directory")
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise UsageError(f"cannot write {path}: {base} is not writable")
+
+
+def check_output_dir(path: str | os.PathLike, allow_existing: bool = False) -> None:
+    """An output directory must be new or empty (or, with `allow_existing`, any directory), in a
+    writable place; checked before the work starts."""
+    path = pathlib.Path(path)
+    if path.exists():
+        if not path.is_dir():
+            raise UsageError(f"output {path} exists and is not a directory")
+        if not allow_existing and any(path.iterdir()):
+            raise UsageError(f"output {path} already exists and is not an empty directory")
+        if not os.access(path, os.W_OK | os.X_OK):
+            raise UsageError(f"output {path} is not writable")
+        return
+    _check_parent(path)
+
+
+def check_output_file(path: str | os.PathLike) -> None:
+    """An output file may be replaced, but must not be a directory, and its place must be writable."""
+    path = pathlib.Path(path)
+    if path.is_dir():
+        raise UsageError(f"output {path} is a directory")
+    _check_parent(path)
+
+
+class DirectoryLock:
+    """An exclusive lock on an output directory, held for a command's lifetime.
+
+    flock(2) on DIR/.lock: the kernel drops it when the holder exits, kill -9 included, so a stale
+    lock never blocks a re-run. The holder's pid is written into the file for the error message.
+    """
+
+    def __init__(self, directory: str | os.PathLike):
+        self.path = pathlib.Path(directory) / ".lock"
+        self.handle = None
+
+    def __enter__(self) -> DirectoryLock:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        handle = open(self.path, "a+", encoding="utf-8")
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            handle.seek(0)
+            holder = handle.read().strip() or "another process"
+            handle.close()
+            raise UsageError(f"{self.path.parent} is in use by process {holder}; wait for it or use another "
+                             f"output") from None
+        handle.seek(0)
+        handle.truncate()
+        handle.write(f"{os.getpid()}\n")
+        handle.flush()
+        self.handle = handle
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.handle is not None:
+            self.handle.close()  # releases the flock
+            self.handle = None
+
+
+def _distribution_version(name: str) -> str | None:
+    try:
+        return metadata.version(name)
+    except metadata.PackageNotFoundError:
+        return None
+
+
+def versions() -> dict:
+    """The versions that made a result; the same keys in every file the sandbox writes."""
+    import numpy as np
+
+    import sandbox
+
+    return {"package": sandbox.__version__, "warp": _distribution_version("warp-lang"), "numpy": np.__version__,
+            "python": platform.python_version()}
