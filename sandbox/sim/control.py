@@ -47,6 +47,19 @@ def logistic(x: float) -> float:
     return 1.0 / (1.0 + wp.exp(-x))
 
 
+@wp.func_grad(logistic)
+def adj_logistic(x: float, adj_ret: float):
+    # Warp's own adjoint is e * (-adj_ret y / (1 + e)) with e = exp(-x); below x = -88.7 e is inf in
+    # float32 and y = 0, so it gives inf * 0 = NaN where the true derivative y (1 - y) is 0 (the
+    # shipped champion's FL hip output reaches x = -108 at step 53). The same operations in the same
+    # order, skipped only where e is inf: the gradient is bitwise unchanged wherever it was finite
+    # (and a NaN input still gives a NaN adjoint).
+    e = wp.exp(-x)
+    b = 1.0 + e
+    if not wp.isinf(e):
+        wp.adjoint[x] += e * (adj_ret * (1.0 / b) / b)
+
+
 @wp.func
 def weight_row(w_ho: wp.array3d(dtype=float), w: int, j: int) -> vec8:
     return vec8(w_ho[w, j, 0], w_ho[w, j, 1], w_ho[w, j, 2], w_ho[w, j, 3],
