@@ -14,6 +14,11 @@ at each window start is taken (`Simulator.get_state`) and every window of H step
 from its start state, all windows and genomes as worlds of one batched tape; a window's distance is
 measured from its own start (truncated back-propagation, as SHAC truncates its horizon).
 
+Non-finite gradients have two causes, told apart by `non_finite_origin`: an operation whose adjoint
+is undefined at a point the gait reaches (the logistic's, where exp(-x) overflowed, was one: fixed by
+a custom adjoint in `sandbox.sim.control`), or the known explosion, where the adjoint grows by orders
+of magnitude per step through stiff, sliding contact (friction 20) until it overflows float32.
+
 Precision: the simulator's kernels are written in float32 (`float`); a float64 simulation would need
 a float64 copy of every kernel, so it is not offered and everything here is float32. Central
 differences therefore use a step of ~1e-3 on O(1) weights (float32 round-off ~1e-7 times the
@@ -41,6 +46,12 @@ class GradResult:
     d_w_ho: np.ndarray  # [m] float64 (n, H+1, 8): d distance / d w_ho, 0 rows for switched-off units
     differentiated_steps: int  # creature control steps run on the tape (and back)
     forward_steps: int  # creature control steps run forward only (to reach window starts)
+
+    @property
+    def finite(self) -> np.ndarray:
+        """(n,) bool: every entry of the genome's gradient is finite."""
+        n = len(self.distance)
+        return np.isfinite(self.d_w_ih.reshape(n, -1)).all(1) & np.isfinite(self.d_w_ho.reshape(n, -1)).all(1)
 
     @property
     def norm(self) -> np.ndarray:
@@ -146,6 +157,100 @@ def distance_grad(genomes: Genomes, steps: int = 500, sim: SimConfig | None = No
     return GradientSimulator(sim or SimConfig(), len(genomes), steps, horizon)(genomes)
 
 
+def objective(genomes: Genomes, steps: int, sim: SimConfig | None = None, horizon: int | None = None,
+              threads: int = 1) -> tuple[np.ndarray, int]:
+    """The quantity `distance_grad` differentiates, forward only, and the creature-steps it took.
+
+    Windows are consecutive, so each one is run from where the last one ended, two state slots
+    each (no tape): bitwise the tape's distances (a test checks it), at a fraction of the memory.
+    """
+    from sandbox.sim.simulator import Controller, Simulator
+
+    sim = sim or SimConfig()
+    starts = window_starts(steps, horizon)
+    length = steps if len(starts) == 1 else horizon
+    simulator = Simulator(sim, len(genomes), length)
+    controller = simulator.upload(Controller.network(genomes))
+    total = np.zeros(len(genomes))
+    for k in range(len(starts)):
+        if k:
+            simulator.set_state(simulator.get_state())
+        simulator.simulate(controller, threads)
+        total += simulator.distance.numpy().astype(np.float64)
+    return total, len(genomes) * len(starts) * length
+
+
+# -- where a gradient turns non-finite ---------------------------------------------------------
+
+# Largest |entry| of a window's gradient one step before it turns non-finite, above which the cause
+# is overflow: float32 ends at 3.4e38 and the explosion grows the adjoint ~100-fold per control step,
+# while an undefined adjoint (0 * inf, 0 / 0) strikes at whatever size the gradient has.
+OVERFLOW_PEAK = 1e30
+
+
+def _window_peaks(genome: Genomes, states: list[dict], length: int, sim: SimConfig) -> np.ndarray:
+    """max |entry| of each window's weight gradient (inf if any entry is non-finite), (len(states),)."""
+    import warp as wp
+
+    from sandbox.sim.simulator import Controller, Simulator
+
+    count = len(states)
+    taped = Simulator(sim, count, length, differentiable=True)
+    taped.set_state({name: np.concatenate([st[name] for st in states]) for name in states[0]})
+    device = taped.upload(Controller.network(genome[np.zeros(count, dtype=int)]), requires_grad=True)
+    tape = wp.Tape()
+    with tape:
+        taped.simulate(device)
+    tape.backward(grads={taped.distance: wp.ones(count, dtype=float)})
+    grads = np.concatenate([device.w_ih.grad.numpy().reshape(count, -1), device.w_ho.grad.numpy().reshape(count, -1)], 1)
+    finite = np.isfinite(grads).all(axis=1)
+    return np.where(finite, np.abs(np.where(np.isfinite(grads), grads, 0.0)).max(axis=1), np.inf)
+
+
+def non_finite_origin(genome: Genomes, steps: int, sim: SimConfig | None = None,
+                      horizon: int | None = None) -> list[dict]:
+    """Each window of a one-genome batch whose gradient is non-finite: where and why.
+
+    The shortest non-finite prefix of the window is found by bisection (a non-finite adjoint stays
+    non-finite as the window grows); `peak_before` is the largest gradient entry one step shorter.
+    cause: "overflow" (peak_before above OVERFLOW_PEAK: the explosion) or "undefined adjoint".
+    """
+    sim = sim or SimConfig()
+    starts = window_starts(steps, horizon)
+    length = steps if len(starts) == 1 else horizon
+    return _classify(genome, starts, _start_states(genome, starts, length, sim), length, sim)
+
+
+def _start_states(genome: Genomes, starts: list[int], length: int, sim: SimConfig) -> list[dict]:
+    """The physics state at every window start, by consecutive forward windows."""
+    from sandbox.sim.simulator import Controller, Simulator
+
+    forward = Simulator(sim, 1, length)
+    controller = forward.upload(Controller.network(genome))
+    states = [forward.get_state(0)]
+    for _ in starts[1:]:
+        forward.simulate(controller)
+        states.append(forward.get_state())
+        forward.set_state(states[-1])
+    return states
+
+
+def _classify(genome: Genomes, starts: list[int], states: list[dict], length: int, sim: SimConfig) -> list[dict]:
+    rows = []
+    peaks = _window_peaks(genome, states, length, sim)
+    for start, state, peak in zip(starts, states, peaks):
+        if np.isfinite(peak):
+            continue
+        good, bad, good_peak = 0, length, 0.0
+        while bad - good > 1:
+            mid = (good + bad) // 2
+            mid_peak = _window_peaks(genome, [state], mid, sim)[0]
+            good, bad, good_peak = (mid, bad, mid_peak) if np.isfinite(mid_peak) else (good, mid, good_peak)
+        rows.append({"start": start, "non_finite_from": start + bad, "peak_before": float(good_peak),
+                     "cause": "overflow" if good_peak > OVERFLOW_PEAK else "undefined adjoint"})
+    return rows
+
+
 # -- finite differences --------------------------------------------------------------------
 
 
@@ -198,8 +303,9 @@ def check_grad(genome: Genomes, steps: int, sim: SimConfig | None = None, entrie
         "steps": steps,
         "eps": eps,
         "distance": float(grad.distance[0]),
-        "relative_error": float(np.linalg.norm(tape - fd) / scale) if finite else float("nan"),
-        "cosine": float(tape @ fd / max(np.linalg.norm(fd) * np.linalg.norm(tape), 1e-30)) if finite else float("nan"),
+        "finite": finite,  # False: the tape's gradient has a non-finite entry; the two figures are then None
+        "relative_error": float(np.linalg.norm(tape - fd) / scale) if finite else None,
+        "cosine": float(tape @ fd / max(np.linalg.norm(fd) * np.linalg.norm(tape), 1e-30)) if finite else None,
         "sign_agreement": float(np.mean(np.sign(tape) == np.sign(fd))),
         "entries": rows,
     }
@@ -235,7 +341,7 @@ def fd_agreement(genomes: Genomes, steps: int, cases: dict[str, SimConfig], entr
     rows = []
     for label, sim in cases.items():
         checks = [check_grad(genomes[k], steps, sim, entries, eps, seed=k) for k in range(len(genomes))]
-        rel = np.array([c["relative_error"] for c in checks])
+        rel = np.array([np.nan if c["relative_error"] is None else c["relative_error"] for c in checks])
         rows.append({
             "case": label,
             "steps": steps,
