@@ -42,9 +42,11 @@ def test_logistic_adjoint_is_finite_where_exp_overflows_and_bitwise_warps_elsewh
     assert np.isnan(warps[-3:]).all()  # the defect: inf * 0 where exp(-x) overflows
     assert np.array_equal(ours[:-3], warps[:-3])
     assert np.all(ours[-3:] == 0.0)  # y (1 - y) underflows to 0 there
-    normal = np.abs(x) <= 80  # beyond, y (1 - y) is a float32 denormal with few significant bits
-    y = 1 / (1 + np.exp(-x[normal]))
-    np.testing.assert_allclose(ours[normal], y * (1 - y), rtol=1e-5)
+    # below x = -44 Warp's e * (1 / b) / b underflows to 0, where the derivative is below 1e-19
+    assert np.all((ours[x < -44] >= 0) & (ours[x < -44] < 1e-19))
+    normal = np.abs(x) <= 40
+    e = np.exp(-x[normal].astype(np.float32).astype(np.float64))
+    np.testing.assert_allclose(ours[normal], e / (1 + e) ** 2, rtol=1e-5)
 
 
 def test_champion_gradient_is_finite_over_every_horizon_and_window():
