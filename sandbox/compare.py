@@ -112,6 +112,7 @@ def run_cell(config: CompareConfig, method: str, seed: int, grad_cost: float, th
         "evaluations": len(state.pde.records),  # genomes evaluated by the ordinary simulation
         "tuned": state.tuned,
         "improved": state.improved,
+        "non_finite": state.non_finite,  # tunings stopped at a non-finite gradient
         "generations": state.pde.generation,
         "spent": spent, "budget": config.budget, "grad_cost": grad_cost,
         "forward_steps": state.forward_steps, "differentiated_steps": state.differentiated_steps,
@@ -229,7 +230,7 @@ def summarize(cells: list[dict], config: CompareConfig, settings: dict) -> dict:
         "summary": table, "mann_whitney_vs_pde": tests,
         "hypervolume_vs_budget": {m: budget_curve(g, grid) for m, g in by_method.items()},
         "cells": [{k: c.get(k) for k in ("method", "seed", "hypervolume", "best_distance", "front_spread",
-                                         "simulations", "wall_seconds", "generations", "tuned", "improved", "front")}
+                                         "simulations", "wall_seconds", "generations", "tuned", "improved", "non_finite", "front")}
                   for c in cells],
     }
 
@@ -246,8 +247,11 @@ def markdown(summary: dict) -> str:
     tuned = {m: [c for c in summary["cells"] if c["method"] == m and c["tuned"]] for m in summary["methods"]}
     counts = [f"{m} {sum(c['improved'] for c in g)} of {sum(c['tuned'] for c in g)}"
               for m, g in tuned.items() if g and all(c["improved"] is not None for c in g)]
+    stopped = [f"{m} {sum(c.get('non_finite') or 0 for c in g)} of {sum(c['tuned'] for c in g)}"
+               for m, g in tuned.items() if g]
     if counts:
-        lines += ["", "Fine-tunings that raised the 500-step distance: " + ", ".join(counts) + "."]
+        lines += ["", "Fine-tunings that raised the 500-step distance: " + ", ".join(counts) + ".",
+                  "Fine-tunings stopped at a non-finite gradient: " + ", ".join(stopped) + "."]
     if summary["mann_whitney_vs_pde"]:
         lines += ["", "Two-sided Mann-Whitney U against pde (p):", "",
                   "| method | hypervolume | best distance | wall time |", "|---|---|---|---|"]

@@ -8,9 +8,16 @@ A torch optimiser (Adam by default) maximises the distance with the Warp tape's 
 episode forward once, takes the state at each window start and differentiates every window of H
 steps from its start (all windows batched as worlds), maximising the sum of window distances:
 truncated back-propagation, which keeps gradients from exploding through hundreds of contact
-events (SHAC, Xu et al. 2022). Each genome's gradient is clipped to a maximum norm; non-finite
-gradient entries are set to zero (and counted). The rho switches are never touched, and the
-weights of switched-off units get zero gradient, so Adam leaves them exactly as they were.
+events (SHAC, Xu et al. 2022). Each genome's gradient is clipped to a maximum norm. The rho
+switches are never touched, and the weights of switched-off units get zero gradient, so Adam leaves
+them exactly as they were.
+
+The gradient is the tape's (`estimator` "pathwise", the default) or any `sandbox.estimators`
+estimate of the same objective (smoothed, zeroth-order, alpha-order; drawn from `seed`).
+
+A genome whose gradient has a non-finite entry stops being tuned at that iteration (`stopped_at`):
+its weights stay where they were, since a step along the remaining entries would follow a gradient
+that does not exist, and the same weights would give the same non-finite gradient again.
 
 `before` and `after` are the ordinary fitness: the unsmoothed forward simulation of `steps` (500)
 steps with the given SimConfig, whatever smoothing the gradients used. With `keep_best` a genome
@@ -25,6 +32,7 @@ import numpy as np
 
 from sandbox.config import SimConfig
 from sandbox.errors import UsageError
+from sandbox.estimators import EstimatorConfig
 from sandbox.genome import Genomes
 
 OPTIMIZERS = ("adam", "sgd")
@@ -40,6 +48,8 @@ class FinetuneConfig:
     clip: float | None = 1.0  # max gradient norm per genome [m per unit weight]; None: no clipping
     smoothing: float = 0.0  # [m] contact_smoothing of the gradient simulations (0: exact)
     keep_best: bool = True  # keep the original weights where tuning lowered the 500-step distance
+    estimator: EstimatorConfig = EstimatorConfig()  # how the gradient is estimated (default: the tape's)
+    seed: int = 0  # draws of the stochastic estimators
 
     def __post_init__(self):
         checks = [
@@ -65,6 +75,7 @@ class FinetuneResult:
     objective: np.ndarray  # [m] (K, n) differentiated objective (sum of window distances) per iteration
     grad_norms: np.ndarray  # (K, n) gradient norm before clipping (nan where non-finite)
     non_finite: np.ndarray  # (K, n) share of gradient entries that were non-finite
+    stopped_at: np.ndarray  # (n,) int: iteration whose gradient was non-finite, where tuning stopped; -1: never
     forward_steps: int  # creature-steps run forward only (window starts, before, after)
     differentiated_steps: int  # creature-steps run on the tape and back
 
@@ -73,6 +84,7 @@ class FinetuneResult:
             "before": self.before.tolist(), "after": self.after.tolist(), "kept": self.kept.tolist(),
             "objective": self.objective.tolist(), "grad_norms": self.grad_norms.tolist(),
             "non_finite_share": self.non_finite.tolist(),
+            "stopped_at": [None if k < 0 else int(k) for k in self.stopped_at],
             "forward_steps": self.forward_steps, "differentiated_steps": self.differentiated_steps,
         }
 
@@ -87,6 +99,7 @@ def finetune(genomes: Genomes, config: FinetuneConfig = FinetuneConfig(), sim: S
 
     sim = sim or SimConfig()
     ordinary = sim.replace(contact_smoothing=0.0)
+    tuning = sim.replace(contact_smoothing=config.smoothing)
     n = len(genomes)
     forward_steps = 0
     if before is None:
@@ -95,17 +108,31 @@ def finetune(genomes: Genomes, config: FinetuneConfig = FinetuneConfig(), sim: S
     w_ih = torch.tensor(genomes.w_ih, requires_grad=True)
     w_ho = torch.tensor(genomes.w_ho, requires_grad=True)
     optimizer = (torch.optim.Adam if config.optimizer == "adam" else torch.optim.SGD)([w_ih, w_ho], lr=config.lr)
-    rollout = TorchRollout(genomes.rho, config.steps, sim.replace(contact_smoothing=config.smoothing), config.horizon)
+    pathwise = config.estimator.kind == "pathwise"
+    rollout = TorchRollout(genomes.rho, config.steps, tuning, config.horizon) if pathwise else None
+    rng = np.random.default_rng(config.seed)
     objective, norms, non_finite, differentiated = [], [], [], 0
-    for _ in range(config.iterations):
+    stopped_at = np.full(n, -1)
+    for iteration in range(config.iterations):
         optimizer.zero_grad()
-        distance = rollout(w_ih, w_ho)
-        (-distance.sum()).backward()  # maximise: minimise the negated distance
-        norms.append(_sanitize_and_clip([w_ih.grad, w_ho.grad], config.clip, non_finite))
+        if pathwise:
+            distance = rollout(w_ih, w_ho)
+            (-distance.sum()).backward()  # maximise: minimise the negated distance
+            objective.append(distance.detach().numpy().astype(np.float64))
+            steps = (rollout.last.forward_steps, rollout.last.differentiated_steps)
+        else:
+            value, steps = _estimated_ascent(w_ih, w_ho, genomes.rho, config, tuning, rng)
+            objective.append(value)
+        bad = _non_finite_rows([w_ih.grad, w_ho.grad])
+        stopped_at[bad & (stopped_at < 0)] = iteration
+        frozen = torch.from_numpy(stopped_at >= 0)
+        norms.append(_clip(w_ih.grad, w_ho.grad, config.clip, frozen, non_finite))
+        held = (w_ih.detach()[frozen].clone(), w_ho.detach()[frozen].clone())
         optimizer.step()
-        objective.append(distance.detach().numpy().astype(np.float64))
-        forward_steps += rollout.last.forward_steps
-        differentiated += rollout.last.differentiated_steps
+        with torch.no_grad():  # the optimiser's momentum must not move a stopped genome either
+            w_ih[frozen], w_ho[frozen] = held
+        forward_steps += steps[0]
+        differentiated += steps[1]
     tuned = Genomes(w_ih.detach().numpy(), w_ho.detach().numpy(), genomes.rho)
     after = evaluate_genomes(tuned, config.steps, ordinary).distance if config.iterations else before.copy()
     forward_steps += n * config.steps if config.iterations else 0
@@ -115,23 +142,54 @@ def finetune(genomes: Genomes, config: FinetuneConfig = FinetuneConfig(), sim: S
     shape = (len(objective), n)
     return FinetuneResult(final, np.asarray(before, np.float64), after, kept,
                           np.array(objective).reshape(shape), np.array(norms).reshape(shape),
-                          np.array(non_finite).reshape(shape), forward_steps, differentiated)
+                          np.array(non_finite).reshape(shape), stopped_at, forward_steps, differentiated)
 
 
-def _sanitize_and_clip(grads, clip: float | None, non_finite: list) -> np.ndarray:
-    """Zero non-finite entries, clip each genome's gradient norm to `clip`; the norms before clipping."""
+def _estimated_ascent(w_ih, w_ho, rho, config: FinetuneConfig, sim: SimConfig, rng) -> tuple[np.ndarray, tuple]:
+    """Set the weights' .grad to minus an estimator's gradient; the objective it saw and its steps."""
     import torch
 
+    from sandbox.estimators import estimate
+
+    current = Genomes(w_ih.detach().numpy(), w_ho.detach().numpy(), rho)
+    # grad_cost only weighs the two step counts into est.cost, which is not used here
+    est = estimate(current, config.estimator, sim, config.steps, rng, grad_cost=1.0, horizon=config.horizon)
+    w_ih.grad = torch.from_numpy(-est.d_w_ih).to(w_ih.dtype)
+    w_ho.grad = torch.from_numpy(-est.d_w_ho).to(w_ho.dtype)
+    return np.asarray(est.info["value"], np.float64), (est.forward_steps, est.differentiated_steps)
+
+
+def _non_finite_rows(grads) -> np.ndarray:
+    """(n,) bool: the genome's gradient has a non-finite entry."""
+    import torch
+
+    n = grads[0].shape[0]
+    return (sum((~torch.isfinite(g)).reshape(n, -1).sum(1) for g in grads) > 0).numpy()
+
+
+def _clip(g_ih, g_ho, clip: float | None, frozen, non_finite: list) -> np.ndarray:
+    """Zero the gradients of stopped genomes, clip the others' norms to `clip`; the norms before
+    clipping (nan where non-finite)."""
+    import torch
+
+    grads = [g_ih, g_ho]
     n = grads[0].shape[0]
     bad = sum((~torch.isfinite(g)).reshape(n, -1).sum(1) for g in grads)
     total = sum(g[0].numel() for g in grads)
     non_finite.append((bad.double() / total).numpy())
     norm = torch.sqrt(sum((g.nan_to_num(nan=0.0, posinf=0.0, neginf=0.0) ** 2).reshape(n, -1).sum(1) for g in grads))
+    # float32 squares overflow above 1.8e19, and clip / inf would silently zero a finite gradient:
+    # there (only there, so other steps stay bitwise as they were) the norm is taken in float64
+    wide = torch.sqrt(sum((g.double().nan_to_num(nan=0.0, posinf=0.0, neginf=0.0) ** 2).reshape(n, -1).sum(1)
+                          for g in grads))
+    overflowed = ~torch.isfinite(norm)
+    scale = torch.clamp(clip / (norm + 1e-12), max=1.0) if clip is not None else None
+    if clip is not None and overflowed.any():
+        scale = torch.where(overflowed, torch.clamp(clip / wide, max=1.0).to(norm.dtype), scale)
     for g in grads:
-        g.nan_to_num_(nan=0.0, posinf=0.0, neginf=0.0)
-        if clip is not None:
-            scale = torch.clamp(clip / (norm + 1e-12), max=1.0)
+        g[frozen] = 0.0
+        if scale is not None:
             g.mul_(scale.reshape((n,) + (1,) * (g.dim() - 1)))
-    reported = norm.double().numpy().copy()
+    reported = torch.where(overflowed, wide, norm.double()).numpy().copy()
     reported[bad.numpy() > 0] = np.nan
     return reported

@@ -59,6 +59,7 @@ class HybridState:
     differentiated_steps: int = 0
     tuned: int = 0  # individuals fine-tuned so far
     improved: int = 0  # of those, the ones whose tuning raised their 500-step distance
+    non_finite: int = 0  # of those, the ones whose tuning stopped at a non-finite gradient
 
     def spent(self, grad_cost: float) -> float:
         return self.forward_steps + grad_cost * self.differentiated_steps
@@ -82,7 +83,7 @@ def generation(rng: np.random.Generator, state: HybridState, config: HybridConfi
     distance = np.where(scores.valid, np.asarray(scores.distance, np.float64), 0.0)
     valid = np.asarray(scores.valid, bool)
     forward, differentiated, tuned = state.forward_steps + len(X) * steps, state.differentiated_steps, state.tuned
-    improved = state.improved
+    improved, non_finite = state.improved, state.non_finite
     phenotypes = dict(state.phenotypes)
     if config.strategy != "pde" and state.pde.generation % config.every == 0 and valid.any():
         candidates = np.flatnonzero(valid)
@@ -92,6 +93,7 @@ def generation(rng: np.random.Generator, state: HybridState, config: HybridConfi
         differentiated += result.differentiated_steps
         tuned += len(pick)
         improved += int(np.count_nonzero(result.after > result.before))
+        non_finite += int(np.count_nonzero(result.stopped_at >= 0))
         distance[pick] = np.where(result.kept, result.after, result.before)
         if config.strategy == "lamarckian":
             X.w_ih[pick], X.w_ho[pick] = result.genomes.w_ih, result.genomes.w_ho
@@ -101,7 +103,7 @@ def generation(rng: np.random.Generator, state: HybridState, config: HybridConfi
     told = pde.tell(state.pde, X, pde.Scores(distance, valid))
     alive = set(int(i) for i in told.ids)
     phenotypes = {i: g for i, g in phenotypes.items() if i in alive}
-    return HybridState(told, phenotypes, forward, differentiated, tuned, improved)
+    return HybridState(told, phenotypes, forward, differentiated, tuned, improved, non_finite)
 
 
 def controllers(state: HybridState) -> Genomes:

@@ -21,6 +21,7 @@ def test_each_method_stays_within_the_budget_and_the_summary_is_written(tmp_path
         assert (cell["differentiated_steps"] > 0) == (cell["method"] != "pde")
         assert cell["front_spread"] == len({p["hidden_units"] for p in cell["front"]})
         assert 0 <= cell["improved"] <= cell["tuned"] and (cell["tuned"] > 0) == (cell["method"] != "pde")
+        assert 0 <= cell["non_finite"] <= cell["tuned"]
     for name in ("compare.json", "compare.md", "hypervolume_vs_budget.png", "final_metrics.png"):
         assert (tmp_path / "cmp" / name).stat().st_size > 0
     saved = json.loads((tmp_path / "cmp" / "compare.json").read_text())

@@ -57,3 +57,52 @@ def test_finetune_command_writes_the_genome_and_reports_before_after(tmp_path, c
     assert cli.main(["finetune", "--genome", str(src), "--out", str(tmp_path / "x.txt")]) == 2
     assert capsys.readouterr().err.count("\n") == 1
     assert cli.main(["finetune", "--genome", str(src), "--lr", "-1", "--out", str(dst)]) == 2
+
+
+def strict_json(text: str):
+    """json.loads that rejects NaN and Infinity, as strict parsers do."""
+    def reject(name):
+        raise ValueError(f"bare {name} in JSON")
+    return json.loads(text, parse_constant=reject)
+
+
+def exploding_genomes():
+    """Random genomes x 0.1 over 200 steps: #0 has a gradient norm of 1e20 (its float32 square
+    overflows), #1 a non-finite gradient (docs/gradients.md)."""
+    return gradients.small_weights(Genomes.random(np.random.default_rng(0), 6), 0.1)[[1, 4]]
+
+
+def test_a_non_finite_gradient_stops_that_genomes_tuning_and_a_huge_finite_one_still_steps():
+    X = exploding_genomes()
+    config = FinetuneConfig(iterations=2, horizon=None, steps=200, lr=0.02, clip=1.0, keep_best=False)
+    result = finetune(X, config)
+    assert list(result.stopped_at) == [-1, 0]
+    assert np.array_equal(result.genomes.w_ih[1], X.w_ih[1]) and np.array_equal(result.genomes.w_ho[1], X.w_ho[1])
+    assert np.isnan(result.grad_norms[:, 1]).all() and result.summary()["stopped_at"] == [None, 0]
+    assert 1e19 < result.grad_norms[0, 0] < np.inf  # reported in float64, and clipped to a real step:
+    assert not np.array_equal(result.genomes.w_ih[0], X.w_ih[0])
+
+
+def test_finetune_takes_an_estimator_setting():
+    from sandbox.estimators import EstimatorConfig
+
+    g = gradients.small_weights(random_genome(), 0.3)
+    config = FinetuneConfig(iterations=5, horizon=None, steps=30, lr=0.01, clip=None, keep_best=False,
+                            estimator=EstimatorConfig("zeroth", samples=64, sigma=0.01), seed=1)
+    result = finetune(g, config, SimConfig(ground=False))
+    assert result.after[0] > result.before[0]
+    assert result.differentiated_steps == 0 and result.forward_steps == 5 * 2 * 64 * 30 + 2 * 30
+    again = finetune(g, config, SimConfig(ground=False))
+    assert np.array_equal(again.genomes.w_ih, result.genomes.w_ih)
+
+
+def test_commands_print_strict_json_with_null_for_non_finite_values(tmp_path, capsys):
+    path = tmp_path / "g.npz"
+    save_genome(path, exploding_genomes(), index=1)
+    assert cli.main(["grad", "--genome", str(path), "--steps", "200", "--json"]) == 0
+    report = strict_json(capsys.readouterr().out)
+    assert report["finite"] is False and report["grad_norm"] is None and "null" in report["null_means"]
+    assert cli.main(["finetune", "--genome", str(path), "--iterations", "2", "--horizon", "0", "--steps", "200",
+                     "--out", str(tmp_path / "t.npz"), "--json"]) == 0
+    report = strict_json(capsys.readouterr().out)
+    assert report["non_finite_gradient"] is True and report["stopped_at"] == 0 and report["grad_norms"] == [None, None]

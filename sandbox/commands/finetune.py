@@ -1,16 +1,19 @@
 """`sandbox finetune`: gradient fine-tuning of a genome's weights (Adam on tape gradients).
 
 Before and after are the ordinary 500-step (--steps) forward distances, unsmoothed, whatever
---contact-smoothing the gradients used.
+--contact-smoothing the gradients used. --estimator picks how the gradient is estimated (default
+pathwise, the tape's). A non-finite gradient stops the tuning (`stopped_at`); in the JSON, values
+that are not finite are null (see `null_means`).
 """
 
 from __future__ import annotations
 
-import json
+import dataclasses
 import pathlib
 
 import numpy as np
 
+from sandbox.commands.grad import NULL_MEANS, add_estimator_arguments, estimator_from_args
 from sandbox.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 
@@ -27,6 +30,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--clip", type=float, default=1.0, help="max gradient norm, 0 for none (default 1)")
     parser.add_argument("--no-keep-best", action="store_true",
                         help="write the tuned weights even if the 500-step distance got worse")
+    add_estimator_arguments(parser)
+    parser.add_argument("--seed", type=int, default=0, help="draws of the stochastic estimators (default 0)")
     add_sim_arguments(parser)
     parser.add_argument("--out", required=True, metavar="G2.npz", help="write the tuned genome here")
     parser.add_argument("--json", action="store_true", help="print JSON")
@@ -35,34 +40,40 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     from sandbox.finetune import FinetuneConfig, finetune
     from sandbox.genome import load_genome, save_genome
-    from sandbox.rollout import check_steps, versions
+    from sandbox.io import check_output_file, to_json, versions
+    from sandbox.rollout import check_steps
 
     if not args.out.endswith(".npz"):
         raise UsageError(f"--out must name an .npz file, got {args.out!r}")
     if args.horizon < 0 or args.clip < 0:
         raise UsageError("--horizon and --clip must be >= 0")
+    check_output_file(args.out)
     steps = check_steps(args.steps)
     sim = sim_config_from_args(args)
     config = FinetuneConfig(iterations=args.iterations, horizon=args.horizon or None, steps=steps, lr=args.lr,
                             optimizer=args.optimizer, clip=args.clip or None, smoothing=sim.contact_smoothing,
-                            keep_best=not args.no_keep_best)
+                            keep_best=not args.no_keep_best, estimator=estimator_from_args(args), seed=args.seed)
     genome = load_genome(args.genome)
     result = finetune(genome, config, sim.replace(contact_smoothing=0.0))
     save_genome(pathlib.Path(args.out), result.genomes)
+    stopped = int(result.stopped_at[0])
     report = {
-        "genome": args.genome, "out": args.out, "config": {**config.__dict__}, "sim": sim.to_dict(),
+        "genome": args.genome, "out": args.out, "config": dataclasses.asdict(config), "sim": sim.to_dict(),
         "before": float(result.before[0]), "after": float(result.after[0]), "kept_tuned": bool(result.kept[0]),
         "grad_norms": result.grad_norms[:, 0].tolist(), "objective": result.objective[:, 0].tolist(),
         "non_finite_share": result.non_finite[:, 0].tolist(),
+        # the iteration whose gradient had a non-finite entry: the weights stayed there from then on
+        "non_finite_gradient": stopped >= 0, "stopped_at": stopped if stopped >= 0 else None,
         "forward_steps": result.forward_steps, "differentiated_steps": result.differentiated_steps,
-        "versions": versions(),
+        "null_means": NULL_MEANS, "versions": versions(),
     }
     if args.json:
-        print(json.dumps(report, indent=2, sort_keys=True))
+        print(to_json(report))
         return 0
     norms = result.grad_norms[:, 0]
     print(f"{args.genome}: {steps}-step distance {report['before']:.4f} m -> {report['after']:.4f} m after "
           f"{args.iterations} iterations (horizon {config.horizon or steps}, lr {args.lr}); "
           f"{'tuned weights' if report['kept_tuned'] else 'original weights (tuning did not help)'} written to {args.out}; "
-          f"median |grad| {np.nanmedian(norms) if np.isfinite(norms).any() else float('nan'):.3g}")
+          f"median |grad| {np.nanmedian(norms) if np.isfinite(norms).any() else float('nan'):.3g}"
+          f"{'' if stopped < 0 else f'; the gradient was not finite at iteration {stopped}: tuning stopped there'}")
     return 0
