@@ -9,7 +9,9 @@ FT_ITERATIONS, FT_HORIZON, FT_LR = 2, 10, 0.02
 STEPS = 20
 CMP_SEEDS, CMP_BUDGET, CMP_POPULATION = 2, 2000, 4
 CMP_GRAD_COST = 5.0  # fixed, so the tiny budget does not depend on the machine's load
-SHOW_VIEWER = True"""
+SHOW_VIEWER = True
+ESTIMATOR_STUDY = "tiny"
+"""
 
 
 def test_notebook_runs_at_a_tiny_size(tmp_path):
@@ -17,3 +19,4 @@ def test_notebook_runs_at_a_tiny_size(tmp_path):
     outputs = [o for cell in nb.cells if cell.cell_type == "code" for o in cell.get("outputs", [])]
     assert not [o for o in outputs if o.output_type == "error"]
     assert any("before" in o.get("text", "") for o in outputs)
+    assert any("ref. rel. error" in o.get("data", {}).get("text/markdown", "") for o in outputs)

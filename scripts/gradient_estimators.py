@@ -1,0 +1,49 @@
+"""The gradient-estimator diagnostics of docs/gradients.md: cosine to a 2000-pair zeroth-order
+reference against cost, at random, evolved and champion genomes, horizons 20 to 500 steps.
+
+    .venv/bin/python scripts/gradient_estimators.py --out /tmp/estimators            # a few minutes
+    .venv/bin/python scripts/gradient_estimators.py --size tiny --out /tmp/est_tiny  # seconds
+
+DIR (new or empty; built in a temporary sibling and renamed when complete): study.json (the
+settings, every row, the versions), study.md (the table), study.png (the plot).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+
+from sandbox.errors import UsageError
+
+
+def main(argv=None) -> int:
+    from sandbox import estimator_study, io
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", choices=("full", "tiny"), default="full")
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--out", required=True, metavar="DIR")
+    args = parser.parse_args(argv)
+    try:
+        io.check_output_dir(args.out)
+        base = estimator_study.StudyConfig() if args.size == "full" else estimator_study.StudyConfig.tiny()
+        config = dataclasses.replace(base, threads=args.threads)
+        start = time.perf_counter()
+        rows = estimator_study.study(config)
+        wall = time.perf_counter() - start
+        with io.atomic_dir(args.out) as tmp:
+            io.write_json(tmp / "study.json", {"config": dataclasses.asdict(config), "rows": rows,
+                                               "wall_seconds": wall, "versions": io.versions()})
+            io.write_text(tmp / "study.md", estimator_study.markdown(rows, config))
+            io.save_figure(estimator_study.figure(rows), tmp / "study.png", dpi=90)
+    except UsageError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"{len(rows)} rows in {wall:.0f} s; written to {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
