@@ -186,6 +186,18 @@ class SimulatorOracle:
         return np.concatenate(values), np.concatenate(grads), forward, differentiated
 
 
+def steps_per_estimate(config: EstimatorConfig, steps: int, horizon: int | None = None) -> tuple[int, int]:
+    """(forward, differentiated) creature-steps one genome's estimate takes on the simulator: for
+    budgets planned before the estimate is made (cost = forward + grad_cost * differentiated)."""
+    from sandbox.gradients import window_starts
+
+    starts = window_starts(steps, horizon)
+    covered, lead = len(starts) * (steps if len(starts) == 1 else horizon), starts[-1]
+    rollouts = {"pathwise": 1, "smoothed": config.samples, "zeroth": 2 * config.samples, "alpha": 2 * config.samples}
+    k = rollouts[config.kind]
+    return (k * covered, 0) if config.kind == "zeroth" else (k * lead, k * covered)
+
+
 # -- the estimators ----------------------------------------------------------------------------
 
 

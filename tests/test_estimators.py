@@ -153,3 +153,12 @@ def test_bad_settings_are_usage_errors():
     genome, mask, oracle, truth = quadratic_case()
     with pytest.raises(UsageError):
         estimate(genome, EstimatorConfig("zeroth"), grad_cost=5.0, oracle=oracle)  # no rng
+
+
+def test_planned_steps_are_the_steps_an_estimate_takes(free_flight):
+    genome, _ = free_flight
+    for kind in estimators.KINDS:
+        config = EstimatorConfig(kind, samples=3, sigma=0.05)
+        for horizon in (None, 10):
+            est = estimate(genome, config, FREE, 35, np.random.default_rng(0), grad_cost=5.0, horizon=horizon)
+            assert (est.forward_steps, est.differentiated_steps) == estimators.steps_per_estimate(config, 35, horizon)
