@@ -182,10 +182,12 @@ def objective(genomes: Genomes, steps: int, sim: SimConfig | None = None, horizo
 
 # -- where a gradient turns non-finite ---------------------------------------------------------
 
-# Largest |entry| of a window's gradient one step before it turns non-finite, above which the cause
-# is overflow: float32 ends at 3.4e38 and the explosion grows the adjoint ~100-fold per control step,
-# while an undefined adjoint (0 * inf, 0 / 0) strikes at whatever size the gradient has.
-OVERFLOW_PEAK = 1e30
+# Largest |entry| of a window's weight gradient one step before it turns non-finite, above which the
+# cause is overflow: float32 ends at 3.4e38 and the explosion grows the adjoint ~100-fold per control
+# step, while an undefined adjoint (0 * inf, 0 / 0) strikes at whatever size the gradient has.
+# Measured on the ten paper runs' fronts: 8e30 to 4e36 before overflow (the state adjoint, which
+# overflows first, runs ahead of the weights'); 0.09 before the logistic's NaN on the champion.
+OVERFLOW_PEAK = 1e25
 
 
 def _window_peaks(genome: Genomes, states: list[dict], length: int, sim: SimConfig) -> np.ndarray:
