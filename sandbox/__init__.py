@@ -2,7 +2,7 @@
 
 A batched, differentiable Warp simulator of the creature (`sandbox.sim`), Pareto-frontier
 Differential Evolution of its neural controller (`sandbox.pde`), gradient fine-tuning hybrids
-(`sandbox.hybrid`) and meshcat gait viewing (`sandbox.viewer`).
+(`sandbox.methods`) and meshcat gait viewing (`sandbox.viewer`).
 """
 
 __version__ = "0.1.0"

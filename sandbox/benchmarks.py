@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import os
 import pathlib
 import sys
@@ -28,21 +27,24 @@ import time
 
 import numpy as np
 
-from sandbox import pde
+from sandbox import io, pde
 from sandbox.errors import UsageError
+from sandbox.methods.pde import PDE
+from sandbox.methods.random_search import RANDOM_SEARCH_KEY
 
-RANDOM_SEARCH_KEY = 0x52414E44  # "RAND": the random-search stream is SeedSequence([key, seed])
 RANDOM_COUNT = 600  # the issue's "600 random genomes"
 
 
 def random_search(seed: int, count: int, steps: int, sim, threads: int, hidden_max: int = 15) -> np.ndarray:
-    """Distances [m] (count,) of `count` genomes from the paper's initial distribution (0 if invalid)."""
-    from sandbox.genome import Genomes
-    from sandbox.rollout import evaluate_genomes
+    """Distances [m] (count,) of `count` genomes from the paper's initial distribution (0 if invalid):
+    one generation of the random-search method (`sandbox.methods.random_search`), in draw order."""
+    from sandbox.driver import Evaluator, run
+    from sandbox.methods import RandomSearch
+    from sandbox.termination import MaxGenerations
 
-    rng = np.random.default_rng(np.random.SeedSequence([RANDOM_SEARCH_KEY, seed]))
-    scores = evaluate_genomes(Genomes.random(rng, count, hidden_max), steps=steps, sim=sim, threads=threads)
-    return np.where(scores.valid, scores.distance, 0.0)
+    final = run(RandomSearch(count, hidden_max, seed), Evaluator(steps=steps, sim=sim, threads=threads),
+                MaxGenerations(1), seed)
+    return np.array(final.method_state.distances)
 
 
 class TimedEvaluator:
@@ -59,14 +61,35 @@ class TimedEvaluator:
             self.seconds += time.perf_counter() - start
 
 
+class TimedPDE(PDE):
+    """PDE that adds up the wall time of its own ask and tell: the algorithm's bookkeeping."""
+
+    seconds = 0.0
+
+    def ask(self, rng, state):
+        start = time.perf_counter()
+        try:
+            return super().ask(rng, state)
+        finally:
+            self.seconds += time.perf_counter() - start
+
+    def tell(self, rng, state, X, scores, evaluator):
+        start = time.perf_counter()
+        try:
+            return super().tell(rng, state, X, scores, evaluator)
+        finally:
+            self.seconds += time.perf_counter() - start
+
+
 def one_seed(config, seed: int, out_dir: pathlib.Path, random_count: int) -> dict:
     """One PDE run and its random-search baselines; a row of the per-seed table."""
     from sandbox.evolve import evolve, simulator_evaluator
 
     config = dataclasses.replace(config, pde=dataclasses.replace(config.pde, seed=seed))
     evaluator = TimedEvaluator(simulator_evaluator(config)[0])
+    method = TimedPDE(config.pde)
     start, cpu = time.perf_counter(), time.process_time()
-    result = evolve(config, evaluator, out_dir=out_dir)
+    result = evolve(config, evaluator, out_dir=out_dir, method=method)
     total, cpu = time.perf_counter() - start, time.process_time() - cpu
     run = result.run
     sims = run["evaluations"]
@@ -83,7 +106,7 @@ def one_seed(config, seed: int, out_dir: pathlib.Path, random_count: int) -> dic
         f"random_{random_count}_best": float(random[:random_count].max()),
         "run_seconds": run["wall_seconds"],
         "simulation_seconds": evaluator.seconds,
-        "bookkeeping_seconds": run["wall_seconds"] - evaluator.seconds,
+        "bookkeeping_seconds": method.seconds,  # PDE's ask and tell; the rest of run_seconds is the driver's
         "write_seconds": total - run["wall_seconds"],
         "cpu_seconds": cpu,  # of this process, all threads, the writing included: less load-sensitive
         "random_seconds": time.perf_counter() - start,
@@ -116,7 +139,7 @@ def spread(values) -> dict:
 def evolve_vs_random(config, seeds: list[int], out_dir: pathlib.Path, random_count: int = RANDOM_COUNT,
                      log=None) -> dict:
     from sandbox.genome import Genomes
-    from sandbox.rollout import evaluate_genomes, versions
+    from sandbox.rollout import evaluate_genomes
 
     source = source_state()  # before the runs: the code they ran
     start = time.perf_counter()  # the warm-up: kernels loaded or compiled once, outside every run
@@ -142,7 +165,7 @@ def evolve_vs_random(config, seeds: list[int], out_dir: pathlib.Path, random_cou
         "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,  # others' CPU use
         "source": source,
         "source_changed_during_run": source_state() != source,  # someone edited the code meanwhile
-        "versions": versions(),
+        "versions": io.versions(),
     }
 
 
@@ -181,12 +204,14 @@ def report(result: dict) -> str:
 
 
 def add_evolve_vs_random_arguments(parser: argparse.ArgumentParser) -> None:
+    d = pde.PDEConfig()
     parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
     parser.add_argument("--first-seed", type=int, default=0, help="start the seeds here (default 0)")
-    parser.add_argument("--population", type=int, default=30, help="M (default 30, the paper's)")
-    parser.add_argument("--generations", type=int, default=20, help="evaluated populations (default 20)")
-    parser.add_argument("--crossover", type=float, default=0.2, help="CR (default 0.2)")
-    parser.add_argument("--mutation", type=float, default=0.1, help="MR (default 0.1)")
+    parser.add_argument("--population", type=int, default=d.population, help=f"M (default {d.population}, the paper's)")
+    parser.add_argument("--generations", type=int, default=d.generations,
+                        help=f"evaluated populations (default {d.generations})")
+    parser.add_argument("--crossover", type=float, default=d.crossover, help=f"CR (default {d.crossover})")
+    parser.add_argument("--mutation", type=float, default=d.mutation, help=f"MR (default {d.mutation})")
     parser.add_argument("--steps", type=int, default=500, help="control steps per rollout (default 500)")
     parser.add_argument("--random-count", type=int, default=RANDOM_COUNT,
                         help="the second random-search budget (default 600, the issue's)")
@@ -201,15 +226,14 @@ def run_evolve_vs_random(args: argparse.Namespace) -> int:
     if args.seeds < 1 or args.first_seed < 0 or args.random_count < 1:
         raise UsageError("--seeds and --random-count must be >= 1 and --first-seed >= 0")
     out_dir = pathlib.Path(args.out)
-    if out_dir.exists() and any(out_dir.iterdir()):
-        raise UsageError(f"output {out_dir} already exists and is not empty")
+    io.check_output_dir(out_dir)
     config = EvolveConfig(pde=pde.PDEConfig(population=args.population, generations=args.generations,
                                             crossover=args.crossover, mutation=args.mutation),
                           steps=args.steps, threads=args.threads, sim=SimConfig())
     print(header(args.random_count), flush=True)
     result = evolve_vs_random(config, list(range(args.first_seed, args.first_seed + args.seeds)), out_dir,
                               args.random_count, log=lambda line: print(line, flush=True))
-    (out_dir / "benchmark.json").write_text(json.dumps(result, sort_keys=True, indent=2) + "\n")
+    io.write_json(out_dir / "benchmark.json", result)
     print(report(result))
     print(f"wrote {out_dir / 'benchmark.json'}")
     return 0

@@ -1,46 +1,53 @@
-"""The honest comparison: pure PDE against its gradient hybrids, same budget, several seeds.
+"""The honest comparison: evolution methods at the same budget, several seeds.
 
     result = compare(CompareConfig(methods=("pde", "lamarckian"), seeds=3), out_dir="cmp")
 
-Every (method, seed) cell runs `sandbox.hybrid.run` with the same budget of creature-steps (a
-forward step costs 1, a differentiated step `grad_cost`: the measured ratio of a taped
-forward+backward rollout to a plain forward one, `sandbox bench --grad`, measured once per DIR and
-recorded). Its final controllers are then re-scored in the same unsmoothed 500-step forward
-simulation (this scoring is not charged to the budget: every method gets it alike).
+Every (method, seed) cell runs `sandbox.driver.run` with a method from the registry
+(`sandbox.methods.METHODS`: pure PDE, its Lamarckian and Baldwinian hybrids, random search, and
+whatever is added there) and the same budget of creature-steps (`CreatureStepBudget`: a forward
+step costs 1, a differentiated step `grad_cost`, the measured ratio of a taped forward+backward
+rollout to a plain forward one, `sandbox bench --grad`, measured once per DIR and recorded). Its
+final controllers are then re-scored in the same unsmoothed `steps`-step forward simulation (this
+scoring is not charged to the budget: every method gets it alike).
 
 DIR/settings.json           the CompareConfig, grad_cost and versions; a re-run must match it
 DIR/cells/METHOD-SEED.json  one finished cell: front, hypervolume, best distance, spread, cost,
                             wall time, history; written atomically, so a re-run skips it
 DIR/compare.json            the summary: per method median and IQR, hypervolume-vs-budget curves,
-                            two-sided Mann-Whitney U of each hybrid against pure PDE
+                            two-sided Mann-Whitney U of each method against pure PDE
 DIR/compare.md              the summary as a Markdown table
 DIR/hypervolume_vs_budget.png, DIR/final_metrics.png
+DIR is locked while a comparison runs in it (`sandbox.io.DirectoryLock`).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
-import os
 import pathlib
-import tempfile
 import time
 
 import numpy as np
 
-from sandbox import hybrid, pde
+from sandbox import io, pde
 from sandbox.config import SimConfig
+from sandbox.driver import Evaluator, run as drive
 from sandbox.errors import UsageError
 from sandbox.finetune import FinetuneConfig
-from sandbox.pareto import hypervolume_2d, non_dominated
+from sandbox.methods import METHODS, method_class
+from sandbox.methods.tuning import TuningConfig
+from sandbox.pareto import HV_REF, hypervolume_2d, non_dominated
+from sandbox.termination import CreatureStepBudget
 
 METRICS = ("hypervolume", "best_distance", "front_spread", "simulations", "wall_seconds")
 PAPER_BUDGET = 600 * 500  # the paper's 600 simulations of 500 steps, in creature-steps
+MAX_STEPS = 1_000_000  # an episode longer than this (4.6 simulated hours) is a typo, not a study
+HISTORY_FIELDS = ("generation", "spent", "hypervolume", "best_distance", "wall_seconds")
 
 
 @dataclasses.dataclass(frozen=True)
 class CompareConfig:
-    methods: tuple[str, ...] = hybrid.STRATEGIES
+    methods: tuple[str, ...] = ("pde", "lamarckian", "baldwinian")  # keys of sandbox.methods.METHODS
     seeds: int = 10  # seeds 0 .. seeds-1, >= 1
     budget: float = PAPER_BUDGET  # [creature-steps] per run
     population: int = 30  # M (paper: 30)
@@ -54,13 +61,16 @@ class CompareConfig:
     sim: SimConfig = SimConfig()
 
     def __post_init__(self):
-        bad = [m for m in self.methods if m not in hybrid.STRATEGIES]
-        if bad or not self.methods:
-            raise UsageError(f"methods must be some of {', '.join(hybrid.STRATEGIES)}, not {','.join(self.methods)}")
-        if self.seeds < 1 or self.budget <= 0 or self.steps < 1:
-            raise UsageError("seeds, budget and steps must be positive")
-        if self.grad_cost is not None and not self.grad_cost > 0:
-            raise UsageError(f"grad_cost must be positive, not {self.grad_cost}")
+        if not self.methods:
+            raise UsageError(f"methods must be some of {', '.join(METHODS)}")
+        for name in self.methods:
+            method_class(name)
+        if self.seeds < 1:
+            raise UsageError(f"seeds must be >= 1, not {self.seeds}")
+        if not 1 <= self.steps <= MAX_STEPS:
+            raise UsageError(f"steps must be in [1, {MAX_STEPS}], not {self.steps}")
+        CreatureStepBudget(self.budget, 1.0 if self.grad_cost is None else self.grad_cost)  # checks both
+        TuningConfig(tune_count=self.tune_count, every=self.every, finetune=self.finetune)
         pde.PDEConfig(population=self.population, crossover=self.crossover, mutation=self.mutation)
 
     def to_dict(self) -> dict:
@@ -79,109 +89,103 @@ class CompareConfig:
 
 def measure_grad_cost(sim: SimConfig, steps: int) -> dict:
     """forward+backward / forward wall time of one genome's rollout (`sandbox bench --grad`)."""
-    from sandbox.commands.bench import bench_gradient
+    from sandbox.timing import bench_gradient
 
     figures = bench_gradient(sim, steps, repeats=3)
     return {"grad_cost": float(figures["forward_backward_over_forward"]), "bench": figures}
 
 
-def run_cell(config: CompareConfig, method: str, seed: int, grad_cost: float, threads: int = 1) -> dict:
+def run_cell(config: CompareConfig, method_name: str, seed: int, grad_cost: float, threads: int = 1) -> dict:
     """One method and seed: run under the budget, re-score the final controllers, summarise."""
     from sandbox.rollout import evaluate_genomes
 
     start = time.perf_counter()
-    hcfg = hybrid.HybridConfig(strategy=method, tune_count=config.tune_count, every=config.every,
-                               finetune=config.finetune)
-    pcfg = pde.PDEConfig(population=config.population, crossover=config.crossover, mutation=config.mutation, seed=seed)
-    state, history = hybrid.run(hcfg, pcfg, config.budget, grad_cost, config.sim, config.steps, threads=threads)
+    method = method_class(method_name).build(config, seed)
+    budget = CreatureStepBudget(config.budget, grad_cost)
+    final = drive(method, Evaluator(steps=config.steps, sim=config.sim, threads=threads), budget, seed)
     wall = time.perf_counter() - start
-    X = hybrid.controllers(state)
+    X = method.controllers(final.method_state)
     ordinary = config.sim.replace(contact_smoothing=0.0)
-    distance = evaluate_genomes(X, steps=500, sim=ordinary, threads=threads).distance
+    distance = evaluate_genomes(X, steps=config.steps, sim=ordinary, threads=threads).distance
     F = pde.objectives(distance, X.hidden_units)
     front = non_dominated(F)
     order = np.flatnonzero(front)[np.argsort(F[front, 1], kind="stable")]
-    spent = state.spent(grad_cost)
+    spent = budget.cost(final.spent.forward_steps, final.spent.differentiated_steps)
+    counters = {"tuned": 0, "improved": 0, **method.counters(final.method_state)}
+    history = [{**{k: h[k] for k in HISTORY_FIELDS if k in h},
+                "spent": budget.cost(h["forward_steps"], h["differentiated_steps"])} for h in final.history]
     return {
-        "method": method, "seed": seed,
+        "method": method_name, "seed": seed,
         "front": [{"hidden_units": int(X.hidden_units[k]), "distance": float(distance[k])} for k in order],
-        "hypervolume": hypervolume_2d(F, hybrid.HV_REF),
+        "hypervolume": hypervolume_2d(F, HV_REF),
         "best_distance": float(distance.max()),
         "front_spread": int(len(set(X.hidden_units[front].tolist()))),
-        "simulations": spent / config.steps,  # budget spent, in 500-step-simulation equivalents
-        "evaluations": len(state.pde.records),  # genomes evaluated by the ordinary simulation
-        "tuned": state.tuned,
-        "improved": state.improved,
-        "generations": state.pde.generation,
+        "simulations": spent / config.steps,  # budget spent, in `steps`-step-simulation equivalents
+        "evaluations": counters["evaluations"],  # genomes evaluated by the ordinary simulation
+        "tuned": counters["tuned"],
+        "improved": counters["improved"],
+        "generations": counters["generations"],
         "spent": spent, "budget": config.budget, "grad_cost": grad_cost,
-        "forward_steps": state.forward_steps, "differentiated_steps": state.differentiated_steps,
+        "forward_steps": final.spent.forward_steps, "differentiated_steps": final.spent.differentiated_steps,
         "wall_seconds": wall,
-        "history": history,
+        "history": [{k: h[k] for k in HISTORY_FIELDS} for h in history],
     }
-
-
-def write_json(path: pathlib.Path, data) -> None:
-    """Atomically: a temporary sibling, then a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-")
-    try:
-        with os.fdopen(fd, "w") as handle:
-            handle.write(json.dumps(data, indent=2, sort_keys=True) + "\n")
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def _settings(config: CompareConfig, out: pathlib.Path) -> dict:
     """Load DIR/settings.json (checking it matches) or measure grad_cost and write it."""
-    from sandbox.rollout import versions
-
     path = out / "settings.json"
     if path.exists():
-        saved = json.loads(path.read_text())
-        if saved["result_settings"] != json.loads(json.dumps(config.result_settings())):
+        saved = io.read_json(path, "comparison settings")
+        if not isinstance(saved, dict) or not {"result_settings", "grad_cost"} <= set(saved):
+            raise UsageError(f"comparison settings {path} are incomplete; use a new --out")
+        if saved["result_settings"] != json.loads(io.to_json(config.result_settings())):
             raise UsageError(f"{out} holds a comparison with other settings; use a new --out")
         if config.grad_cost is not None and config.grad_cost != saved["grad_cost"]:
             raise UsageError(f"{out} was run with grad_cost {saved['grad_cost']}, not {config.grad_cost}")
         return saved
+    if any(p.name != ".lock" for p in out.iterdir()):
+        raise UsageError(f"output {out} is not empty and holds no comparison (no settings.json)")
     measured = {"grad_cost": config.grad_cost, "bench": None} if config.grad_cost else measure_grad_cost(config.sim, config.steps)
     saved = {"config": config.to_dict(), "result_settings": config.result_settings(), **measured,
              "grad_cost_source": "given" if config.grad_cost else "measured (sandbox bench --grad)",
-             "versions": versions()}
-    write_json(path, saved)
+             "versions": io.versions()}
+    io.write_json(path, saved)
     return saved
+
+
+def _load_cell(path: pathlib.Path, method: str, seed: int) -> dict:
+    cell = io.read_json(path, "comparison cell")
+    if not isinstance(cell, dict) or cell.get("method") != method or cell.get("seed") != seed:
+        raise UsageError(f"comparison cell {path} does not hold method {method} seed {seed}; remove it to rerun it")
+    return cell
 
 
 def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None) -> dict:
     """Run (or resume) every cell, then write the summary files; returns compare.json's content."""
     out = pathlib.Path(out_dir)
-    settings = _settings(config, out)
-    cells = []
-    for seed in range(config.seeds):
-        for method in config.methods:
-            path = out / "cells" / f"{method}-{seed}.json"
-            if path.exists():
-                cell, skipped = json.loads(path.read_text()), True
-            else:
-                cell, skipped = run_cell(config, method, seed, settings["grad_cost"], threads), False
-                write_json(path, cell)
-            cells.append(cell)
-            if progress is not None:
-                progress(cell, skipped)
-    summary = summarize(cells, config, settings)
-    write_json(out / "compare.json", summary)
-    _write_text(out / "compare.md", markdown(summary))
-    plot(summary, cells, out)
+    io.check_output_dir(out, allow_existing=True)
+    with io.DirectoryLock(out):
+        settings = _settings(config, out)
+        if any(method_class(m).uses_gradients for m in config.methods):
+            import torch  # noqa: F401  (imported before the cells, so no cell's wall time includes it)
+        cells = []
+        for seed in range(config.seeds):
+            for method in config.methods:
+                path = out / "cells" / f"{method}-{seed}.json"
+                if path.exists():
+                    cell, skipped = _load_cell(path, method, seed), True
+                else:
+                    cell, skipped = run_cell(config, method, seed, settings["grad_cost"], threads), False
+                    io.write_json(path, cell)
+                cells.append(cell)
+                if progress is not None:
+                    progress(cell, skipped)
+        summary = summarize(cells, config, settings)
+        io.write_json(out / "compare.json", summary)
+        io.write_text(out / "compare.md", markdown(summary))
+        plot(summary, cells, out)
     return summary
-
-
-def _write_text(path: pathlib.Path, text: str) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-")
-    with os.fdopen(fd, "w") as handle:
-        handle.write(text)
-    os.replace(tmp, path)
 
 
 def budget_curve(cells: list[dict], grid: np.ndarray) -> dict:
@@ -247,7 +251,8 @@ def markdown(summary: dict) -> str:
     counts = [f"{m} {sum(c['improved'] for c in g)} of {sum(c['tuned'] for c in g)}"
               for m, g in tuned.items() if g and all(c["improved"] is not None for c in g)]
     if counts:
-        lines += ["", "Fine-tunings that raised the 500-step distance: " + ", ".join(counts) + "."]
+        steps = summary["settings"]["config"]["steps"]
+        lines += ["", f"Fine-tunings that raised the {steps}-step distance: " + ", ".join(counts) + "."]
     if summary["mann_whitney_vs_pde"]:
         lines += ["", "Two-sided Mann-Whitney U against pde (p):", "",
                   "| method | hypervolume | best distance | wall time |", "|---|---|---|---|"]
@@ -259,33 +264,24 @@ def markdown(summary: dict) -> str:
 
 
 def plot(summary: dict, cells: list[dict], out: pathlib.Path) -> None:
-    import matplotlib
+    from matplotlib.figure import Figure  # no pyplot: a notebook keeps its own backend
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(6, 4))
+    fig = Figure(figsize=(6, 4))
+    ax = fig.add_subplot()
     for m, curve in summary["hypervolume_vs_budget"].items():
         x = np.array(curve["budget"]) / summary["settings"]["config"]["steps"]
         ax.plot(x, curve["median"], label=m)
         ax.fill_between(x, curve["q1"], curve["q3"], alpha=0.2)
-    ax.set_xlabel("budget spent [500-step simulation equivalents]")
+    ax.set_xlabel(f"budget spent [{summary['settings']['config']['steps']}-step simulation equivalents]")
     ax.set_ylabel("hypervolume (median, IQR)")
     ax.legend()
     fig.tight_layout()
-    _save_png(fig, out / "hypervolume_vs_budget.png")
-    fig, axes = plt.subplots(1, 3, figsize=(10, 3.5))
-    for ax, metric in zip(axes, ("hypervolume", "best_distance", "wall_seconds")):
+    io.save_figure(fig, out / "hypervolume_vs_budget.png")
+    fig = Figure(figsize=(10, 3.5))
+    for k, metric in enumerate(("hypervolume", "best_distance", "wall_seconds")):
+        ax = fig.add_subplot(1, 3, k + 1)
         ax.boxplot([summary["summary"][m][metric]["values"] for m in summary["methods"]])
         ax.set_xticks(range(1, len(summary["methods"]) + 1), summary["methods"])
         ax.set_title(metric)
     fig.tight_layout()
-    _save_png(fig, out / "final_metrics.png")
-    plt.close("all")
-
-
-def _save_png(fig, path: pathlib.Path) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=100)
-    os.replace(tmp, path)
+    io.save_figure(fig, out / "final_metrics.png")

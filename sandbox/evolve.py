@@ -1,4 +1,4 @@
-"""One PDE run: drive `sandbox.pde` ask/tell for `generations` generations and write the run directory.
+"""One PDE run: `sandbox.driver.run` with the PDE method for G generations, and its run directory.
 
 DIR/run.json        config (every setting, the simulator's included), front, history, evaluations,
                     wall_seconds, versions; keys sorted, so one seed gives one file apart from
@@ -7,7 +7,13 @@ DIR/genomes/        the final population, one `<id>.npz` genome file each
 DIR/evaluations.csv one row per simulated individual: generation, id, parent_ids (space-separated
                     alpha_1 alpha_2 alpha_3), hidden_units, distance, valid, survived (into the
                     next generation; for the last one: would survive)
-DIR is built in a temporary sibling and renamed at the end, so an interrupted run leaves no DIR.
+DIR/front.png       the final front and the best distance over generations
+
+Nothing is lost to an interruption. DIR is built in a hidden sibling, `.DIR.partial`, locked
+while a process works on it (a second command on the same DIR fails at once, naming the holder),
+with a checkpoint after every generation (the whole run state, random generator included). Run
+the same command again after Ctrl-C or kill -9 and it continues from the last checkpoint to the
+same files, byte for byte apart from `wall_seconds`; when complete, the sibling is renamed to DIR.
 The simulator is imported only when no evaluator is given, so tests can drive a fake one.
 
 Counting generations. `generations` G is the number of evaluated populations, the random initial
@@ -25,26 +31,25 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import json
+import io as text_io
 import os
 import pathlib
-import platform
+import pickle
 import shutil
-import tempfile
-import time
 from collections.abc import Callable
-from importlib import metadata
 
 import numpy as np
 
-import sandbox
-from sandbox import pde
+from sandbox import io, pde
+from sandbox.driver import Evaluator, RunState, run as drive
 from sandbox.errors import UsageError
 from sandbox.genome import save_genome
-from sandbox.pareto import hypervolume_2d
+from sandbox.methods.pde import PDE
+from sandbox.termination import MaxGenerations
 
-HV_REF = (0.0, 16.0)  # (distance 0 m, 16 hidden units), minimised form of the reference point
 CSV_FIELDS = ("generation", "id", "parent_ids", "hidden_units", "distance", "valid", "survived")
+HISTORY_FIELDS = ("generation", "front_size", "best_distance", "hypervolume", "evaluations")  # run.json's
+CHECKPOINT = "checkpoint.pkl"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -68,71 +73,91 @@ class RunResult:
     out_dir: pathlib.Path | None  # where it was written, if anywhere
 
 
-Evaluator = Callable[[object], object]  # Genomes -> object with .distance (n,) and .valid (n,)
-
-
-def simulator_evaluator(config: EvolveConfig) -> tuple[Evaluator, dict]:
+def simulator_evaluator(config: EvolveConfig) -> tuple[Callable, dict]:
     """The batched simulator as an evaluator, and its settings for run.json."""
     from sandbox.config import SimConfig
-    from sandbox.rollout import evaluate_genomes
 
     sim = config.sim if config.sim is not None else SimConfig()
-    return (lambda X: evaluate_genomes(X, steps=config.steps, sim=sim, threads=config.threads)), sim.to_dict()
+    return Evaluator(steps=config.steps, sim=sim, threads=config.threads), sim.to_dict()
 
 
-def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Evaluator | None = None,
-           progress: Callable[[dict], None] | None = None, out_dir: str | os.PathLike | None = None) -> RunResult:
-    """Run PDE; `progress(info)` is called after every generation; write `out_dir` if given."""
+def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = None,
+           progress: Callable[[dict], None] | None = None, out_dir: str | os.PathLike | None = None,
+           method: PDE | None = None) -> RunResult:
+    """Run PDE; `progress(info)` is called after every generation; write (or resume) `out_dir` if given.
+    `method` replaces `PDE(config.pde)` by a variant with the same state (benchmarks time one)."""
     if isinstance(config, pde.PDEConfig):
         config = EvolveConfig(pde=config)
-    out_dir = None if out_dir is None else pathlib.Path(out_dir)
-    if out_dir is not None:
-        check_output_dir(out_dir)  # before the run, not after minutes of simulation
     if evaluator is None:
         evaluator, sim_dict = simulator_evaluator(config)
     else:
         sim_dict = config.sim.to_dict() if config.sim is not None else None
-    start = time.perf_counter()
-    state, history = _run(config.pde, evaluator, progress)
-    run = {
-        "config": {"pde": dataclasses.asdict(config.pde), "steps": config.steps, "threads": config.threads,
-                   "sim": sim_dict},
-        "front": _front(state),
-        "history": history,
-        "evaluations": len(state.records),
-        "wall_seconds": time.perf_counter() - start,
-        "versions": _versions(),
-    }
-    if out_dir is not None:
-        write_run(out_dir, run, state)
-    return RunResult(state=state, run=run, out_dir=out_dir)
+    if not isinstance(evaluator, Evaluator):  # a bare callable (a fake, a timer): give it the episode's settings
+        evaluator = Evaluator(steps=config.steps, sim=config.sim, threads=config.threads, evaluate=evaluator)
+    run_config = {"pde": dataclasses.asdict(config.pde), "steps": config.steps, "threads": config.threads,
+                  "sim": sim_dict}
+    if out_dir is None:
+        return _evolve(config, method, evaluator, run_config, progress, None, None)
+    out_dir = pathlib.Path(out_dir)
+    io.check_output_dir(out_dir)  # before the run, not after minutes of simulation
+    partial = partial_dir(out_dir)
+    io.check_output_dir(partial, allow_existing=True)
+    with io.DirectoryLock(partial):
+        resume = _load_checkpoint(partial, run_config)
+        result = _evolve(config, method, evaluator, run_config, progress, partial, resume)
+        _write_files(partial, result.run, result.state, figure=True)
+        io.check_output_dir(out_dir)
+        (partial / CHECKPOINT).unlink(missing_ok=True)
+        os.rename(partial, out_dir)  # the lock file moves with it; removed below, released on exit
+        (out_dir / ".lock").unlink(missing_ok=True)
+    result.out_dir = out_dir
+    return result
 
 
-def _run(config: pde.PDEConfig, evaluator: Evaluator, progress) -> tuple[pde.PDEState, list[dict]]:
-    rng = np.random.default_rng(config.seed)
-    state, history = pde.init(config, rng), []
-    for generation in range(config.generations):
-        X = pde.ask(rng, state)
-        # when every member is non-dominated nothing is deleted, so there is nothing to simulate
-        scores = evaluator(X) if len(X) else pde.Scores(np.zeros(0), np.zeros(0, bool))
-        if np.shape(scores.distance) != (len(X),) or np.shape(scores.valid) != (len(X),):
-            raise ValueError(f"the evaluator must return distance and valid of shape ({len(X)},)")
-        state = pde.tell(state, X, scores)
-        history.append(_history_entry(generation, state))
+def partial_dir(out_dir: pathlib.Path) -> pathlib.Path:
+    return out_dir.parent / f".{out_dir.name}.partial"
+
+
+def _evolve(config, method, evaluator, run_config, progress, partial, resume) -> RunResult:
+    def report(state: RunState):
         if progress is not None:
-            progress({**history[-1], "generations": config.generations, "survivors": int(state.survived.sum())})
-    return state, history
+            progress({**_run_history(state.history[-1]), "generations": config.pde.generations,
+                      "survivors": int(state.method_state.survived.sum())})
 
+    def checkpoint(state: RunState):
+        io.write_bytes(partial / CHECKPOINT, pickle.dumps({"config": run_config, "run": state}))
 
-def _history_entry(generation: int, state: pde.PDEState) -> dict:
-    F = pde.state_objectives(state)
-    return {
-        "generation": generation,
-        "front_size": int(pde.front_mask(state).sum()),
-        "best_distance": float(state.distance.max()),
-        "hypervolume": hypervolume_2d(F, HV_REF),
-        "evaluations": len(state.records),
+    final = drive(method or PDE(config.pde), evaluator, MaxGenerations(config.pde.generations), config.pde.seed,
+                  progress=report, checkpoint=checkpoint if partial is not None else None, resume=resume)
+    state = final.method_state
+    run = {
+        "config": run_config,
+        "front": _front(state),
+        "history": [_run_history(h) for h in final.history],
+        "evaluations": final.evaluations,
+        "wall_seconds": final.wall_seconds,
+        "versions": io.versions(),
     }
+    return RunResult(state=state, run=run, out_dir=None)
+
+
+def _run_history(entry: dict) -> dict:
+    return {k: entry[k] for k in HISTORY_FIELDS}
+
+
+def _load_checkpoint(partial: pathlib.Path, run_config: dict) -> RunState | None:
+    path = partial / CHECKPOINT
+    if not path.exists():
+        shutil.rmtree(partial / "genomes", ignore_errors=True)  # left by a kill during the final write
+        return None
+    try:
+        saved = pickle.loads(path.read_bytes())
+    except Exception as exc:  # a checkpoint is written atomically, so this is someone else's file
+        raise UsageError(f"cannot resume from {path}: {exc}; remove {partial} to start afresh") from None
+    if saved.get("config") != run_config:
+        raise UsageError(f"{partial} holds an interrupted run with other settings; run the same command to "
+                         f"resume it, or remove {partial}")
+    return saved["run"]
 
 
 def genome_path(genome_id: int) -> str:
@@ -161,44 +186,43 @@ def summary(run: dict) -> dict:
     }
 
 
-def _versions() -> dict:
-    def version(dist):
-        try:
-            return metadata.version(dist)
-        except metadata.PackageNotFoundError:
-            return None
-
-    return {"package": sandbox.__version__, "warp": version("warp-lang"), "numpy": np.__version__,
-            "python": platform.python_version()}
+def write_run(out_dir: str | os.PathLike, run: dict, state: pde.PDEState, figure: bool = False) -> None:
+    """Write DIR atomically: everything into a temporary sibling, then one rename. `figure` adds
+    front.png (about 0.2 s of matplotlib, which a sweep of hundreds of runs may not want)."""
+    with io.atomic_dir(out_dir) as tmp:
+        _write_files(tmp, run, state, figure)
 
 
-def check_output_dir(out_dir: pathlib.Path) -> None:
-    """A run goes into a new or empty directory; rename(2) replaces an empty one."""
-    if out_dir.exists() and (not out_dir.is_dir() or any(out_dir.iterdir())):
-        raise UsageError(f"output {out_dir} already exists and is not an empty directory")
+def _write_files(directory: pathlib.Path, run: dict, state: pde.PDEState, figure: bool) -> None:
+    for k, genome_id in enumerate(state.ids):
+        save_genome(directory / genome_path(int(genome_id)), state.X, k)
+    io.write_text(directory / "evaluations.csv", _csv_text(state.records))
+    if figure:
+        io.save_figure(evolution_figure(run), directory / "front.png")
+    io.write_json(directory / "run.json", run)
 
 
-def write_run(out_dir: str | os.PathLike, run: dict, state: pde.PDEState) -> None:
-    """Write DIR atomically: everything into a temporary sibling, then one rename."""
-    out_dir = pathlib.Path(out_dir)
-    check_output_dir(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = pathlib.Path(tempfile.mkdtemp(dir=out_dir.parent, prefix=f".{out_dir.name}.tmp-"))
-    try:
-        for k, genome_id in enumerate(state.ids):
-            save_genome(tmp / genome_path(int(genome_id)), state.X, k)
-        _write_csv(tmp / "evaluations.csv", state.records)
-        (tmp / "run.json").write_text(json.dumps(run, sort_keys=True, indent=2) + "\n")
-        os.rename(tmp, out_dir)
-    except BaseException:  # Ctrl-C included: no half-written DIR, no temporary left behind
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+def _csv_text(records) -> str:
+    handle = text_io.StringIO(newline="")
+    writer = csv.DictWriter(handle, fieldnames=CSV_FIELDS)
+    writer.writeheader()
+    for record in records:
+        writer.writerow({**record, "parent_ids": " ".join(str(p) for p in record["parent_ids"]),
+                         "valid": int(record["valid"]), "survived": int(record["survived"])})
+    return handle.getvalue()
 
 
-def _write_csv(path: pathlib.Path, records) -> None:
-    with open(path, "w", newline="") as handle:
-        writer = csv.DictWriter(handle, fieldnames=CSV_FIELDS)
-        writer.writeheader()
-        for record in records:
-            writer.writerow({**record, "parent_ids": " ".join(str(p) for p in record["parent_ids"]),
-                             "valid": int(record["valid"]), "survived": int(record["survived"])})
+def evolution_figure(run: dict):
+    """The final front (distance against hidden units) and the best distance over generations."""
+    import matplotlib.figure
+
+    fig = matplotlib.figure.Figure(figsize=(9, 3.5))  # no pyplot: leaves a notebook's backend alone
+    front, history = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
+    members = sorted(run["front"], key=lambda m: m["hidden_units"])
+    front.step([m["hidden_units"] for m in members], [m["distance"] for m in members], "o-", where="post")
+    front.set(xlabel="active hidden units", ylabel=f"distance in {run['config']['steps']} steps [m]",
+              title=f"final front ({len(members)} members)")
+    history.plot([h["generation"] for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")
+    history.set(xlabel="generation", ylabel="best distance [m]", title="best distance")
+    fig.tight_layout()
+    return fig

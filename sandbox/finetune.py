@@ -135,3 +135,15 @@ def _sanitize_and_clip(grads, clip: float | None, non_finite: list) -> np.ndarra
     reported = norm.double().numpy().copy()
     reported[bad.numpy() > 0] = np.nan
     return reported
+
+
+def planned_cost(config: FinetuneConfig, count: int) -> tuple[int, int]:
+    """(forward, differentiated) creature-steps that `finetune` spends on `count` genomes whose
+    `before` is given: per iteration, the forward run to the last window start and every window on
+    the tape; then one forward `after` run. Equal to the counts it reports (a test checks)."""
+    from sandbox.gradients import window_starts
+
+    starts = window_starts(config.steps, config.horizon)
+    horizon = config.steps if len(starts) == 1 else config.horizon
+    forward = config.iterations * starts[-1] + (config.steps if config.iterations else 0)
+    return count * forward, count * config.iterations * len(starts) * horizon

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+HV_REF = (0.0, 16.0)  # hypervolume reference in F's minimised form: distance 0 m, 16 hidden units
 FILLS = ("one", "front")  # how step 2(b) tops the labelled set up to three; see `pde_survivors`
 
 

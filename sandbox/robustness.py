@@ -149,7 +149,7 @@ def write_results(out_dir, result: RobustnessResult, record: dict) -> None:
 
     import matplotlib.pyplot as plt  # no backend forced: a notebook that calls this keeps its own
 
-    from sandbox.evolve import check_output_dir
+    from sandbox.io import check_output_dir
 
     out_dir = pathlib.Path(out_dir)
     check_output_dir(out_dir)

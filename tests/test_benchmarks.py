@@ -18,9 +18,15 @@ def test_evolve_vs_random_gives_random_search_the_runs_own_budget(tmp_path, caps
         assert row["pde_best"] == max(m["distance"] for m in run["front"])
         # the same-budget sample is the first `simulations` of the 40, so it cannot do better
         assert row["random_same_best"] <= row["random_40_best"]
-        assert abs(row["simulation_seconds"] + row["bookkeeping_seconds"] - row["run_seconds"]) < 1e-9
+        # measured apart (time inside the simulator, inside PDE's ask and tell), so they fit in the run
+        assert 0 < row["simulation_seconds"] and 0 < row["bookkeeping_seconds"]
+        assert row["simulation_seconds"] + row["bookkeeping_seconds"] <= row["run_seconds"]
     assert set(result["summary"]["pde_best"]) == {"median", "q25", "q75", "iqr", "min", "max"}
-    assert "PDE beats random search" in capsys.readouterr().out
+    same = sum(r["pde_best"] > r["random_same_best"] for r in result["rows"])
+    at_40 = sum(r["pde_best"] > r["random_40_best"] for r in result["rows"])
+    assert result["pde_beats_random_same"] == same and result["pde_beats_random_40"] == at_40
+    assert (f"PDE beats random search (same simulations) in {same} of 2 seeds, random search (40) in {at_40} of 2"
+            in capsys.readouterr().out)
 
 
 def test_random_search_is_a_fixed_stream_of_the_papers_initial_distribution():

@@ -2,6 +2,8 @@
 
 import json
 
+import pytest
+
 from sandbox import cli
 from sandbox.compare import CompareConfig, compare
 from sandbox.finetune import FinetuneConfig
@@ -29,7 +31,7 @@ def test_each_method_stays_within_the_budget_and_the_summary_is_written(tmp_path
     counts = {m: (sum(c["improved"] for c in cells if c["method"] == m), sum(c["tuned"] for c in cells if c["method"] == m))
               for m in ("lamarckian", "baldwinian")}
     expected = ", ".join(f"{m} {improved} of {tuned}" for m, (improved, tuned) in counts.items())
-    assert f"Fine-tunings that raised the 500-step distance: {expected}." in (tmp_path / "cmp" / "compare.md").read_text()
+    assert f"Fine-tunings that raised the {TINY.steps}-step distance: {expected}." in (tmp_path / "cmp" / "compare.md").read_text()
 
 
 def test_a_rerun_skips_finished_cells_and_rejects_other_settings(tmp_path, capsys):
@@ -47,3 +49,70 @@ def test_bad_input_exits_non_zero_with_one_line(tmp_path, capsys):
     for bad in (["--methods", "pde,magic"], ["--seeds", "0"], ["--lr", "-1"]):
         assert cli.main(["compare", *bad, "--out", str(tmp_path / "x")]) == 2
         assert capsys.readouterr().err.count("\n") == 1
+
+
+def test_a_new_method_is_one_class_and_one_registry_line(tmp_path, monkeypatch):
+    """The proof that adding a method to `compare` needs nothing else: a toy 'mutate only' PDE."""
+    from sandbox import pde
+    from sandbox.methods import METHODS
+    from sandbox.methods.pde import PDE
+
+    class MutateOnly(PDE):  # crossover off: variation by mutation alone
+        name = "mutate_only"
+
+        @classmethod
+        def build(cls, settings, seed):
+            return cls(pde.PDEConfig(population=settings.population, crossover=0.0, mutation=0.5, seed=seed))
+
+    monkeypatch.setitem(METHODS, "mutate_only", MutateOnly)
+    config = CompareConfig(methods=("pde", "mutate_only", "random_search"), seeds=2, budget=600, population=4,
+                           steps=20, grad_cost=4.0)
+    summary = compare(config, tmp_path / "cmp")
+    assert summary["methods"] == ["pde", "mutate_only", "random_search"]
+    assert set(summary["mann_whitney_vs_pde"]) == {"mutate_only", "random_search"}
+    cells = {(c["method"], c["seed"]): c for c in summary["cells"]}
+    assert cells[("mutate_only", 0)]["front"] != cells[("pde", 0)]["front"]
+    for cell in summary["cells"]:
+        assert 0 < cell["simulations"] * config.steps <= config.budget
+
+
+def test_compare_rescores_with_the_configured_episode_length(tmp_path):
+    """Pure PDE's final population re-scored at the run's own 20 steps gives the run's own distances."""
+    config = CompareConfig(methods=("pde",), seeds=1, budget=400, population=4, steps=20, grad_cost=4.0)
+    compare(config, tmp_path / "cmp")
+    cell = json.loads((tmp_path / "cmp" / "cells" / "pde-0.json").read_text())
+    assert cell["best_distance"] == cell["history"][-1]["best_distance"]
+    assert cell["hypervolume"] == cell["history"][-1]["hypervolume"]
+
+
+@pytest.mark.parametrize("bad", [["--every", "0"], ["--tune-count", "0"], ["--budget", "nan"], ["--budget", "inf"],
+                                 ["--grad-cost", "inf"], ["--steps", "100000000"], ["--methods", ""]])
+def test_invalid_settings_are_refused_before_anything_is_written(tmp_path, capsys, bad):
+    assert cli.main(["compare", *bad, "--out", str(tmp_path / "x")]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+    assert not (tmp_path / "x").exists()
+
+
+def test_a_corrupt_settings_file_or_cell_is_a_one_line_error_naming_the_file(tmp_path, capsys):
+    args = ["compare", "--methods", "pde", "--seeds", "1", "--budget", "400", "--population", "4", "--steps", "20",
+            "--grad-cost", "4", "--out", str(tmp_path / "c")]
+    assert cli.main(args) == 0
+    cell = tmp_path / "c" / "cells" / "pde-0.json"
+    text = cell.read_text()
+    cell.write_text(text[: len(text) // 2])
+    capsys.readouterr()
+    assert cli.main(args) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "pde-0.json" in err
+    cell.write_text(text.replace('"seed": 0', '"seed": 5'))
+    assert cli.main(args) == 2 and "pde-0.json" in capsys.readouterr().err
+    (tmp_path / "c" / "settings.json").write_text("{")
+    assert cli.main(args) == 2 and "settings.json" in capsys.readouterr().err
+
+
+def test_a_foreign_non_empty_directory_is_refused(tmp_path, capsys):
+    (tmp_path / "c").mkdir()
+    (tmp_path / "c" / "notes.txt").write_text("mine")
+    assert cli.main(["compare", "--methods", "pde", "--seeds", "1", "--grad-cost", "4", "--out",
+                     str(tmp_path / "c")]) == 2
+    assert "no settings.json" in capsys.readouterr().err

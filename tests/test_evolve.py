@@ -2,6 +2,7 @@
 
 import csv
 import json
+import os
 
 import numpy as np
 import pytest
@@ -101,24 +102,58 @@ def test_same_seed_same_run_apart_from_wall_clock(tmp_path):
     assert other["front"] != a.run["front"]
 
 
-def test_interrupted_run_leaves_no_directory(tmp_path):
+def test_interrupted_run_leaves_no_directory_and_the_same_command_resumes_it(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         evolve(TINY, FakeEvaluator(interrupt_at=3), out_dir=tmp_path / "run")
-    assert list(tmp_path.iterdir()) == []
+    assert [p.name for p in tmp_path.iterdir()] == [".run.partial"]  # no DIR, only its checkpointed build
+    evaluator = FakeEvaluator()
+    resumed = evolve(TINY, evaluator, out_dir=tmp_path / "run")
+    assert evaluator.calls == TINY.generations - 2  # the two checkpointed generations are not redone
+    whole = evolve(TINY, FakeEvaluator(), out_dir=tmp_path / "whole")
+    for name in ("evaluations.csv", "run.json"):
+        a, b = ((d / name).read_text() for d in (resumed.out_dir, whole.out_dir))
+        strip = lambda text: [line for line in text.splitlines() if "wall_seconds" not in line]
+        assert strip(a) == strip(b)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run", "whole"]
 
 
-def test_interrupted_write_leaves_no_directory(tmp_path, monkeypatch):
+def test_a_resume_with_other_settings_is_refused(tmp_path):
+    with pytest.raises(KeyboardInterrupt):
+        evolve(TINY, FakeEvaluator(interrupt_at=3), out_dir=tmp_path / "run")
+    with pytest.raises(UsageError, match="other settings"):
+        evolve(pde.PDEConfig(population=8, generations=5, seed=2), FakeEvaluator(), out_dir=tmp_path / "run")
+
+
+def test_a_second_run_into_the_same_directory_fails_at_once(tmp_path):
+    from sandbox import io
+
+    with io.DirectoryLock(evolve_module.partial_dir(tmp_path / "run")):
+        evaluator = FakeEvaluator()
+        with pytest.raises(UsageError, match=f"in use by process {os.getpid()}"):
+            evolve(TINY, evaluator, out_dir=tmp_path / "run")
+        assert evaluator.calls == 0
+
+
+def test_interrupted_write_leaves_no_directory_and_a_rerun_completes_it(tmp_path, monkeypatch):
     calls = []
+    save = evolve_module.save_genome
 
     def save_then_interrupt(*args):
         calls.append(args)
         if len(calls) == 4:
             raise KeyboardInterrupt
+        save(*args)
 
     monkeypatch.setattr(evolve_module, "save_genome", save_then_interrupt)
     with pytest.raises(KeyboardInterrupt):
         evolve(TINY, FakeEvaluator(), out_dir=tmp_path / "run")
-    assert list(tmp_path.iterdir()) == []
+    assert not (tmp_path / "run").exists()
+    monkeypatch.setattr(evolve_module, "save_genome", save)
+    evaluator = FakeEvaluator()
+    evolve(TINY, evaluator, out_dir=tmp_path / "run")
+    assert evaluator.calls == 0  # every generation was checkpointed; only the files were missing
+    assert len(list((tmp_path / "run" / "genomes").glob("*.npz"))) == TINY.population
+    assert not list((tmp_path / "run").glob("*.pkl")) and not (tmp_path / "run" / ".lock").exists()
 
 
 def test_an_occupied_output_is_refused_before_simulating(tmp_path):
@@ -163,6 +198,8 @@ def test_cli_runs_and_prints_the_summary_as_json(tmp_path, capsys, fake_simulato
     assert run["config"]["pde"]["crossover"] == 0.5 and run["config"]["pde"]["step"] == "weight"
     assert run["config"]["sim"] == {"fake": True}
     assert captured.err.count("gen ") == 3  # one progress line per generation off a terminal
+    assert f"sandbox view {out} --member" in captured.err.splitlines()[-1]  # what it wrote, how to look
+    assert (out / "front.png").stat().st_size > 0
 
 
 @pytest.mark.parametrize("argv", [

@@ -29,7 +29,7 @@ def run(args) -> int:
     if args.threads < 1:
         raise UsageError(f"--threads must be at least 1, got {args.threads}")
     if args.out is not None:
-        from sandbox.evolve import check_output_dir
+        from sandbox.io import check_output_dir
 
         check_output_dir(pathlib.Path(args.out))  # before the simulation, not after it
     base = sim_config_from_args(args)

@@ -1,0 +1,77 @@
+"""Timing the simulator: throughput of a population and the cost of a gradient.
+
+`sandbox bench` prints these; `sandbox compare` measures the gradient's cost with them. Each
+figure is the best of `repeats` timed runs after one warm-up run (which also loads or compiles the
+kernels and is reported as `first_run_seconds`): on a shared machine other work only ever adds
+time, so the minimum is the stable estimate.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+
+def best_time(fn, repeats: int) -> tuple[float, float]:
+    """(first run, best of `repeats` further runs) in wall seconds."""
+    start = time.perf_counter()
+    fn()
+    first = time.perf_counter() - start
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return first, min(times)
+
+
+def bench_forward(sim_cfg, population: int, steps: int, threads: int, repeats: int) -> dict:
+    """Creature-seconds and creature-steps per wall second of `population` random genomes (seed 0)."""
+    from sandbox.genome import Genomes
+    from sandbox.sim.simulator import Controller, Simulator
+
+    genomes = Genomes.random(np.random.default_rng(0), population)
+    simulator = Simulator(sim_cfg, world_count=population, steps=steps)
+    controller = Controller.network(genomes)
+    first, wall = best_time(lambda: simulator.run(controller, threads=threads), repeats)
+    simulated = population * steps * sim_cfg.control_dt
+    return {
+        "creature_seconds_per_second": simulated / wall,
+        "creature_steps_per_second": population * steps / wall,
+        "wall_seconds_per_rollout": wall,
+        "first_run_seconds": first,
+    }
+
+
+def bench_gradient(sim_cfg, steps: int, repeats: int) -> dict:
+    """Forward-only rollout of one genome vs the same rollout on a tape plus its backward pass."""
+    import warp as wp
+
+    from sandbox.genome import Genomes
+    from sandbox.sim.simulator import Controller, Simulator
+
+    genomes = Genomes.random(np.random.default_rng(0), 1)
+    controller = Controller.network(genomes)
+    forward = Simulator(sim_cfg, world_count=1, steps=steps)
+    _, forward_wall = best_time(lambda: forward.run(controller), repeats)
+    tape_sim = Simulator(sim_cfg, world_count=1, steps=steps, differentiable=True)
+
+    def forward_backward():
+        tape_sim.reset()
+        device = tape_sim.upload(controller, requires_grad=True)
+        tape = wp.Tape()
+        with tape:
+            tape_sim.simulate(device)
+        tape.backward(grads={tape_sim.distance: wp.ones(1, dtype=float)})
+        return device
+
+    first, both_wall = best_time(forward_backward, repeats)
+    state_bytes = sum(getattr(tape_sim, name).capacity for name in Simulator.STATE_FIELDS)
+    return {
+        "forward_seconds": forward_wall,
+        "forward_backward_seconds": both_wall,
+        "forward_backward_over_forward": both_wall / forward_wall,
+        "tape_state_megabytes": 2 * state_bytes / 1e6,  # values and their adjoints
+        "grad_first_run_seconds": first,
+    }
