@@ -1,5 +1,6 @@
-"""Print the README's gradient tables: norm against horizon, tape against finite differences, and
-fine-tuning of random genomes. Everything is seeded; timings are not part of the tables.
+"""Print the gradient tables of docs/gradients-and-hybrids.md: norm against horizon, tape against
+finite differences, and fine-tuning of random genomes. Everything is seeded; timings are not part
+of the tables.
 
     .venv/bin/python scripts/gradient_tables.py > gradient_tables.md
 

@@ -1,11 +1,13 @@
-"""One-at-a-time sweep of the Lamarckian hybrid's settings at the paper's budget; prints the README's
-table. Each variant changes one setting of `sandbox compare`'s default and is compared with pure
-PDE on the same 10 seeds (pure PDE's cells are computed once, in the first directory).
+"""One-at-a-time sweep of the Lamarckian hybrid's settings at the paper's budget; prints the sweep
+table of docs/gradients-and-hybrids.md. Each variant changes one setting of `sandbox compare`'s
+default and is compared with pure PDE on the same 10 seeds (pure PDE's cells are computed once,
+in the first directory).
 
     .venv/bin/python scripts/hybrid_sweep.py --work /tmp/sweep --threads 2
 
 The cost of a differentiated step is fixed (--grad-cost, default 5.49, the value measured on this
-project's machine for the README's comparison), so budgets do not depend on the machine.
+project's machine for the comparison in docs/gradients-and-hybrids.md), so budgets do not depend
+on the machine.
 """
 
 from __future__ import annotations
