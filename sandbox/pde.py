@@ -18,7 +18,7 @@ deterministic), so `ask` returns only the children to evaluate; the first `ask` 
 initial population. `generations` counts evaluated populations, the initial one included (the
 paper's M x generations = 600 genotypes). Arithmetic is float64; children are cast to float32.
 
-The paper leaves four things open; each is a `PDEConfig` setting (the README repeats the reasons):
+The paper leaves four things open; each is a `PDEConfig` setting (docs/evolution.md repeats the reasons):
 - `step`: the N(0, 1) ratio of eqs 1, 2, 5 drawn per "unit" (default), per "child" or per
   "weight". The crossover decision is per unit, so one ratio per unit moves a unit's whole
   incoming weight vector (and its bit) along the supporting parents' difference, the
