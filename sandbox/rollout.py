@@ -11,10 +11,10 @@ The fitness is the paper's: the horizontal (x-y) distance of the torso from its 
 from __future__ import annotations
 
 import dataclasses
-import platform
 
 import numpy as np
 
+from sandbox import io
 from sandbox.config import SimConfig
 from sandbox.errors import UsageError
 from sandbox.genome import Genomes
@@ -43,7 +43,7 @@ class RolloutResult:
             "dt": self.dt,
             "valid": self.valid,
             "sim": self.sim.to_dict(),
-            "versions": versions(),
+            "versions": io.versions(),
         }
 
 
@@ -51,15 +51,6 @@ class RolloutResult:
 class Evaluation:
     distance: np.ndarray  # [m] (n,) float64, 0 for invalid creatures
     valid: np.ndarray  # (n,) bool
-
-
-def versions() -> dict:
-    import warp
-
-    import sandbox
-
-    return {"sandbox": sandbox.__version__, "warp": warp.__version__, "numpy": np.__version__,
-            "python": platform.python_version()}
 
 
 def _controller_and_config(controller, sim: SimConfig):

@@ -29,7 +29,6 @@ import tempfile
 import numpy as np
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-SANDBOX = [sys.executable, "-m", "sandbox.cli"]
 
 
 def evolve_command(seed: int, args, out: pathlib.Path) -> list[str]:
@@ -52,8 +51,13 @@ def run_seed(seed: int, args, work: pathlib.Path) -> tuple[list[str], dict, path
         if same:
             return command, run, out
         raise SystemExit(f"{out} holds a run with other settings; choose another --work")
-    subprocess.run(SANDBOX + command[1:], check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
-    return command, json.loads(run_json.read_text()), out
+    from sandbox.evolve import EvolveConfig, evolve
+    from sandbox.pde import PDEConfig
+
+    config = EvolveConfig(pde=PDEConfig(population=args.population, generations=args.generations,
+                                        crossover=args.crossover, mutation=args.mutation, seed=seed),
+                          steps=args.steps, threads=args.threads)
+    return command, evolve(config, out_dir=out).run, out
 
 
 def watch(genome_path: pathlib.Path, args) -> dict:
@@ -86,10 +90,11 @@ def selection_key(member: dict) -> tuple:
 
 
 def recheck(genome: pathlib.Path, steps: int) -> dict:
-    """`sandbox rollout --genome G --json`: what the champion does when re-simulated alone."""
-    out = subprocess.run(SANDBOX + ["rollout", "--genome", str(genome), "--steps", str(steps), "--json"],
-                         check=True, cwd=ROOT, capture_output=True, text=True).stdout
-    return json.loads(out)
+    """What `sandbox rollout --genome G --json` prints: the champion re-simulated alone."""
+    from sandbox.genome import load_genome
+    from sandbox.rollout import rollout
+
+    return rollout(load_genome(genome), steps=steps, record=False).summary()
 
 
 def git_commit() -> str | None:

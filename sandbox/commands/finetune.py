@@ -35,7 +35,8 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     from sandbox.finetune import FinetuneConfig, finetune
     from sandbox.genome import load_genome, save_genome
-    from sandbox.rollout import check_steps, versions
+    from sandbox.io import versions
+    from sandbox.rollout import check_steps
 
     if not args.out.endswith(".npz"):
         raise UsageError(f"--out must name an .npz file, got {args.out!r}")

@@ -28,7 +28,8 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     from sandbox import gradients
     from sandbox.genome import load_genome
-    from sandbox.rollout import check_steps, versions
+    from sandbox.io import versions
+    from sandbox.rollout import check_steps
 
     steps = check_steps(args.steps)
     if args.check < 0 or not args.eps > 0:

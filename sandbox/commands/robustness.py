@@ -24,7 +24,7 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     from sandbox.genome import load_genome
     from sandbox.robustness import PAPER_CONDITIONS, markdown, robustness, write_results
-    from sandbox.rollout import versions
+    from sandbox.io import versions
 
     if args.threads < 1:
         raise UsageError(f"--threads must be at least 1, got {args.threads}")
