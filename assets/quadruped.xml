@@ -12,7 +12,10 @@
 -->
 <mujoco model="teo_abbass_quadruped">
   <compiler angle="radian" inertiafromgeom="true"/>
-  <option timestep="0.00208333" gravity="0 0 -9.81" integrator="implicitfast"/>
+  <!-- cone="elliptic": with MuJoCo's default pyramidal friction cone at friction 20 the creature
+       sinks through the floor (torso z = -1.0 after 500 steps in MuJoCo 4.0.1); with the elliptic
+       cone it stands (tests/test_mujoco.py). The sandbox simulator ignores this option. -->
+  <option timestep="0.00208333" gravity="0 0 -9.81" integrator="implicitfast" cone="elliptic"/>
 
   <default>
     <joint type="hinge" axis="0 1 0" limited="true"/>

@@ -18,9 +18,22 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-PROJECT_DIR = pathlib.Path(__file__).resolve().parent.parent
-ASSETS_DIR = PROJECT_DIR / "assets"
-DEFAULT_MJCF = "assets/quadruped.xml"  # relative paths resolve against the project directory
+
+def _find_assets_dir() -> pathlib.Path:
+    """The shipped assets: sandbox/assets in an installed wheel (pyproject maps the top-level
+    assets/ into the package there), else the checkout's top-level assets/ (an editable install or
+    PYTHONPATH). Located from this file, not by import, so a checkout never reads another's."""
+    package_dir = pathlib.Path(__file__).resolve().parent
+    installed = package_dir / "assets"
+    return installed if installed.is_dir() else package_dir.parent / "assets"
+
+
+ASSETS_DIR = _find_assets_dir()
+# A relative MJCF path that does not exist from the working directory resolves against the
+# directory holding assets/ (the checkout, or the installed package), so the default names the
+# shipped file from any directory. The default stays relative: configs record it as it is.
+BASE_DIR = ASSETS_DIR.parent
+DEFAULT_MJCF = "assets/quadruped.xml"
 
 LEG_NAMES = ("FL", "FR", "BL", "BR")
 BODY_NAMES = ("torso",) + tuple(f"{leg}_{part}" for leg in LEG_NAMES for part in ("upper", "lower"))
@@ -92,7 +105,7 @@ def load_morphology(path: str | pathlib.Path = DEFAULT_MJCF) -> Morphology:
     """Parse the MJCF file into a `Morphology`; raise `MorphologyError` on anything unsupported."""
     path = pathlib.Path(path)
     if not path.is_absolute() and not path.exists():
-        path = PROJECT_DIR / path
+        path = BASE_DIR / path
     try:
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as exc:
