@@ -6,8 +6,7 @@ Coulomb friction by tangential stick springs; joint limits and velocity servos a
 implicitly in joint space. See `dynamics.py` for the physics, `kernel.py` for the rollout loop.
 """
 
-import warp as _wp
+from sandbox.sim.startup import init_warp as _init_warp
 
-# Warp prints its start-up banner and module loads to stdout, which would corrupt --json output.
-_wp.config.quiet = True
-_wp.config.log_level = _wp.LOG_WARNING
+# Quiet (no banner on stdout), and no missing-CUDA-driver warning on CPU machines: startup.py.
+_init_warp()

@@ -13,6 +13,7 @@ import warp as wp
 from sandbox.sim.control import GAIT_NETWORK, GAIT_SINE, GAIT_TARGETS, clamp_targets, network, sense, sine_gait
 from sandbox.sim.dynamics import leg_pose
 from sandbox.sim.model import Model, vec8
+from sandbox.sim.startup import announce_compile_if_cold
 from sandbox.sim.step import substep
 
 # Warp's default CPU flags raise LLVM's inlining threshold to 9000. On this kernel that inlines
@@ -130,3 +131,7 @@ def set_start_state_kernel(pos: wp.array(dtype=wp.vec3), rot: wp.array(dtype=wp.
     for i in range(anchors.shape[2]):
         anchors[w, 0, i] = anchors0[w, i]
     alive[w, 0] = alive0[w]
+
+
+# The first launch compiles this module for about 20 s; say so before the silence, not after.
+announce_compile_if_cold(wp.get_module(__name__))
