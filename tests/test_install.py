@@ -174,3 +174,16 @@ def test_a_command_on_a_warm_cache_prints_nothing_on_stderr():
                           env=subprocess_env(PYTHONPATH=str(ROOT)), capture_output=True, text=True, timeout=300)
     assert warm.returncode == 0 and json.loads(warm.stdout)["steps"] == 5
     assert warm.stderr == ""
+
+
+def test_the_notebooks_name_the_kernel_that_setup_registers_in_the_venv():
+    names = {json.loads(p.read_text())["metadata"]["kernelspec"]["name"] for p in (ROOT / "notebooks").glob("*.ipynb")}
+    assert names == {"sandbox"}
+    assert "ipykernel install --sys-prefix --name sandbox" in (ROOT / "setup.sh").read_text()
+
+
+@pytest.mark.parametrize("tool", ["lab", "nbconvert"])
+def test_the_jupyter_tools_of_the_notebook_instructions_are_installed(tool):
+    result = subprocess.run([sys.executable, "-m", "jupyter", tool, "--version"], capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 0 and result.stdout.strip()[0].isdigit(), result.stderr
