@@ -6,14 +6,19 @@ A genome file is an `.npz` with
   rho   int8    (15,):    1 if the hidden unit exists, 0 if it is switched off
 Weights are float32 because that is what the simulator computes with: a saved genome re-simulates
 bit for bit. A batch of n genomes is the same three arrays with a leading axis n.
+
+Validity: a file is rejected on load (one line naming the file and the entry) when a weight is not
+finite or overflows float32, a switch is not exactly 0 or 1, an array holds no real numbers, or it
+has more than 15 hidden units. In the Python API a genome with a non-finite weight is invalid:
+`evaluate_genomes` scores it invalid without simulating it, and `acting_weights` (the simulator's
+way in) refuses it. The weights of switched-off units never reach the simulation, so even extreme
+values there cannot change a result (0 * inf would be NaN).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import os
-import pathlib
-import tempfile
 
 import numpy as np
 
@@ -23,6 +28,20 @@ SENSOR_COUNT = 12
 INPUT_COUNT = SENSOR_COUNT + 1  # with the bias input
 HIDDEN_MAX = 15
 OUTPUT_COUNT = 8
+FLOAT32_MAX = float(np.finfo(np.float32).max)
+_REAL_KINDS = "biuf"  # bool, signed and unsigned integers, floats: no strings, complex or objects
+
+
+def _real(name: str, values) -> np.ndarray:
+    array = np.asarray(values)
+    if array.dtype.kind not in _REAL_KINDS:
+        raise UsageError(f"genome {name} must hold real numbers, not {array.dtype}")
+    return array
+
+
+def _float32(array: np.ndarray) -> np.ndarray:
+    with np.errstate(over="ignore"):  # beyond float32's range becomes inf: a non-finite, invalid genome
+        return np.ascontiguousarray(array, dtype=np.float32)
 
 
 @dataclasses.dataclass
@@ -34,17 +53,20 @@ class Genomes:
     rho: np.ndarray  # int8 (n, H)
 
     def __post_init__(self):
-        self.w_ih = np.ascontiguousarray(self.w_ih, dtype=np.float32)
-        self.w_ho = np.ascontiguousarray(self.w_ho, dtype=np.float32)
-        self.rho = np.ascontiguousarray(self.rho, dtype=np.int8)
-        n, inputs, hidden = self.w_ih.shape
-        if inputs != INPUT_COUNT or self.w_ho.shape != (n, hidden + 1, OUTPUT_COUNT) or self.rho.shape != (n, hidden):
-            raise UsageError(
-                f"genome shapes w_ih {self.w_ih.shape}, w_ho {self.w_ho.shape}, rho {self.rho.shape} "
-                f"do not fit (n, 13, H), (n, H+1, 8), (n, H)"
-            )
-        if not np.all((self.rho == 0) | (self.rho == 1)):
+        w_ih, w_ho, rho = _real("w_ih", self.w_ih), _real("w_ho", self.w_ho), _real("rho", self.rho)
+        if w_ih.ndim != 3 or w_ho.ndim != 3 or rho.ndim != 2:
+            raise UsageError(f"genome shapes w_ih {w_ih.shape}, w_ho {w_ho.shape}, rho {rho.shape} "
+                             f"do not fit (n, 13, H), (n, H+1, 8), (n, H)")
+        n, inputs, hidden = w_ih.shape
+        if inputs != INPUT_COUNT or w_ho.shape != (n, hidden + 1, OUTPUT_COUNT) or rho.shape != (n, hidden):
+            raise UsageError(f"genome shapes w_ih {w_ih.shape}, w_ho {w_ho.shape}, rho {rho.shape} "
+                             f"do not fit (n, 13, H), (n, H+1, 8), (n, H)")
+        if hidden > HIDDEN_MAX:
+            raise UsageError(f"a genome has at most {HIDDEN_MAX} hidden units, got {hidden}")
+        if not np.all((rho == 0) | (rho == 1)):  # before the cast, which would turn 0.5 into 0 and 257 into 1
             raise UsageError("genome rho must hold only 0 and 1")
+        self.w_ih, self.w_ho = _float32(w_ih), _float32(w_ho)
+        self.rho = np.ascontiguousarray(rho, dtype=np.int8)
 
     def __len__(self) -> int:
         return self.w_ih.shape[0]
@@ -57,6 +79,11 @@ class Genomes:
     def hidden_units(self) -> np.ndarray:
         """Number of active hidden units of each genome, (n,) int."""
         return self.rho.astype(np.int64).sum(axis=1)
+
+    @property
+    def finite(self) -> np.ndarray:
+        """(n,) bool: every weight of the genome is finite; the others are invalid, never simulated."""
+        return np.isfinite(self.w_ih).all(axis=(1, 2)) & np.isfinite(self.w_ho).all(axis=(1, 2))
 
     def __getitem__(self, index) -> "Genomes":
         index = np.atleast_1d(np.arange(len(self))[index])
@@ -79,23 +106,61 @@ class Genomes:
         return Genomes(w_ih, w_ho, rho)
 
 
+def acting_weights(genomes: Genomes) -> tuple[np.ndarray, np.ndarray]:
+    """(w_ih, w_ho) as the simulator gets them: a switched-off unit's input column and output row zeroed.
+
+    The network multiplies a unit's output by rho = 0, but 0 * inf (an overflowed activation) is NaN,
+    so the dead weights are removed rather than multiplied away. Refuses a genome with a non-finite
+    weight: it is invalid and must not be simulated.
+    """
+    if not genomes.finite.all():
+        bad = np.flatnonzero(~genomes.finite)
+        raise UsageError(f"genome {int(bad[0])} of the batch has a non-finite weight; it is invalid and not simulated")
+    on = genomes.rho.astype(bool)
+    w_ih = np.where(on[:, None, :], genomes.w_ih, np.float32(0))
+    w_ho = genomes.w_ho.copy()
+    w_ho[:, :-1] = np.where(on[:, :, None], w_ho[:, :-1], np.float32(0))  # the bias row always acts
+    return w_ih, w_ho
+
+
 def save_genome(path: str | os.PathLike, genomes: Genomes, index: int = 0) -> None:
     """Write genome `index` of the batch to `path` atomically (temporary file, then rename)."""
-    path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=".npz")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            np.savez(handle, w_ih=genomes.w_ih[index], w_ho=genomes.w_ho[index], rho=genomes.rho[index])
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    from sandbox.io import atomic_file
+
+    with atomic_file(path, "wb") as handle:
+        np.savez(handle, w_ih=genomes.w_ih[index], w_ho=genomes.w_ho[index], rho=genomes.rho[index])
+
+
+def _entry(name: str, array: np.ndarray, bad: np.ndarray) -> str:
+    """'w_ih[2, 4] is nan': the first bad entry of an array, for an error message."""
+    index = tuple(int(i) for i in np.argwhere(bad)[0])
+    return f"{name}[{', '.join(map(str, index))}] is {array[index].item()}"
+
+
+def check_genome_arrays(arrays: dict, where: str) -> None:
+    """The file-level checks of a genome's three arrays, each failure one line naming `where` and the entry."""
+    for name, array in arrays.items():
+        if array.dtype.kind not in _REAL_KINDS:
+            raise UsageError(f"{where}: {name} holds {array.dtype} values, not real numbers")
+    if arrays["w_ih"].ndim != 2 or arrays["w_ho"].ndim != 2 or arrays["rho"].ndim != 1:
+        raise UsageError(f"{where}: w_ih, w_ho must be 2-D and rho 1-D")
+    hidden = arrays["rho"].shape[0]
+    if hidden > HIDDEN_MAX:
+        raise UsageError(f"{where} has {hidden} hidden units; at most {HIDDEN_MAX} are supported")
+    rho = arrays["rho"]
+    if not np.all((rho == 0) | (rho == 1)):
+        raise UsageError(f"{where}: {_entry('rho', rho, ~((rho == 0) | (rho == 1)))}, not 0 or 1")
+    for name in ("w_ih", "w_ho"):
+        weights = arrays[name]
+        if not np.isfinite(weights).all():
+            raise UsageError(f"{where}: {_entry(name, weights, ~np.isfinite(weights))}; weights must be finite")
+        if np.any(np.abs(weights) > FLOAT32_MAX):
+            raise UsageError(f"{where}: {_entry(name, weights, np.abs(weights) > FLOAT32_MAX)}, "
+                             f"beyond float32's range (+-{FLOAT32_MAX:.4g})")
 
 
 def load_genome(path: str | os.PathLike) -> Genomes:
-    """Read a genome file into a batch of one; a bad file raises `UsageError`."""
+    """Read a genome file into a batch of one; a bad file raises `UsageError` naming the file and the entry."""
     try:
         with np.load(path) as data:
             arrays = {key: data[key] for key in ("w_ih", "w_ho", "rho")}
@@ -103,8 +168,10 @@ def load_genome(path: str | os.PathLike) -> Genomes:
         raise UsageError(f"genome file not found: {path}") from None
     except KeyError as exc:
         raise UsageError(f"genome file {path} lacks array {exc}") from None
-    except Exception as exc:  # zipfile/pickle errors on a corrupt file
+    except Exception as exc:  # zipfile/pickle errors on a corrupt file, a directory
         raise UsageError(f"cannot read genome file {path}: {exc}") from None
-    if arrays["w_ih"].ndim != 2 or arrays["w_ho"].ndim != 2 or arrays["rho"].ndim != 1:
-        raise UsageError(f"genome file {path}: w_ih, w_ho must be 2-D and rho 1-D")
-    return Genomes(arrays["w_ih"][None], arrays["w_ho"][None], arrays["rho"][None])
+    check_genome_arrays(arrays, f"genome file {path}")
+    try:
+        return Genomes(arrays["w_ih"][None], arrays["w_ho"][None], arrays["rho"][None])
+    except UsageError as exc:
+        raise UsageError(f"genome file {path}: {exc}") from None

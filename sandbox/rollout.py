@@ -112,8 +112,20 @@ def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None =
     from sandbox.sim.simulator import Controller, Simulator
 
     steps = check_steps(steps)
+    if not genomes.finite.all():
+        return _scored_where_finite(genomes, steps, sim, threads)
     if len(genomes) == 0:
         return Evaluation(np.zeros(0), np.zeros(0, dtype=bool))
     simulator = Simulator(sim or SimConfig(), world_count=len(genomes), steps=steps)
     batch = simulator.run(Controller.network(genomes), threads=threads)
     return Evaluation(batch.distance, batch.valid)
+
+
+def _scored_where_finite(genomes: Genomes, steps: int, sim: SimConfig | None, threads: int) -> Evaluation:
+    """A genome with a non-finite weight is invalid (distance 0) and never simulated: its network's
+    outputs would be NaN, which the servos turn into a plausible-looking walk."""
+    finite = genomes.finite
+    distance, valid = np.zeros(len(genomes)), np.zeros(len(genomes), dtype=bool)
+    part = evaluate_genomes(genomes[np.flatnonzero(finite)], steps, sim, threads)
+    distance[finite], valid[finite] = part.distance, part.valid
+    return Evaluation(distance, valid)

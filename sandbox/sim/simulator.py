@@ -17,6 +17,7 @@ import numpy as np
 import warp as wp
 
 from sandbox.config import SimConfig
+from sandbox.genome import acting_weights
 from sandbox.morphology import BODY_COUNT, CORNER_COUNT, load_morphology
 from sandbox.sim import control
 from sandbox.sim.kernel import horizontal_distance_kernel, rollout_kernel, set_start_state_kernel
@@ -50,8 +51,9 @@ class Controller:
         pad = control.HIDDEN_MAX - hidden
         if pad < 0:
             raise ValueError(f"at most {control.HIDDEN_MAX} hidden units are supported, got {hidden}")
-        w_ih = np.pad(genomes.w_ih, ((0, 0), (0, 0), (0, pad)))
-        w_ho = np.concatenate([genomes.w_ho[:, :hidden], np.zeros((n, pad, 8), np.float32), genomes.w_ho[:, hidden:]], axis=1)
+        acting_ih, acting_ho = acting_weights(genomes)  # switched-off units' weights zeroed; non-finite refused
+        w_ih = np.pad(acting_ih, ((0, 0), (0, 0), (0, pad)))
+        w_ho = np.concatenate([acting_ho[:, :hidden], np.zeros((n, pad, 8), np.float32), acting_ho[:, hidden:]], axis=1)
         rho = np.pad(genomes.rho.astype(np.float32), ((0, 0), (0, pad)))
         return Controller(control.GAIT_NETWORK, w_ih, w_ho, rho)
 
