@@ -2,20 +2,24 @@
 
 `sandbox rollout --out traj.npz` writes these arrays; the viewer and the plots read them.
 Quaternions are (x, y, z, w), Warp's order. Body order is `morphology.BODY_NAMES`.
+A file is checked on load (shapes, real finite numbers, increasing times), so a malformed one is a
+one-line error naming the file and the field, not a traceback in the viewer.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import os
-import pathlib
-import tempfile
 
 import numpy as np
 
 from sandbox.errors import UsageError
 
 FIELDS = ("t", "torso_pos", "body_pos", "body_quat", "joint_angle", "touch")
+BODY_COUNT = 9  # morphology.BODY_NAMES, not imported: reading a file needs no MJCF
+# each field's shape after the leading (T+1,) sample axis
+SAMPLE_SHAPES = {"t": (), "torso_pos": (3,), "body_pos": (BODY_COUNT, 3), "body_quat": (BODY_COUNT, 4),
+                 "joint_angle": (8,), "touch": (4,)}
 
 
 @dataclasses.dataclass
@@ -33,22 +37,44 @@ class Trajectory:
 
     def save(self, path: str | os.PathLike) -> None:
         """Write the arrays to an .npz atomically (temporary file, then rename)."""
-        path = pathlib.Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=".tmp-", suffix=".npz")
-        try:
-            with os.fdopen(fd, "wb") as handle:
-                np.savez(handle, **{name: getattr(self, name) for name in FIELDS})
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        from sandbox.io import atomic_file
+
+        with atomic_file(path, "wb") as handle:
+            np.savez(handle, **{name: getattr(self, name) for name in FIELDS})
 
     @staticmethod
     def load(path: str | os.PathLike) -> "Trajectory":
         try:
             with np.load(path) as data:
-                return Trajectory(**{name: data[name] for name in FIELDS})
-        except (OSError, KeyError, ValueError) as exc:
+                arrays = {name: data[name] for name in FIELDS}
+        except KeyError as exc:
+            raise UsageError(f"trajectory {path} lacks array {exc}") from None
+        except Exception as exc:  # a missing, corrupt or pickled file, a directory
             raise UsageError(f"cannot read trajectory {path}: {exc}") from None
+        check_arrays(arrays, f"trajectory {path}")
+        return Trajectory(**arrays)
+
+
+def check_arrays(arrays: dict, where: str) -> None:
+    """Every field real, finite and shaped (T+1, ...) with one T, two samples or more, t increasing,
+    unit quaternions."""
+    samples = None
+    for name in FIELDS:
+        array = arrays[name]
+        if array.dtype.kind not in "biuf":
+            raise UsageError(f"{where}: {name} holds {array.dtype} values, not real numbers")
+        if array.ndim != 1 + len(SAMPLE_SHAPES[name]) or array.shape[1:] != SAMPLE_SHAPES[name]:
+            want = "(T+1" + "".join(f", {size}" for size in SAMPLE_SHAPES[name]) + ")"
+            raise UsageError(f"{where}: {name} has shape {array.shape}, not {want}")
+        samples = len(array) if samples is None else samples
+        if len(array) != samples:
+            raise UsageError(f"{where}: {name} has {len(array)} samples, t has {samples}")
+        if not np.isfinite(array).all():
+            raise UsageError(f"{where}: {name} holds non-finite values")
+    if samples < 2:
+        raise UsageError(f"{where} has {samples} samples; a replay needs at least 2")
+    if np.any(np.diff(arrays["t"]) <= 0):
+        raise UsageError(f"{where}: t must increase from sample to sample")
+    norms = np.linalg.norm(arrays["body_quat"].astype(np.float64), axis=-1)
+    if np.any(np.abs(norms - 1.0) > 1e-3):
+        raise UsageError(f"{where}: body_quat holds quaternions that are not of unit length")
