@@ -19,7 +19,7 @@ def dominates(a: np.ndarray, b: np.ndarray) -> bool:
 
 
 def dominance_matrix(F: np.ndarray) -> np.ndarray:
-    """D[i, j] is True when row i dominates row j, (n, n) bool. O(n^2 n_obj): populations are small."""
+    """D[i, j] is True when row i dominates row j, (n, n) bool. O(n^2) memory: for small sets and checks."""
     F = np.asarray(F, dtype=np.float64)
     no_worse = np.all(F[:, None, :] <= F[None, :, :], axis=2)
     better = np.any(F[:, None, :] < F[None, :, :], axis=2)
@@ -27,14 +27,54 @@ def dominance_matrix(F: np.ndarray) -> np.ndarray:
 
 
 def non_dominated(F: np.ndarray) -> np.ndarray:
-    """Mask of the rows no other row dominates, (n,) bool.
+    """Mask of the rows no other row dominates, (n,) bool, in O(n) memory.
 
     Identical rows do not dominate each other, so duplicates of a non-dominated point are all kept.
+    A row holding NaN is incomparable: it neither dominates nor is dominated (as with `dominates`).
+    Two objectives take a sort and a scan, O(n log n); more are checked in blocks of rows.
     """
     F = np.asarray(F, dtype=np.float64)
     if len(F) == 0:
         return np.zeros(0, dtype=bool)
-    return ~dominance_matrix(F).any(axis=0)
+    comparable = ~np.isnan(F).any(axis=1)
+    mask = np.ones(len(F), dtype=bool)
+    rows = np.flatnonzero(comparable)
+    if len(rows) == 0:
+        return mask
+    if F.shape[1] == 2:
+        mask[rows] = _non_dominated_2d(F[rows])
+    else:
+        mask[rows] = _non_dominated_blocks(F[rows])
+    return mask
+
+
+def _non_dominated_2d(F: np.ndarray) -> np.ndarray:
+    """Sort by (f0, f1); a row is dominated by a row of its own f0 with a lower f1, or by any row
+    of a lower f0 whose f1 is no higher."""
+    order = np.lexsort((F[:, 1], F[:, 0]))
+    f0, f1 = F[order, 0], F[order, 1]
+    starts = np.flatnonzero(np.r_[True, f0[1:] != f0[:-1]])  # first row of each f0 group
+    group = np.cumsum(np.r_[True, f0[1:] != f0[:-1]]) - 1
+    group_min = f1[starts]  # sorted by f1 within a group
+    # over strictly lower f0; NaN for the first group, which no comparison passes (inf would, with inf)
+    best_before = np.r_[np.nan, np.minimum.accumulate(group_min)[:-1]]
+    dominated = (f1 > group_min[group]) | (f1 >= best_before[group])
+    mask = np.empty(len(F), dtype=bool)
+    mask[order] = ~dominated
+    return mask
+
+
+def _non_dominated_blocks(F: np.ndarray, block_bytes: int = 1 << 24) -> np.ndarray:
+    """Any number of objectives: pairwise checks, a block of candidate dominators at a time."""
+    n, n_obj = F.shape
+    block = max(1, block_bytes // max(1, n * n_obj))
+    dominated = np.zeros(n, dtype=bool)
+    for lo in range(0, n, block):
+        A = F[lo:lo + block]
+        no_worse = np.all(A[:, None, :] <= F[None, :, :], axis=2)
+        better = np.any(A[:, None, :] < F[None, :, :], axis=2)
+        dominated |= (no_worse & better).any(axis=0)
+    return ~dominated
 
 
 DUPLICATES = ("keep", "drop")

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sandbox.pareto import dominates, hypervolume_2d, non_dominated, pde_survivors
+from sandbox.pareto import dominance_matrix, dominates, hypervolume_2d, non_dominated, pde_survivors
 
 
 def brute_non_dominated(F):
@@ -115,3 +115,33 @@ def test_duplicates_drop_still_tops_up_to_three_with_copies():
     F = np.array([[-1.0, 0.0], [-1.0, 0.0], [-1.0, 0.0], [-1.0, 0.0]])
     assert pde_survivors(F, min_count=3, duplicates="drop").sum() == 3
     assert pde_survivors(F, min_count=3, duplicates="keep").sum() == 4
+
+
+def test_non_dominated_equals_the_pairwise_matrix_with_infinities_nan_and_signed_zeros():
+    """The sort-and-scan front is the dominance matrix's, also for the values a sort mishandles."""
+    rng = np.random.default_rng(4)
+    for trial in range(600):
+        F = rng.integers(0, 5, size=(rng.integers(1, 30), rng.integers(1, 4))).astype(float)
+        for value, share in ((np.inf, 0.1), (-np.inf, 0.1), (np.nan, 0.05), (-0.0, 0.2)):
+            F[rng.uniform(size=F.shape) < share] = value
+        expected = ~dominance_matrix(F).any(axis=0)
+        np.testing.assert_array_equal(non_dominated(F), expected, err_msg=str(F))
+
+
+def test_non_dominated_of_a_hundred_thousand_needs_memory_linear_in_the_population():
+    """A population of 100000 asked the O(M^2) matrix for 18.6 GiB; the scan needs a few copies of F."""
+    import tracemalloc
+
+    rng = np.random.default_rng(5)
+    F = np.column_stack([-rng.uniform(size=100_000), rng.integers(0, 16, size=100_000)]).astype(float)
+    tracemalloc.start()
+    try:
+        mask = non_dominated(F)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 20 * F.nbytes
+    # the front of (-uniform, integer) points: for each unit count, the farthest, if farther than every smaller count
+    best = [F[F[:, 1] == h, 0].min() for h in range(16)]
+    expected = [h for h in range(16) if all(best[h] < best[k] for k in range(h))]
+    assert sorted(F[mask, 1].astype(int).tolist()) == expected
