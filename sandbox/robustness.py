@@ -141,28 +141,16 @@ def plot(result: RobustnessResult):
 def write_results(out_dir, result: RobustnessResult, record: dict) -> None:
     """Write DIR atomically (a temporary sibling, then one rename): robustness.json (the rows and
     `record`: settings, worlds, versions), robustness.md, paths.npz (torso paths) and paths.png."""
-    import json
-    import os
-    import pathlib
-    import shutil
-    import tempfile
-
     import matplotlib.pyplot as plt  # no backend forced: a notebook that calls this keeps its own
 
-    from sandbox.evolve import check_output_dir
+    from sandbox.io import atomic_dir, save_figure, write_json, write_text
 
-    out_dir = pathlib.Path(out_dir)
-    check_output_dir(out_dir)
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    tmp = pathlib.Path(tempfile.mkdtemp(dir=out_dir.parent, prefix=f".{out_dir.name}.tmp-"))
-    try:
-        (tmp / "robustness.json").write_text(json.dumps({**record, "rows": result.rows}, indent=2, sort_keys=True) + "\n")
-        (tmp / "robustness.md").write_text(markdown(result))
+    with atomic_dir(out_dir) as tmp:  # Ctrl-C included: no half-written DIR, no temporary left behind
+        write_json(tmp / "robustness.json", {**record, "rows": result.rows})
+        write_text(tmp / "robustness.md", markdown(result))
         np.savez(tmp / "paths.npz", torso_path=result.torso_path, conditions=np.array([c.name for c in result.conditions]))
         fig = plot(result)
-        fig.savefig(tmp / "paths.png", dpi=100)
-        plt.close(fig)
-        os.rename(tmp, out_dir)
-    except BaseException:  # Ctrl-C included: no half-written DIR, no temporary left behind
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+        try:
+            save_figure(fig, tmp / "paths.png")
+        finally:
+            plt.close(fig)

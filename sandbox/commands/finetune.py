@@ -32,13 +32,26 @@ def add_arguments(parser) -> None:
     parser.add_argument("--json", action="store_true", help="print JSON")
 
 
+def tape_bytes(sim, steps: int, horizon: int | None) -> int:
+    """Memory of one genome's fine-tuning simulators: the forward run to the last window start and
+    the tape of every window (see `sandbox.gradients.GradientSimulator`)."""
+    from sandbox.gradients import window_starts
+    from sandbox.memory import simulator_bytes
+
+    starts = window_starts(steps, horizon)
+    window = steps if len(starts) == 1 else horizon
+    lead = simulator_bytes(sim, 1, starts[-1], differentiable=True) if starts[-1] > 0 else 0
+    return lead + simulator_bytes(sim, len(starts), window, differentiable=True)
+
+
 def run(args) -> int:
+    from sandbox.commands.output import make_place, output_file
     from sandbox.finetune import FinetuneConfig, finetune
     from sandbox.genome import load_genome, save_genome
+    from sandbox.memory import check_fits
     from sandbox.rollout import check_steps, versions
 
-    if not args.out.endswith(".npz"):
-        raise UsageError(f"--out must name an .npz file, got {args.out!r}")
+    out = output_file(args.out, "--out", ".npz")
     if args.horizon < 0 or args.clip < 0:
         raise UsageError("--horizon and --clip must be >= 0")
     steps = check_steps(args.steps)
@@ -47,6 +60,8 @@ def run(args) -> int:
                             optimizer=args.optimizer, clip=args.clip or None, smoothing=sim.contact_smoothing,
                             keep_best=not args.no_keep_best)
     genome = load_genome(args.genome)
+    check_fits(tape_bytes(sim, steps, config.horizon), f"the tapes of {steps} steps in windows of {config.horizon or steps}")
+    make_place(out)
     result = finetune(genome, config, sim.replace(contact_smoothing=0.0))
     save_genome(pathlib.Path(args.out), result.genomes)
     report = {

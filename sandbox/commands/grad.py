@@ -14,6 +14,8 @@ import numpy as np
 from sandbox.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 
+EPS_RANGE = (1e-6, 1.0)  # finite-difference steps on O(1) float32 weights
+
 
 def add_arguments(parser) -> None:
     parser.add_argument("--genome", required=True, metavar="FILE.npz", help="a genome file")
@@ -28,13 +30,18 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     from sandbox import gradients
     from sandbox.genome import load_genome
+    from sandbox.memory import check_fits, simulator_bytes
     from sandbox.rollout import check_steps, versions
 
     steps = check_steps(args.steps)
-    if args.check < 0 or not args.eps > 0:
-        raise UsageError("--check must be >= 0 and --eps positive")
+    if args.check < 0:
+        raise UsageError(f"--check must be >= 0, got {args.check}")
+    if not EPS_RANGE[0] <= args.eps <= EPS_RANGE[1]:  # NaN and inf fail too
+        raise UsageError(f"--eps must be in [{EPS_RANGE[0]:g}, {EPS_RANGE[1]:g}] (float32 weights cannot resolve a "
+                         f"smaller step; a larger one measures no derivative), got {args.eps}")
     sim = sim_config_from_args(args)
     genome = load_genome(args.genome)
+    check_fits(simulator_bytes(sim, 1, steps, differentiable=True), f"the tape of {steps} steps")
     result = gradients.distance_grad(genome, steps, sim)
     finite = np.isfinite(result.d_w_ih).all() and np.isfinite(result.d_w_ho).all()
     report = {

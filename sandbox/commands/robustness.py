@@ -10,6 +10,8 @@ import pathlib
 from sandbox.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 
+RECORD_COPIES = 4  # the device records, their float64 host copies and the torso paths
+
 
 def add_arguments(parser) -> None:
     parser.add_argument("genome", metavar="GENOME.npz", help="the controller (a genome file)")
@@ -22,19 +24,23 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    from sandbox.commands.output import wrote
     from sandbox.genome import load_genome
+    from sandbox.io import check_output_dir
+    from sandbox.memory import check_fits, simulator_bytes
     from sandbox.robustness import PAPER_CONDITIONS, markdown, robustness, write_results
-    from sandbox.rollout import versions
+    from sandbox.rollout import check_steps, versions
 
     if args.threads < 1:
         raise UsageError(f"--threads must be at least 1, got {args.threads}")
     if args.out is not None:
-        from sandbox.evolve import check_output_dir
-
         check_output_dir(pathlib.Path(args.out))  # before the simulation, not after it
+    steps = check_steps(args.steps)
     base = sim_config_from_args(args)
     genome = load_genome(args.genome)
-    result = robustness(genome, steps=args.steps, base=base, conditions=PAPER_CONDITIONS, threads=args.threads)
+    check_fits(RECORD_COPIES * simulator_bytes(base, len(PAPER_CONDITIONS), steps, record=True),
+               f"recording {len(PAPER_CONDITIONS)} conditions of {steps} steps")
+    result = robustness(genome, steps=steps, base=base, conditions=PAPER_CONDITIONS, threads=args.threads)
     record = {
         "genome": args.genome, "genome_sha256": hashlib.sha256(pathlib.Path(args.genome).read_bytes()).hexdigest(),
         "steps": result.steps, "base": base.to_dict(),
@@ -47,4 +53,7 @@ def run(args) -> int:
         print(json.dumps({**record, "rows": result.rows}, indent=2, sort_keys=True))
     else:
         print(markdown(result), end="")
+    if args.out is not None:
+        wrote(f"wrote {args.out}/ (robustness.json, robustness.md, paths.npz, paths.png); "
+              f"the table: {pathlib.Path(args.out) / 'robustness.md'}", args.json)
     return 0

@@ -5,8 +5,9 @@ from __future__ import annotations
 import json
 
 from sandbox.config import add_sim_arguments, sim_config_from_args
-from sandbox.errors import UsageError
 from sandbox.rollout import GAITS
+
+RECORD_COPIES = 4  # the device records, their float64 host copies and the trajectory's slices
 
 
 def add_arguments(parser) -> None:
@@ -21,19 +22,21 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    from sandbox.commands.output import make_place, output_file, wrote
     from sandbox.genome import load_genome
-    from sandbox.rollout import rollout
+    from sandbox.memory import check_fits, simulator_bytes
+    from sandbox.rollout import check_steps, rollout
 
-    if args.out is not None and not args.out.endswith(".npz"):
-        raise UsageError(f"--out must name an .npz file, got {args.out!r}")
+    out = output_file(args.out, "--out", ".npz") if args.out is not None else None
+    steps = check_steps(args.steps)
     sim = sim_config_from_args(args)
-    if args.genome is not None:
-        controller = load_genome(args.genome)
-    else:
-        controller = args.gait or "zero"
-    result = rollout(controller, steps=args.steps, sim=sim, record=args.out is not None)
-    if args.out is not None:
-        result.trajectory.save(args.out)
+    controller = load_genome(args.genome) if args.genome is not None else (args.gait or "zero")
+    if out is not None:
+        check_fits(RECORD_COPIES * simulator_bytes(sim, 1, steps, record=True), f"recording {steps} steps")
+        make_place(out)
+    result = rollout(controller, steps=steps, sim=sim, record=out is not None)
+    if out is not None:
+        result.trajectory.save(out)
     summary = result.summary()
     summary["controller"] = args.genome if args.genome is not None else controller
     if args.json:
@@ -41,5 +44,8 @@ def run(args) -> int:
     else:
         x, y, z = result.final_torso
         print(f"{summary['controller']}: distance {result.distance:.4f} m after {result.steps} steps "
-              f"({result.steps * result.dt:.2f} s), torso at ({x:.3f}, {y:.3f}, {z:.3f}), valid {result.valid}")
+              f"({result.steps * result.dt:.2f} s simulated), torso at ({x:.3f}, {y:.3f}, {z:.3f}), valid {result.valid}")
+    if out is not None:
+        wrote(f"wrote {out} ({steps + 1} samples); watch it with: sandbox view {out} --html {out.with_suffix('.html')}",
+              args.json)
     return 0

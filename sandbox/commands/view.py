@@ -13,6 +13,7 @@ the run's own simulator settings are the base that the options change. A traject
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import pathlib
 
@@ -22,6 +23,11 @@ from sandbox.errors import UsageError
 from sandbox.trajectory import FIELDS, Trajectory
 
 DEFAULT_STEPS = 500
+# Peak memory of building a one-creature page, measured with tracemalloc at 500 and 2000 steps:
+# 17.1 and 19.4 MB (meshcat's script and keyframe objects, their msgpack and base64 copies, the
+# page text), so about 16 MB plus 1.5 KB per sample; the page itself is 1.3 KB per sample.
+PAGE_BUILD_BYTES = 16e6
+PAGE_BUILD_BYTES_PER_SAMPLE = 2_000
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -39,9 +45,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _is_trajectory_file(path: pathlib.Path) -> bool:
+    """An .npz with trajectory arrays and no genome: read as a trajectory (and checked as one)."""
     try:
         with np.load(path) as data:
-            return set(FIELDS) <= set(data.files)
+            return bool(set(FIELDS) & set(data.files)) and "w_ih" not in data.files
     except Exception:  # not an .npz at all: load_genome will say so
         return False
 
@@ -57,11 +64,14 @@ def front_member(run_dir: pathlib.Path, member: int) -> tuple[pathlib.Path, dict
     try:
         run = json.loads((run_dir / "run.json").read_text())
         front = sorted(run["front"], key=lambda entry: entry["hidden_units"])  # stable: ties keep run order
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise UsageError(f"{run_dir} is not a run directory with a readable run.json front: {exc}") from None
-    if not 0 <= member < len(front):
-        raise UsageError(f"--member {member}: the front of {run_dir} has {len(front)} members (0..{len(front) - 1})")
-    return run_dir / front[member]["genome"], run.get("config", {})
+        if not 0 <= member < len(front):
+            raise UsageError(f"--member {member}: the front of {run_dir} has {len(front)} members (0..{len(front) - 1})")
+        genome, config = run_dir / front[member]["genome"], run.get("config", {})
+    except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
+        if isinstance(exc, UsageError):
+            raise
+        raise UsageError(f"{run_dir} is not a run directory with a readable run.json front: {exc!r}") from None
+    return genome, config if isinstance(config, dict) else {}
 
 
 def _run_sim_base(config: dict):
@@ -72,8 +82,17 @@ def _run_sim_base(config: dict):
     return SimConfig.from_dict(sim) if isinstance(sim, dict) else None
 
 
-def load_source(args) -> Trajectory:
-    """The trajectory to show: read from a trajectory file, or re-simulated from a genome."""
+@dataclasses.dataclass
+class Replay:
+    """A genome to re-simulate, every input checked."""
+
+    genome: object  # sandbox.genome.Genomes, a batch of one
+    steps: int
+    sim: object  # sandbox.config.SimConfig
+
+
+def load_source(args) -> Trajectory | Replay:
+    """What to show, checked: a trajectory file read as recorded, or a genome to re-simulate."""
     from sandbox.config import sim_config_from_args
 
     source = pathlib.Path(args.source)
@@ -88,19 +107,34 @@ def load_source(args) -> Trajectory:
         source, config = front_member(source, args.member or 0)
         base = _run_sim_base(config)
         steps = steps if steps is not None else config.get("steps")
-    steps = DEFAULT_STEPS if steps is None else int(steps)
-    if steps < 1:
-        raise UsageError(f"--steps must be at least 1, got {steps}")
     from sandbox.genome import load_genome
-    from sandbox.viewer.notebook import replay
+    from sandbox.rollout import check_steps
 
-    return replay(load_genome(source), steps=steps, sim=sim_config_from_args(args, base))
+    steps = check_steps(DEFAULT_STEPS if steps is None else steps)
+    return Replay(load_genome(source), steps, sim_config_from_args(args, base))
+
+
+def check_page_size(samples: int) -> None:
+    """Refuse a replay whose page (or served scene) the machine could not build."""
+    from sandbox.memory import check_fits
+
+    check_fits(PAGE_BUILD_BYTES + samples * PAGE_BUILD_BYTES_PER_SAMPLE, f"a viewer page of {samples} samples")
 
 
 def run(args) -> int:
+    from sandbox.commands.output import make_place, output_file, wrote
     from sandbox.viewer.scene import creature_views
 
-    views = creature_views([load_source(args)])
+    html = output_file(args.html, "--html", ".html") if args.html is not None else None
+    source = load_source(args)
+    check_page_size(len(source.t) if isinstance(source, Trajectory) else source.steps + 1)
+    if html is not None:
+        make_place(html)
+    if isinstance(source, Replay):
+        from sandbox.viewer.notebook import replay
+
+        source = replay(source.genome, steps=source.steps, sim=source.sim)
+    views = creature_views([source])
     if args.serve:
         from sandbox.viewer.serve import serve
 
@@ -108,6 +142,6 @@ def run(args) -> int:
         return 0
     from sandbox.viewer.html import views_html, write_html
 
-    path = write_html(args.html, views_html(views))
-    print(f"wrote {path}")
+    write_html(html, views_html(views))
+    wrote(f"wrote {html} ({source.steps} steps); open it in a browser (it plays offline)")
     return 0

@@ -104,13 +104,11 @@ def trajectory_html(trajectories: Trajectory | list[Trajectory], labels: list[st
 
 
 def write_html(path: str | os.PathLike, html: str) -> pathlib.Path:
-    """Write the page atomically (temporary file, then rename)."""
-    path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".tmp-{path.name}")
-    tmp.write_text(html, encoding="utf-8")
-    os.replace(tmp, path)
-    return path
+    """Write the page atomically (a temporary sibling, then rename; removed if the write fails)."""
+    from sandbox.io import write_text
+
+    write_text(path, html)
+    return pathlib.Path(path)
 
 
 def read_commands(html: str) -> list[dict]:

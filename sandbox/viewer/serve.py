@@ -8,6 +8,7 @@ reach it) and only kills it at interpreter exit. `serve` kills and reaps it itse
 from __future__ import annotations
 
 import contextlib
+import io
 import signal
 import subprocess
 import sys
@@ -22,7 +23,7 @@ def meshcat_server():
     """A `meshcat.Visualizer` on a fresh server; the server process is stopped on exit."""
     import meshcat
 
-    with contextlib.redirect_stdout(sys.stderr):  # meshcat prints its URL; ours goes to stdout
+    with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints its URL; `serve` prints it once
         vis = meshcat.Visualizer()
     proc = vis.window.server_proc
     try:
