@@ -163,13 +163,14 @@ def load_genome(path: str | os.PathLike) -> Genomes:
     """Read a genome file into a batch of one; a bad file raises `UsageError` naming the file and the entry."""
     try:
         with np.load(path) as data:
-            arrays = {key: data[key] for key in ("w_ih", "w_ho", "rho")}
+            missing = [key for key in ("w_ih", "w_ho", "rho") if key not in data.files]
+            arrays = {key: data[key] for key in ("w_ih", "w_ho", "rho") if key not in missing}
     except FileNotFoundError:
         raise UsageError(f"genome file not found: {path}") from None
-    except KeyError as exc:
-        raise UsageError(f"genome file {path} lacks array {exc}") from None
     except Exception as exc:  # zipfile/pickle errors on a corrupt file, a directory
         raise UsageError(f"cannot read genome file {path}: {exc}") from None
+    if missing:
+        raise UsageError(f"genome file {path} lacks array {', '.join(missing)}")
     check_genome_arrays(arrays, f"genome file {path}")
     try:
         return Genomes(arrays["w_ih"][None], arrays["w_ho"][None], arrays["rho"][None])

@@ -46,11 +46,12 @@ class Trajectory:
     def load(path: str | os.PathLike) -> "Trajectory":
         try:
             with np.load(path) as data:
-                arrays = {name: data[name] for name in FIELDS}
-        except KeyError as exc:
-            raise UsageError(f"trajectory {path} lacks array {exc}") from None
+                missing = [name for name in FIELDS if name not in data.files]
+                arrays = {name: data[name] for name in FIELDS if name not in missing}
         except Exception as exc:  # a missing, corrupt or pickled file, a directory
             raise UsageError(f"cannot read trajectory {path}: {exc}") from None
+        if missing:
+            raise UsageError(f"trajectory {path} lacks array {', '.join(missing)}")
         check_arrays(arrays, f"trajectory {path}")
         return Trajectory(**arrays)
 

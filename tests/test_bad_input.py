@@ -1,0 +1,168 @@
+"""Bad input to any command: one line on stderr, exit status 2, no traceback, nothing written.
+
+Each row of `CASES` is (id, argv, pattern). In argv, {in} is a directory of prepared inputs
+(`make_inputs`) and {out} an empty directory that receives every output; the test compares the
+listing of both before and after the command, so a half-written file, a leftover temporary or a
+created directory fails the row as surely as a wrong exit status. Rows run in-process through
+`sandbox.cli.main` (a traceback would be an exception here); the lead extends the table with the
+rows of `evolve` and `compare`.
+"""
+
+import json
+import pathlib
+import re
+
+import numpy as np
+import pytest
+
+from sandbox import cli
+from sandbox.genome import load_genome
+from sandbox.viewer.synthetic import scripted_trot
+
+CHAMPION = pathlib.Path(__file__).resolve().parents[1] / "assets" / "champion.npz"
+UNWRITABLE = "/proc/1/sandbox-out"  # a directory nobody, root included, may create files in
+HUGE = ["--steps", "1000000", "--substeps", "1000"]  # a tape of a billion substeps: terabytes
+
+# genome files that load_genome must refuse: name -> (array changes, message pattern)
+BAD_GENOMES = {
+    "nan": ("w_ih[3, 6] = nan", r"w_ih\[3, 6\] is nan"),
+    "inf": ("w_ho[15, 2] = -inf", r"w_ho\[15, 2\] is -inf"),
+    "overflow": ("w_ih = w_ih.astype(float64); w_ih[0, 6] = 1e39", r"w_ih\[0, 6\] is 1e\+39, beyond float32"),
+    "rho_half": ("rho = rho.astype(float64); rho[2] = 0.5", r"rho\[2\] is 0.5, not 0 or 1"),
+    "rho_257": ("rho = rho.astype(int64); rho[2] = 257", r"rho\[2\] is 257, not 0 or 1"),
+    "rho_nan": ("rho = rho.astype(float64); rho[2] = nan", r"rho\[2\] is nan, not 0 or 1"),
+    "strings": ("w_ih = w_ih.astype(str)", r"w_ih holds <U\d+ values, not real numbers"),
+    "complex": ("w_ho = w_ho + 1j", r"w_ho holds complex\d+ values, not real numbers"),
+    "hidden_16": ("w_ih = zeros((13, 16)); w_ho = zeros((17, 8)); rho = zeros(16)", r"has 16 hidden units; at most 15"),
+}
+
+
+def _bad_genome(path, change):
+    champion = load_genome(CHAMPION)
+    arrays = {"w_ih": champion.w_ih[0], "w_ho": champion.w_ho[0], "rho": champion.rho[0]}
+    exec(change, {"nan": np.nan, "inf": np.inf, "float64": np.float64, "int64": np.int64, "str": str,
+                  "zeros": np.zeros}, arrays)
+    np.savez(path, **{name: arrays[name] for name in ("w_ih", "w_ho", "rho")})
+
+
+def _bad_trajectory(path, **changes):
+    arrays = {name: getattr(scripted_trot(steps=10), name) for name in ("t", "torso_pos", "body_pos", "body_quat",
+                                                                        "joint_angle", "touch")}
+    arrays.update(changes)
+    np.savez(path, **{name: value for name, value in arrays.items() if value is not None})
+
+
+def make_inputs(d: pathlib.Path) -> None:
+    for name, (change, _) in BAD_GENOMES.items():
+        _bad_genome(d / f"{name}.npz", change)
+    champion = load_genome(CHAMPION)
+    np.savez(d / "no_rho.npz", w_ih=champion.w_ih[0], w_ho=champion.w_ho[0])
+    (d / "a_file").write_text("not a directory\n")
+    (d / "not_npz.npz").write_text("not a zip file\n")
+    trot = scripted_trot(steps=10)
+    _bad_trajectory(d / "traj_shape.npz", body_pos=trot.body_pos[:, :8])
+    _bad_trajectory(d / "traj_missing.npz", touch=None)
+    _bad_trajectory(d / "traj_nan.npz", torso_pos=np.where(np.arange(3) == 1, np.nan, trot.torso_pos))
+    _bad_trajectory(d / "traj_short.npz", **{name: getattr(trot, name)[:1] for name in
+                                             ("t", "torso_pos", "body_pos", "body_quat", "joint_angle", "touch")})
+    _bad_trajectory(d / "traj_time.npz", t=trot.t[::-1].copy())
+    _bad_trajectory(d / "traj_quat.npz", body_quat=2 * trot.body_quat)
+    _bad_trajectory(d / "traj_strings.npz", touch=trot.touch.astype(str))
+    (d / "run").mkdir()
+    (d / "run" / "run.json").write_text(json.dumps({"front": [{"hidden_units": 2}]}))  # no genome path
+    (d / "run.npz").mkdir()  # outputs that are directories
+    (d / "page.html").mkdir()
+    (d / "full").mkdir()
+    (d / "full" / "keep.txt").write_text("someone's result\n")
+
+
+GENOME_COMMANDS = {
+    "rollout": ["rollout", "--genome", "{g}"],
+    "view": ["view", "{g}", "--html", "{out}/page.html"],
+    "grad": ["grad", "--genome", "{g}"],
+    "finetune": ["finetune", "--genome", "{g}", "--out", "{out}/tuned.npz"],
+    "robustness": ["robustness", "{g}", "--out", "{out}/study"],
+}
+CASES = [
+    (f"{command}-{name}", [a.replace("{g}", f"{{in}}/{name}.npz") for a in argv], pattern)
+    for command, argv in GENOME_COMMANDS.items() for name, (_, pattern) in BAD_GENOMES.items()
+] + [
+    ("rollout-genome-without-rho", ["rollout", "--genome", "{in}/no_rho.npz"], r"no_rho\.npz lacks array rho$"),
+    ("rollout-genome-missing", ["rollout", "--genome", "{in}/absent.npz"], r"genome file not found"),
+    ("rollout-genome-not-npz", ["rollout", "--genome", "{in}/not_npz.npz"], r"cannot read genome file"),
+    ("rollout-out-parent-is-a-file", ["rollout", "--out", "{in}/a_file/traj.npz"], r"a_file is not a directory"),
+    ("rollout-out-unwritable", ["rollout", "--out", f"{UNWRITABLE}/traj.npz"], r"is not writable"),
+    ("rollout-out-is-a-directory", ["rollout", "--out", "{out}/"], r"--out must name a \.npz file"),
+    ("rollout-out-directory-named-npz", ["rollout", "--out", "{in}/run.npz"], r"run\.npz is a directory"),
+    ("rollout-out-not-npz", ["rollout", "--out", "{out}/traj.txt"], r"\.npz"),
+    ("rollout-steps-zero", ["rollout", "--steps", "0", "--out", "{out}/t.npz"], r"steps must be an integer"),
+    ("rollout-steps-huge", ["rollout", "--steps", "2000000"], r"steps must be an integer in \[1, 1000000\]"),
+    ("view-html-is-a-directory", ["view", str(CHAMPION), "--html", "{in}/page.html"], r"page\.html is a directory"),
+    ("view-html-parent-is-a-file", ["view", str(CHAMPION), "--html", "{in}/a_file/p.html"], r"is not a directory"),
+    ("view-html-unwritable", ["view", str(CHAMPION), "--html", f"{UNWRITABLE}/p.html"], r"is not writable"),
+    ("view-html-not-html", ["view", str(CHAMPION), "--html", "{out}/p.txt"], r"--html must name a \.html file"),
+    ("view-steps-zero", ["view", str(CHAMPION), "--steps", "0", "--html", "{out}/p.html"], r"steps must be"),
+    ("view-traj-shape", ["view", "{in}/traj_shape.npz", "--html", "{out}/p.html"], r"body_pos has shape \(11, 8, 3\)"),
+    ("view-traj-missing", ["view", "{in}/traj_missing.npz", "--html", "{out}/p.html"], r"lacks array touch$"),
+    ("view-traj-nan", ["view", "{in}/traj_nan.npz", "--html", "{out}/p.html"], r"torso_pos holds non-finite"),
+    ("view-traj-short", ["view", "{in}/traj_short.npz", "--html", "{out}/p.html"], r"1 samples; a replay needs"),
+    ("view-traj-time", ["view", "{in}/traj_time.npz", "--html", "{out}/p.html"], r"t must increase"),
+    ("view-traj-quat", ["view", "{in}/traj_quat.npz", "--html", "{out}/p.html"], r"not of unit length"),
+    ("view-traj-strings", ["view", "{in}/traj_strings.npz", "--html", "{out}/p.html"], r"touch holds <U"),
+    ("view-not-npz", ["view", "{in}/not_npz.npz", "--html", "{out}/p.html"], r"cannot read genome file"),
+    ("view-run-front-without-genome", ["view", "{in}/run", "--html", "{out}/p.html"], r"not a run directory"),
+    ("grad-eps-inf", ["grad", "--genome", str(CHAMPION), "--check", "2", "--eps", "inf"], r"--eps must be in"),
+    ("grad-eps-nan", ["grad", "--genome", str(CHAMPION), "--check", "2", "--eps", "nan"], r"--eps must be in"),
+    ("grad-eps-zero", ["grad", "--genome", str(CHAMPION), "--eps", "0"], r"--eps must be in"),
+    ("grad-eps-tiny", ["grad", "--genome", str(CHAMPION), "--eps", "1e-12"], r"--eps must be in"),
+    ("grad-check-negative", ["grad", "--genome", str(CHAMPION), "--check", "-1"], r"--check must be >= 0"),
+    ("grad-tape-too-big", ["grad", "--genome", str(CHAMPION), *HUGE], r"the tape of 1000000 steps would need about "
+                                                                       r"[\d.e+]+ GiB of memory; [\d.]+ GiB are available"),
+    ("finetune-out-is-a-directory", ["finetune", "--genome", str(CHAMPION), "--out", "{in}/run.npz"], r"is a directory"),
+    ("finetune-out-parent-is-a-file", ["finetune", "--genome", str(CHAMPION), "--out", "{in}/a_file/t.npz"],
+     r"is not a directory"),
+    ("finetune-out-unwritable", ["finetune", "--genome", str(CHAMPION), "--out", f"{UNWRITABLE}/t.npz"],
+     r"is not writable"),
+    ("finetune-tape-too-big", ["finetune", "--genome", str(CHAMPION), "--out", "{out}/t.npz", "--horizon", "0", *HUGE],
+     r"GiB of memory"),
+    ("finetune-lr-negative", ["finetune", "--genome", str(CHAMPION), "--out", "{out}/t.npz", "--lr", "-1"], r"lr must"),
+    ("robustness-out-not-empty", ["robustness", str(CHAMPION), "--out", "{in}/full"], r"not an empty directory"),
+    ("robustness-out-is-a-file", ["robustness", str(CHAMPION), "--out", "{in}/a_file"], r"is not a directory"),
+    ("robustness-out-unwritable", ["robustness", str(CHAMPION), "--out", f"{UNWRITABLE}/study"], r"is not writable"),
+    ("robustness-threads-zero", ["robustness", str(CHAMPION), "--threads", "0"], r"--threads must be at least 1"),
+    ("robustness-steps-zero", ["robustness", str(CHAMPION), "--steps", "0", "--out", "{out}/s"], r"steps must be"),
+    ("bench-population-zero", ["bench", "--population", "0"], r"--population must be at least 1"),
+    ("bench-steps-zero", ["bench", "--steps", "0"], r"--steps must be at least 1"),
+    ("bench-threads-zero", ["bench", "--threads", "0"], r"--threads must be at least 1"),
+    ("bench-repeats-zero", ["bench", "--repeats", "0"], r"--repeats must be at least 1"),
+    ("bench-gravity-unknown", ["bench", "--gravity", "pluto"], r"gravity"),
+]
+
+
+def _listing(*roots: pathlib.Path) -> list:
+    return sorted((str(p), p.stat().st_size if p.is_file() else -1) for root in roots for p in root.rglob("*"))
+
+
+@pytest.fixture(scope="module")
+def inputs(tmp_path_factory):
+    d = tmp_path_factory.mktemp("inputs")
+    make_inputs(d)
+    return d
+
+
+@pytest.mark.parametrize("argv, pattern", [case[1:] for case in CASES], ids=[case[0] for case in CASES])
+def test_bad_input_is_one_line_exit_2_and_writes_nothing(argv, pattern, inputs, tmp_path, capsys, monkeypatch):
+    out = tmp_path / "out"
+    out.mkdir()
+    monkeypatch.chdir(out)  # whatever a command might write by a relative name lands in the listing too
+    argv = [a.replace("{in}", str(inputs)).replace("{out}", str(out)) for a in argv]
+    before = _listing(inputs, out)
+    status = cli.main(argv)
+    captured = capsys.readouterr()
+    lines = [line for line in captured.err.splitlines() if line.strip() and not line.startswith("Warp ")]
+    assert status == 2, captured.err
+    assert len(lines) == 1 and lines[0].startswith("sandbox: error: "), captured.err
+    assert re.search(pattern, lines[0]), lines[0]
+    assert "Traceback" not in captured.err and captured.out == ""
+    assert _listing(inputs, out) == before
+
