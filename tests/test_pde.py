@@ -7,7 +7,6 @@ import pytest
 
 from sandbox import pde
 from sandbox.errors import UsageError
-from sandbox.pareto import pde_survivors
 
 NAMES = ("w_ih", "w_ho", "rho")
 
@@ -15,6 +14,19 @@ NAMES = ("w_ih", "w_ho", "rho")
 def fake_scores(X):
     """A cheap deterministic 'distance': the sum of the output biases."""
     return pde.Scores(X.w_ho[:, -1, :].astype(np.float64).sum(axis=1), np.ones(len(X), bool))
+
+
+def brute_survivors(distance, hidden_units):
+    """Steps 2(a)-(c) written out pairwise: the non-dominated, then, while fewer than three, the
+    farthest (lowest index on a tie) of those no other unlabelled member dominates."""
+    F = list(zip(-np.asarray(distance, float), np.asarray(hidden_units, float)))
+    beats = lambda a, b: a[0] <= b[0] and a[1] <= b[1] and a != b  # noqa: E731
+    labelled = [not any(beats(g, f) for g in F) for f in F]
+    while sum(labelled) < min(3, len(F)):
+        rest = [i for i in range(len(F)) if not labelled[i]]
+        front = [i for i in rest if not any(beats(F[j], F[i]) for j in rest)]
+        labelled[min(front, key=lambda i: (F[i][0], i))] = True
+    return np.array(labelled)
 
 
 def first_generation(seed=0, **settings):
@@ -46,13 +58,13 @@ def test_first_ask_is_the_papers_random_initial_population():
     X = pde.ask(rng, state)
     assert len(X) == 400 and np.all(X.parent_ids == -1)
     assert abs(X.rho.mean() - 0.5) < 0.03
-    assert abs(X.w_ih.mean()) < 0.02 and abs(X.w_ih.std() - 1) < 0.02
+    for weights in (X.w_ih, X.w_ho):  # both N(0, 1): N(0, 4) or N(1, 1) fails
+        assert abs(weights.mean()) < 0.02 and abs(weights.std() - 1) < 0.02
 
 
 def test_tell_labels_survivors_and_ask_breeds_only_the_deleted_ones_from_them():
     rng, state = first_generation(population=20)
-    F = pde.state_objectives(state)
-    np.testing.assert_array_equal(state.survived, pde_survivors(F))
+    np.testing.assert_array_equal(state.survived, brute_survivors(fake_scores(state.X).distance, state.X.hidden_units))
     assert state.survived.sum() >= 3
     children = pde.ask(rng, state)
     assert len(children) == 20 - state.survived.sum()
@@ -191,3 +203,29 @@ def test_same_seed_same_children():
 def test_bad_settings_are_usage_errors(bad):
     with pytest.raises(UsageError):
         pde.PDEConfig(**bad)
+
+
+def test_crossover_at_cr_0_2_crosses_each_unit_independently_with_probability_0_2():
+    """Per unit, not per child: a fifth of all units cross, every unit as often, and a child's count of
+    crossed units is binomial (23 units, 0.2), not 0 or 23."""
+    rng, state = first_generation(seed=1, population=800, crossover=0.2, mutation=0.0)
+    children = pde.ask(rng, state)
+    crossed = changed_units(children, parents_of(state, children)[0])  # (n, 15 + 8)
+    units = crossed.shape[1]
+    assert abs(crossed.mean() - 0.2) < 0.01
+    assert np.all(np.abs(crossed.mean(axis=0) - 0.2) < 0.06)
+    counts = crossed.sum(axis=1)
+    assert abs(counts.var() - units * 0.2 * 0.8) < 0.6  # binomial 3.68; once per child would be ~85
+    assert np.abs(np.corrcoef(crossed.T.astype(float))[np.triu_indices(units, 1)]).max() < 0.15
+
+
+def test_mutation_noise_of_w_ho_has_standard_deviation_mr_not_its_root():
+    """Eq 8 at MR 0.1: a tenth of the output weights move, by N(0, 0.1) (sqrt(MR) would be 0.32)."""
+    rng, state = first_generation(seed=2, population=400, crossover=0.0, mutation=0.1)
+    children = pde.ask(rng, state)
+    a1 = parents_of(state, children)[0]
+    for name in ("w_ih", "w_ho"):
+        delta = getattr(children, name) - a1[name]
+        moved = delta[delta != 0]
+        assert abs((delta != 0).mean() - 0.1) < 0.01, name
+        assert abs(moved.std() - 0.1) < 0.005 and abs(moved.mean()) < 0.005, name
