@@ -40,6 +40,49 @@ def test_mesh_assets_are_the_morphology_boxes(tmp_path):
         assert "http" not in (meshes.MESH_DIR / f"{name}.obj").read_text()
 
 
+def mjcf_colours() -> dict[str, int]:
+    """Each geom's rgba in assets/quadruped.xml, read with ElementTree (not the morphology loader), as
+    the 0xRRGGBB number three.js takes: red in the high byte."""
+    import xml.etree.ElementTree as ET
+
+    colours = {}
+    for geom in ET.parse(meshes.MESH_DIR.parent / "quadruped.xml").iter("geom"):
+        if geom.get("rgba") is None:  # the ground
+            continue
+        r, g, b = (round(float(c) * 255) for c in geom.get("rgba").split()[:3])
+        colours[geom.get("name")] = r * 65536 + g * 256 + b
+    return colours
+
+
+def test_mjcf_colours_are_read_red_first():
+    """The front-left leg is red and the front-right blue in the MJCF, and so they are drawn."""
+    colours = mjcf_colours()
+    fl, fr = colours["FL_upper"], colours["FR_upper"]
+    assert fl >> 16 > fl & 0xFF and fr & 0xFF > fr >> 16
+    for name, rgba in zip(BODY_NAMES, load_morphology().body_rgba):
+        assert scene.rgb_hex(rgba) == colours[name]
+
+
+def test_first_frame_pose_is_the_trajectorys_quaternion_as_a_rotation_matrix(trot):
+    """The pose sent before the animation (a 4 x 4 matrix) rotates as scipy reads each (x, y, z, w)
+    quaternion and sits at the recorded position; random orientations exercise every matrix term."""
+    import dataclasses
+
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(0)
+    quat = rng.standard_normal(trot.body_quat.shape)
+    quat /= np.linalg.norm(quat, axis=-1, keepdims=True)
+    turned = dataclasses.replace(trot, body_quat=quat)
+    sent = {c["path"]: np.array(c["matrix"], dtype=np.float64).reshape(4, 4).T  # meshcat sends column-major
+            for c in html.read_commands(html.trajectory_html(turned)) if c["type"] == "set_transform"}
+    for b, name in enumerate(BODY_NAMES):
+        matrix = sent[f"/meshcat/creature/bodies/{name}"]
+        np.testing.assert_allclose(matrix[:3, :3], Rotation.from_quat(quat[0, b]).as_matrix(), atol=1e-6)
+        np.testing.assert_allclose(matrix[:3, 3], trot.body_pos[0, b], atol=1e-6)
+        np.testing.assert_array_equal(matrix[3], [0, 0, 0, 1])
+
+
 def test_scene_has_nine_boxes_in_the_mjcf_colours(commands):
     """Every body is an STL mesh coloured as in the MJCF; the four legs' colours all differ."""
     objects = _objects(commands)
@@ -48,7 +91,7 @@ def test_scene_has_nine_boxes_in_the_mjcf_colours(commands):
     for name, rgba in zip(BODY_NAMES, morph.body_rgba):
         obj = objects[f"/meshcat/creature/bodies/{name}"]
         assert obj["geometries"][0]["type"] == "_meshfile" and obj["geometries"][0]["format"] == "stl"
-        assert obj["materials"][0]["color"] == scene.rgb_hex(rgba)
+        assert obj["materials"][0]["color"] == mjcf_colours()[name], name
         colours[name] = obj["materials"][0]["color"]
     assert len({colours[f"{leg}_upper"] for leg in LEG_NAMES}) == 4
     for leg in LEG_NAMES:
