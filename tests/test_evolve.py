@@ -10,7 +10,7 @@ from sandbox import cli, evolve as evolve_module, pde
 from sandbox.errors import UsageError
 from sandbox.evolve import EvolveConfig, evolve
 from sandbox.genome import load_genome
-from sandbox.pareto import non_dominated
+from sandbox.pareto import dominates, non_dominated
 
 TINY = pde.PDEConfig(population=8, generations=5, seed=1)
 
@@ -58,7 +58,11 @@ def test_run_directory_holds_run_json_genomes_and_one_csv_row_per_simulation(tmp
 def test_front_is_sorted_non_dominated_and_re_evaluates_exactly(tmp_path):
     result = evolve(TINY, FakeEvaluator(), out_dir=tmp_path / "run")
     front = result.run["front"]
-    assert {m["id"] for m in front} == set(result.state.ids[pde.front_mask(result.state)])
+    # the front is the final population's non-dominated set, found pairwise (not by front_mask)
+    state = result.state
+    F_all = np.column_stack([-state.distance, state.X.hidden_units])
+    pairwise = [i for i in range(len(F_all)) if not any(dominates(F_all[j], F_all[i]) for j in range(len(F_all)))]
+    assert {m["id"] for m in front} == {int(state.ids[i]) for i in pairwise}
     assert [m["hidden_units"] for m in front] == sorted(m["hidden_units"] for m in front)
     F = np.array([[-m["distance"], m["hidden_units"]] for m in front])
     assert np.all(non_dominated(F))

@@ -9,6 +9,7 @@ from sandbox import cli, gradients
 from sandbox.config import SimConfig
 from sandbox.finetune import FinetuneConfig, finetune
 from sandbox.genome import Genomes, load_genome, save_genome
+from sandbox.rollout import evaluate_genomes
 from sandbox.torch_rollout import TorchRollout
 
 
@@ -53,7 +54,12 @@ def test_finetune_command_writes_the_genome_and_reports_before_after(tmp_path, c
     report = json.loads(capsys.readouterr().out)
     assert len(report["grad_norms"]) == 2 and {"before", "after"} <= set(report)
     assert load_genome(dst).w_ih.shape == (1, 13, 15)
-    assert report["after"] >= report["before"] or not report["kept_tuned"]
+    # keep-best, checked through the results: the written genome re-simulates to max(before, after)
+    written = float(evaluate_genomes(load_genome(dst), steps=30).distance[0])
+    assert written == max(report["before"], report["after"])
+    assert report["kept_tuned"] == (report["after"] >= report["before"])
+    if not report["kept_tuned"]:
+        np.testing.assert_array_equal(load_genome(dst).w_ih, load_genome(src).w_ih)
     assert cli.main(["finetune", "--genome", str(src), "--out", str(tmp_path / "x.txt")]) == 2
     assert capsys.readouterr().err.count("\n") == 1
     assert cli.main(["finetune", "--genome", str(src), "--lr", "-1", "--out", str(dst)]) == 2

@@ -39,7 +39,10 @@ def test_standing_with_zero_targets_settles_and_holds():
     traj = result.trajectory
     after_1s = traj.t >= 1.0
     z = traj.torso_pos[:, 2]
-    assert abs(z[-1] - 2.5) < 0.01 * 2.5
+    # the weight rests on the four bottom corners of each foot, each a spring: it sinks M g / (16 k), 0.6 mm
+    cfg = SimConfig()
+    sink = load_morphology().body_mass.sum() * cfg.gravity / (16 * cfg.contact_stiffness)
+    assert z[-1] == pytest.approx(2.5 - sink, abs=0.02 * sink)
     assert np.ptp(z[after_1s]) < 1e-4  # settled within 1 s
     drift = np.linalg.norm(traj.torso_pos[-1, :2] - traj.torso_pos[0, :2])
     assert drift < 1e-3
