@@ -1,8 +1,8 @@
 """Memory estimates, checked before any work starts: a request the machine cannot hold is refused
 in one line instead of dying in a raw allocation error hours later.
 
-The simulator's footprint is measured from the simulator itself: the arrays of a one-world
-simulator of one and of two control steps give the bytes per world and per step (the
+The simulator's footprint is measured from the simulator itself: the arrays of three tiny
+simulators give the bytes shared, per world and per world and step (the
 differentiable simulator keeps every substep's state and its adjoint, about 15 MB per 1000 steps
 of one creature), so the estimate follows any change to the state it keeps.
 """
@@ -48,16 +48,20 @@ def _array_bytes(simulator) -> int:
 
 
 @functools.lru_cache(maxsize=None)
-def _per_world(sim, differentiable: bool, record: bool) -> tuple[int, int]:
-    """(fixed bytes, bytes per control step) of one world's simulator arrays."""
+def _footprint(sim, differentiable: bool, record: bool) -> tuple[int, int, int]:
+    """(bytes shared by all worlds, per world, per world and control step) of a simulator's arrays,
+    from three tiny simulators: one world of one step, one of two steps, two worlds of one step."""
     from sandbox.sim.simulator import Simulator
 
-    one, two = (_array_bytes(Simulator(sim, 1, steps, differentiable=differentiable, record=record))
-                for steps in (1, 2))
-    return one - (two - one), two - one
+    def size(worlds, steps):
+        return _array_bytes(Simulator(sim, worlds, steps, differentiable=differentiable, record=record))
+
+    one, longer, wider = size(1, 1), size(1, 2), size(2, 1)
+    per_step, per_world = longer - one, wider - one
+    return one - per_world, per_world - per_step, per_step
 
 
 def simulator_bytes(sim, world_count: int, steps: int, differentiable: bool = False, record: bool = False) -> int:
     """Bytes of the arrays of `Simulator(sim, world_count, steps, differentiable, record)`."""
-    fixed, per_step = _per_world(sim, differentiable, record)
-    return world_count * (fixed + steps * per_step)
+    shared, per_world, per_step = _footprint(sim, differentiable, record)
+    return shared + world_count * (per_world + steps * per_step)
