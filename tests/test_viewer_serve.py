@@ -28,7 +28,9 @@ def test_serve_answers_and_leaves_no_process_after_ctrl_c(tmp_path):
         with urllib.request.urlopen(url, timeout=10) as response:
             assert response.status == 200 and "MeshCat.Viewer" in response.read().decode()
         proc.send_signal(signal.SIGINT)
-        assert proc.wait(timeout=15) == 0
+        rest, err = proc.communicate(timeout=15)
+        assert proc.returncode == 0
+        assert (line + rest + err).count("http://") == 1, "the URL is printed once (meshcat's own print is kept)"
     finally:
         if proc.poll() is None:
             proc.kill()
