@@ -28,9 +28,18 @@ def creatures_in(viewer: str) -> list[str]:
 
 
 @pytest.fixture(scope="module")
-def executed():
-    nb = execute_at_size("03_gait_viewer.ipynb", TINY_SIZES)
-    return [c for c in nb.cells if c.cell_type == "code"]
+def pages(tmp_path_factory):
+    return tmp_path_factory.mktemp("gait_pages")
+
+
+@pytest.fixture(scope="module")
+def executed_notebook(pages):
+    return execute_at_size("03_gait_viewer.ipynb", TINY_SIZES + f"PAGES = {str(pages)!r}\n")
+
+
+@pytest.fixture(scope="module")
+def executed(executed_notebook):
+    return [c for c in executed_notebook.cells if c.cell_type == "code"]
 
 
 def test_stored_notebook_is_small_and_has_no_outputs():
@@ -44,17 +53,31 @@ def test_runs_without_error(executed):
     assert not [o for c in executed for o in c.outputs if o.output_type == "error"]
 
 
-def test_shows_the_champion_then_every_perturbation_beside_earth(executed):
-    """One inline viewer of the champion alone, then one two-creature viewer per perturbation,
-    each labelled; every viewer is meshcat's offline page at the size the cell asked for."""
-    viewers = [html for c in executed for html in outputs_with(c, "text/html")]
-    assert len(viewers) == 1 + len(PERTURBATIONS)
-    for page in viewers:
-        assert "<iframe srcdoc=" in page and "MeshCat.Viewer" in page and "height: 200px" in page
+def test_shows_the_champion_inline_then_every_perturbation_beside_earth_from_its_page(executed, pages):
+    """One inline viewer of the champion alone; each perturbation beside Earth is its own offline page,
+    written into PAGES, labelled, and framed from the file."""
+    viewers = [html for c in executed for html in outputs_with(c, "text/html") if "srcdoc=" in html]
+    assert len(viewers) == 1
+    assert "MeshCat.Viewer" in viewers[0] and "height: 200px" in viewers[0]
     assert creatures_in(viewers[0]) == ["creature"]
-    assert all(creatures_in(page) == ["creature_0", "creature_1"] for page in viewers[1:])
+    framed = [html for c in executed for html in outputs_with(c, "text/html") if "<iframe" in html and "srcdoc=" not in html]
+    assert len(framed) == len(PERTURBATIONS)
+    for label, frame in zip(PERTURBATIONS, framed):
+        page = pages / (label.replace(" ", "-") + ".html")
+        assert f'src="{page}"' in frame
+        commands = html.read_commands(page.read_text())
+        tracks = html.animation_tracks(commands)
+        assert sorted(p.split("/")[2] for p in tracks if p.endswith("/bodies/torso")) == ["creature_0", "creature_1"]
+        texts = [c["object"]["textures"][0]["text"] for c in commands
+                 if c["type"] == "set_object" and c["path"].endswith("/label/sign")]
+        assert texts == ["Earth", label]
     notes = "\n".join(md for c in executed for md in outputs_with(c, "text/markdown"))
     assert all(f"**{label}**" in notes for label in PERTURBATIONS)
+
+
+def test_executed_notebook_stays_small(executed_notebook):
+    """Saved executed it holds one inline viewer (meshcat's 850 KB script once), not six (13 MB)."""
+    assert len(nbformat.writes(executed_notebook)) < 2_000_000
 
 
 def test_prints_distances_and_draws_the_plots(executed):
