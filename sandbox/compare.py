@@ -144,8 +144,6 @@ def _settings(config: CompareConfig, out: pathlib.Path) -> dict:
         if config.grad_cost is not None and config.grad_cost != saved["grad_cost"]:
             raise UsageError(f"{out} was run with grad_cost {saved['grad_cost']}, not {config.grad_cost}")
         return saved
-    if any(p.name != ".lock" for p in out.iterdir()):
-        raise UsageError(f"output {out} is not empty and holds no comparison (no settings.json)")
     measured = {"grad_cost": config.grad_cost, "bench": None} if config.grad_cost else measure_grad_cost(config.sim, config.steps)
     saved = {"config": config.to_dict(), "result_settings": config.result_settings(), **measured,
              "grad_cost_source": "given" if config.grad_cost else "measured (sandbox bench --grad)",
@@ -165,6 +163,8 @@ def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None) -> 
     """Run (or resume) every cell, then write the summary files; returns compare.json's content."""
     out = pathlib.Path(out_dir)
     io.check_output_dir(out, allow_existing=True)
+    if out.is_dir() and not (out / "settings.json").exists() and any(p.name != ".lock" for p in out.iterdir()):
+        raise UsageError(f"output {out} is not empty and holds no comparison (no settings.json)")
     with io.DirectoryLock(out):
         settings = _settings(config, out)
         if any(method_class(m).uses_gradients for m in config.methods):
