@@ -35,6 +35,9 @@ from sandbox.driver import Evaluator, run as drive
 from sandbox.errors import UsageError
 from sandbox.finetune import FinetuneConfig
 from sandbox.methods import METHODS, method_class
+from sandbox.methods.gradients_early import UNTIL
+from sandbox.methods.guided import GuidedConfig
+from sandbox.methods.nsga2 import NSGA2Config
 from sandbox.methods.tuning import TuningConfig
 from sandbox.pareto import HV_REF, hypervolume_2d, non_dominated
 from sandbox.termination import CreatureStepBudget
@@ -59,6 +62,9 @@ class CompareConfig:
     finetune: FinetuneConfig = FinetuneConfig(iterations=3, horizon=50, lr=0.02)
     grad_cost: float | None = None  # differentiated step cost in forward steps; None: measure
     sim: SimConfig = SimConfig()
+    guided: GuidedConfig = GuidedConfig()  # guided: the gradient-shaped noise (sandbox.methods.guided)
+    tune_until: int = UNTIL  # gradients_early: fine-tune only in generations < this, >= 1
+    nsga2: NSGA2Config = NSGA2Config()  # nsga2: weight bounds and pymoo's operator settings
 
     def __post_init__(self):
         if not self.methods:
@@ -71,6 +77,8 @@ class CompareConfig:
             raise UsageError(f"steps must be in [1, {MAX_STEPS}], not {self.steps}")
         CreatureStepBudget(self.budget, 1.0 if self.grad_cost is None else self.grad_cost)  # checks both
         TuningConfig(tune_count=self.tune_count, every=self.every, finetune=self.finetune)
+        if self.tune_until < 1:
+            raise UsageError(f"tune_until must be >= 1, not {self.tune_until}")
         pde.PDEConfig(population=self.population, crossover=self.crossover, mutation=self.mutation)
 
     def to_dict(self) -> dict:

@@ -9,11 +9,15 @@ from __future__ import annotations
 from sandbox.errors import UsageError
 from sandbox.methods.baldwinian import Baldwinian
 from sandbox.methods.base import Cost, Method
+from sandbox.methods.gradients_early import GradientsEarly
+from sandbox.methods.guided import Guided
 from sandbox.methods.lamarckian import Lamarckian
+from sandbox.methods.nsga2 import NSGA2
 from sandbox.methods.pde import PDE
 from sandbox.methods.random_search import RandomSearch
 
-METHODS: dict[str, type[Method]] = {m.name: m for m in (PDE, Lamarckian, Baldwinian, RandomSearch)}
+METHODS: dict[str, type[Method]] = {m.name: m for m in (PDE, Lamarckian, Baldwinian, RandomSearch, Guided,
+                                                        GradientsEarly, NSGA2)}
 
 
 def method_class(name: str) -> type[Method]:
@@ -23,4 +27,5 @@ def method_class(name: str) -> type[Method]:
         raise UsageError(f"unknown method {name!r}; the methods are {', '.join(METHODS)}") from None
 
 
-__all__ = ["METHODS", "PDE", "Baldwinian", "Cost", "Lamarckian", "Method", "RandomSearch", "method_class"]
+__all__ = ["METHODS", "NSGA2", "PDE", "Baldwinian", "Cost", "GradientsEarly", "Guided", "Lamarckian", "Method",
+           "RandomSearch", "method_class"]
