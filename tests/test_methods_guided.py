@@ -89,3 +89,15 @@ def test_bad_guided_settings_are_usage_errors():
     for bad in ({"alpha": 1.5}, {"sigma": 0.0}, {"k": 0}, {"horizon": 0}, {"every": 0}):
         with pytest.raises(UsageError):
             GuidedConfig(**bad)
+
+
+def test_a_guided_run_resumed_from_a_checkpoint_ends_bitwise_the_same():
+    import pickle
+
+    config, guided = pde.PDEConfig(population=6, seed=3), GuidedConfig(horizon=10, sigma=1.0)
+    saved = []
+    whole = run(Guided(config, guided), Evaluator(steps=20), MaxGenerations(3), 3,
+                checkpoint=lambda s: saved.append(pickle.dumps(s)))
+    resumed = run(Guided(config, guided), Evaluator(steps=20), MaxGenerations(3), 3, resume=pickle.loads(saved[0]))
+    assert resumed.method_state.pde.records == whole.method_state.pde.records
+    assert np.array_equal(resumed.method_state.pde.X.w_ih, whole.method_state.pde.X.w_ih)

@@ -23,6 +23,11 @@ joins the last k. Non-finite entries are zeroed; a zero gradient is dropped.
 Cost: each gradient's forward creature-steps (to reach the window starts) and differentiated ones,
 returned by `tell`; `next_cost` includes one gradient whenever the next generation takes one, so a
 budget is never overrun. Every random draw comes from the rng passed to ask.
+
+Defaults (`GuidedConfig`) from a quick measurement at the paper's budget, 5 seeds, median
+hypervolume (docs/methods.md): sigma 0.3 alpha 0.5: 49.9; sigma 1.0 alpha 0.5: 51.3; sigma 0.3
+alpha 0.1: 51.6 (the default); sigma 1.0 alpha 0.5 every 3: 48.5; pure PDE 54.3. The differences
+are within the seeds' spread (IQR about 5 to 10).
 """
 
 from __future__ import annotations
@@ -41,7 +46,7 @@ from sandbox.methods.pde import PDE, children, pde_config
 
 @dataclasses.dataclass(frozen=True)
 class GuidedConfig:
-    alpha: float = 0.5  # share of the noise's variance outside the gradient subspace, [0, 1] (Guided ES: 0.5)
+    alpha: float = 0.1  # share of the noise's variance outside the gradient subspace, [0, 1] (Guided ES: 0.5)
     sigma: float = 0.3  # noise scale, E|e|^2 = sigma^2, > 0 (PDE's mutation at MR 0.1 has E|e|^2 = 0.32)
     k: int = 3  # gradients kept: the subspace's dimension, >= 1 (Guided ES: 1 to 10)
     horizon: int | None = 50  # tape window [control steps], >= 1; None: the whole episode on one tape

@@ -8,10 +8,11 @@ back as F = (-distance, hidden units), both minimised, invalid creatures at dist
 
 Encoding, n_var = 13 H + 8 (H + 1) + H = 338 reals for H = 15:
 - the weights w_ih (13, H) then w_ho (H + 1, 8), row-major, bounded to [-b, b] (`weight_bound`):
-  SBX and polynomial mutation need bounds and scale their steps to them. b = 10: the paper's
-  N(0, 1) start lies well inside, and PDE's final populations at the paper's budget
-  (`sandbox compare`, 10 seeds) stay within it (docs/methods.md), so the bound constrains
-  NSGA-II no more than PDE's own reach;
+  SBX and polynomial mutation need bounds and scale their steps to them. b = 10 puts the paper's
+  N(0, 1) start well inside (clipping changes none of its draws in practice). PDE, unbounded,
+  reaches |w| of 18 to 39 in its final populations at the paper's budget (5 seeds), but in a
+  quick measurement (docs/methods.md) b = 40, which covers that, gave NSGA-II the same
+  hypervolume as b = 10 (medians 56.5 and 55.0 over 5 seeds) and b = 5 a lower one (49.9);
 - each hidden-unit switch rho_h as a real s_h in [0, 1], on when s_h >= 0.5. SBX and mutation move
   s_h like any variable, so a switch flips when its real crosses 0.5; the unit's weights stay in
   the genome while it is off, as in PDE.
@@ -37,7 +38,7 @@ from sandbox.methods.base import Cost, Method
 
 @dataclasses.dataclass(frozen=True)
 class NSGA2Config:
-    weight_bound: float = 10.0  # b: weights lie in [-b, b], > 0 (the genome's start is N(0, 1))
+    weight_bound: float = 10.0  # b: weights lie in [-b, b], > 0 (measured: 5, 10, 40; the start is N(0, 1))
     crossover_eta: float = 15.0  # SBX distribution index, > 0 (pymoo's NSGA2 default)
     crossover_prob: float = 0.9  # SBX probability per mating, [0, 1] (pymoo's default)
     mutation_eta: float = 20.0  # polynomial mutation index, > 0 (pymoo's default; 1/n_var per variable)
