@@ -82,7 +82,8 @@ def active_mask(rho: np.ndarray) -> np.ndarray:
     on = rho.astype(np.float64)
     m, hidden = on.shape
     ih = np.broadcast_to(on[:, None, :], (m, INPUT_COUNT, hidden))
-    ho = np.concatenate([np.broadcast_to(on[:, :, None], (m, hidden, OUTPUT_COUNT)), np.ones((m, 1, OUTPUT_COUNT))], axis=1)
+    biases = np.ones((m, 1, OUTPUT_COUNT))
+    ho = np.concatenate([np.broadcast_to(on[:, :, None], (m, hidden, OUTPUT_COUNT)), biases], axis=1)
     return flat_weights(ih, ho)
 
 
