@@ -39,6 +39,17 @@ def add_arguments(parser) -> None:
                      help=f"gradient norm clip, 0 for none (default {ft.clip or 0:g})")
     hyb.add_argument("--smoothing", type=float, default=ft.smoothing,
                      help=f"contact smoothing [m] of the gradients (default {ft.smoothing:g})")
+    hyb.add_argument("--tune-until", type=int, default=d.tune_until,
+                     help=f"gradients_early: tune only in generations below this (default {d.tune_until})")
+    other = parser.add_argument_group("guided and nsga2")
+    other.add_argument("--guided-alpha", type=float, default=d.guided.alpha,
+                       help=f"guided: noise share outside the gradient subspace (default {d.guided.alpha})")
+    other.add_argument("--guided-sigma", type=float, default=d.guided.sigma,
+                       help=f"guided: noise scale (default {d.guided.sigma})")
+    other.add_argument("--guided-k", type=int, default=d.guided.k,
+                       help=f"guided: gradients spanning the subspace (default {d.guided.k})")
+    other.add_argument("--nsga2-bound", type=float, default=d.nsga2.weight_bound,
+                       help=f"nsga2: weights lie in [-b, b] (default {d.nsga2.weight_bound:g})")
     parser.add_argument("--grad-cost", type=float, default=d.grad_cost,
                         help="cost of a differentiated step in forward steps (default: measure once per DIR)")
     parser.add_argument("--threads", type=int, default=1, help="simulator threads (default 1)")
@@ -56,9 +67,13 @@ def config_from_args(args):
         raise UsageError("--threads must be >= 1, --horizon and --clip >= 0")
     finetune = dataclasses.replace(CompareConfig().finetune, iterations=args.iterations, horizon=args.horizon or None,
                                    lr=args.lr, clip=args.clip or None, smoothing=args.smoothing)
+    d = CompareConfig()
+    guided = dataclasses.replace(d.guided, alpha=args.guided_alpha, sigma=args.guided_sigma, k=args.guided_k)
     return CompareConfig(methods=methods, seeds=args.seeds, budget=args.budget, population=args.population,
                          crossover=args.crossover, mutation=args.mutation, steps=args.steps,
-                         tune_count=args.tune_count, every=args.every, finetune=finetune, grad_cost=args.grad_cost)
+                         tune_count=args.tune_count, every=args.every, finetune=finetune, grad_cost=args.grad_cost,
+                         tune_until=args.tune_until, guided=guided,
+                         nsga2=dataclasses.replace(d.nsga2, weight_bound=args.nsga2_bound))
 
 
 def run(args) -> int:
