@@ -119,7 +119,7 @@ class GradientSimulator:
             grad_ho = device.w_ho.grad.numpy().astype(np.float64).reshape(n, J, HIDDEN_MAX + 1, 8).sum(axis=1)
             d_ih, d_ho = to_padded(grad_ih, grad_ho, genomes.rho)
         window_distance = self.taped.distance.numpy().astype(np.float64).reshape(n, J)
-        valid = self.taped.alive.numpy()[:, self.taped.final_slot].astype(bool).reshape(n, J).all(axis=1)
+        valid = self.taped.state.alive.numpy()[:, self.taped.final_slot].astype(bool).reshape(n, J).all(axis=1)
         tape.zero()
         tape.reset()
         self.last = GradResult(window_distance.sum(axis=1), valid, d_ih, d_ho,

@@ -67,8 +67,8 @@ def test_momentum_conserved_in_free_flight_with_motors_driving():
     base_velocity = np.array([[0.3, -0.2, 0.4, 0.5, -0.3, 0.2]])
     sim.reset(joint_q=start_q, base_velocity=base_velocity)
     sim.simulate(sim.upload(Controller.sine()))
-    pos, rot, q = sim.base_pos.numpy()[0], sim.base_rot.numpy()[0], sim.joint_q.numpy()[0]
-    qd, vel = sim.joint_qd.numpy()[0], sim.base_vel.numpy()[0]
+    pos, rot, q = sim.state.base_pos.numpy()[0], sim.state.base_rot.numpy()[0], sim.state.joint_q.numpy()[0]
+    qd, vel = sim.state.joint_qd.numpy()[0], sim.state.base_vel.numpy()[0]
     assert np.ptp(q[:, 0]) > 0.5  # the motors really moved the legs
 
     def momentum(slot):

@@ -68,10 +68,10 @@ def tape_and_fd(sim: Simulator, make_controller, params: np.ndarray, entries, ep
         tape = wp.Tape()
         with tape:
             sim.simulate(device)
-        return float(getattr(sim, name).numpy()[0, sim.final_slot, component]), tape, device
+        return float(getattr(sim.state, name).numpy()[0, sim.final_slot, component]), tape, device
 
     _, tape, device = final_value(params, grad=True)
-    array = getattr(sim, name)
+    array = getattr(sim.state, name)
     seed = np.zeros(array.shape + (array.dtype._length_,), dtype=np.float32)
     seed[0, sim.final_slot, component] = 1.0
     tape.backward(grads={array: wp.array(seed, dtype=array.dtype)})

@@ -81,7 +81,7 @@ def bench_gradient(sim_cfg, steps: int, repeats: int) -> dict:
         return device
 
     first, both_wall = _timed(forward_backward, repeats)
-    state_bytes = sum(getattr(tape_sim, name).capacity for name in Simulator.STATE_FIELDS)
+    state_bytes = tape_sim.state.nbytes()
     return {
         "forward_seconds": forward_wall,
         "forward_backward_seconds": both_wall,

@@ -3,7 +3,8 @@
 Reduced coordinates: a floating torso (position, quaternion; its spatial momentum is the state
 variable) plus eight hinge angles. Contacts are compliant springs at the 72 box corners with
 Coulomb friction by tangential stick springs; joint limits and velocity servos are integrated
-implicitly in joint space. See `dynamics.py` for the physics, `kernel.py` for the rollout loop.
+implicitly in joint space. See `dynamics.py` for the physics, `state.py` for the state arrays,
+`kernel.py` for the rollout loop.
 """
 
 import warp as _wp

@@ -6,16 +6,23 @@ u = v_max (2 y - 1). With every hidden unit off the outputs are constants set by
 biases. Loops have constant bounds so Warp unrolls them, which keeps the adjoint exact.
 """
 
+import enum
+
 import warp as wp
 
+from sandbox.genome import HIDDEN_MAX
 from sandbox.sim.dynamics import box_touches, leg_pose
 from sandbox.sim.model import Model, vec8
 
-GAIT_ZERO = 0  # hold zero target velocity (the servos act as dampers)
-GAIT_SINE = 2  # the built-in open-loop trot
-GAIT_NETWORK = 3  # the genome's neural network
-GAIT_TARGETS = 4  # open-loop targets given per control step (for gradients w.r.t. targets)
-HIDDEN_MAX = 15
+
+class ControllerKind(enum.IntEnum):
+    """What sets the motor targets; the rollout kernel branches on it (Warp reads IntEnums)."""
+
+    ZERO = 0  # hold zero target velocity (the servos act as dampers)
+    SINE = 1  # the built-in open-loop trot
+    NETWORK = 2  # the genome's neural network
+    TARGETS = 3  # open-loop targets given per control step (for gradients w.r.t. targets)
+
 
 SINE_FREQUENCY = 1.0  # [Hz]
 SINE_KNEE_LEAD = 1.5707963  # [rad] the knee leads the hip by a quarter period

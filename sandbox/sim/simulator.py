@@ -6,6 +6,10 @@
 
 A differentiable simulator (`differentiable=True`) keeps every physics state, so `wp.Tape`
 gradients of anything computed from the rollout are exact; otherwise two slots ping-pong.
+
+A rollout runs as a sequence of launches of a bounded amount of work, each resuming where the last
+one stopped (bitwise the same result as one launch). Between two launches Ctrl-C is honoured, and
+so is a `cancel` event: a long batch stops within a fraction of a second, in every thread.
 """
 
 from __future__ import annotations
@@ -17,19 +21,30 @@ import numpy as np
 import warp as wp
 
 from sandbox.config import SimConfig
-from sandbox.morphology import BODY_COUNT, CORNER_COUNT, load_morphology
-from sandbox.sim import control
-from sandbox.sim.kernel import horizontal_distance_kernel, rollout_kernel, set_start_state_kernel
+from sandbox.genome import HIDDEN_MAX
+from sandbox.morphology import BODY_COUNT, load_morphology
+from sandbox.sim.control import ControllerKind
+from sandbox.sim.kernel import horizontal_distance_kernel, rollout_kernel
 from sandbox.sim.model import build_model, vec8
+from sandbox.sim.state import State
+
+# Creature control steps per launch. A launch cannot be interrupted (Ctrl-C waits until it
+# returns), and one creature step (8 substeps) costs about 10 us on this machine's cores, so a
+# launch lasts about 0.2 s at most; the cost of a launch itself (about 0.1 ms) is then under 0.1 %
+# of its work. A launch over fewer worlds runs more steps: a 500-step rollout of 30 creatures is
+# still one launch.
+LAUNCH_CREATURE_STEPS = 20_000
 
 
+class RolloutCancelled(Exception):
+    """`Simulator.simulate` stopped because its `cancel` event was set."""
 
 
 @dataclasses.dataclass
 class Controller:
     """What drives the motors: a built-in gait, a batch of genomes, or open-loop targets."""
 
-    gait: int
+    kind: ControllerKind
     w_ih: np.ndarray | None = None  # (n, 13, 15)
     w_ho: np.ndarray | None = None  # (n, 16, 8)
     rho: np.ndarray | None = None  # (n, 15)
@@ -37,27 +52,27 @@ class Controller:
 
     @staticmethod
     def zero() -> "Controller":
-        return Controller(control.GAIT_ZERO)
+        return Controller(ControllerKind.ZERO)
 
     @staticmethod
     def sine() -> "Controller":
-        return Controller(control.GAIT_SINE)
+        return Controller(ControllerKind.SINE)
 
     @staticmethod
     def network(genomes) -> "Controller":
         """From a `sandbox.genome.Genomes` batch; fewer than 15 hidden units are padded off."""
         n, _, hidden = genomes.w_ih.shape
-        pad = control.HIDDEN_MAX - hidden
+        pad = HIDDEN_MAX - hidden
         if pad < 0:
-            raise ValueError(f"at most {control.HIDDEN_MAX} hidden units are supported, got {hidden}")
+            raise ValueError(f"at most {HIDDEN_MAX} hidden units are supported, got {hidden}")
         w_ih = np.pad(genomes.w_ih, ((0, 0), (0, 0), (0, pad)))
         w_ho = np.concatenate([genomes.w_ho[:, :hidden], np.zeros((n, pad, 8), np.float32), genomes.w_ho[:, hidden:]], axis=1)
         rho = np.pad(genomes.rho.astype(np.float32), ((0, 0), (0, pad)))
-        return Controller(control.GAIT_NETWORK, w_ih, w_ho, rho)
+        return Controller(ControllerKind.NETWORK, w_ih, w_ho, rho)
 
     @staticmethod
     def open_loop(targets: np.ndarray) -> "Controller":
-        return Controller(control.GAIT_TARGETS, targets=np.asarray(targets, dtype=np.float32))
+        return Controller(ControllerKind.TARGETS, targets=np.asarray(targets, dtype=np.float32))
 
 
 @dataclasses.dataclass
@@ -70,33 +85,29 @@ class RolloutBatch:
 
 class Simulator:
     def __init__(self, sim: SimConfig | list[SimConfig], world_count: int, steps: int,
-                 differentiable: bool = False, record: bool = False, gravity_vectors=None):
+                 differentiable: bool = False, record: bool = False, gravity_vectors=None,
+                 steps_per_launch: int | None = None):
+        """`steps_per_launch` (None: LAUNCH_CREATURE_STEPS shared among a launch's worlds) bounds
+        the control steps of one kernel launch; it changes no result, only how soon Ctrl-C acts."""
         configs = [sim] * world_count if isinstance(sim, SimConfig) else list(sim)
         if len(configs) != world_count:
             raise ValueError("need one SimConfig per world")
+        if steps_per_launch is not None and steps_per_launch < 1:
+            raise ValueError(f"steps_per_launch must be at least 1, got {steps_per_launch}")
         self.config = configs[0]
         self.configs = configs
         self.world_count = world_count
         self.steps = steps
         self.differentiable = differentiable
         self.recording = record
+        self.steps_per_launch = steps_per_launch
         self.morphology = load_morphology(self.config.mjcf)
         self.model = build_model(configs, self.morphology, gravity_vectors)
-        substeps = self.config.substeps
-        self.slot_count = steps * substeps + 1 if differentiable else 2
-        shape = (world_count, self.slot_count)
-        grad = differentiable
-        self.base_pos = wp.zeros(shape, dtype=wp.vec3, requires_grad=grad)
-        self.base_rot = wp.zeros(shape, dtype=wp.quat, requires_grad=grad)
-        self.joint_q = wp.zeros(shape, dtype=vec8, requires_grad=grad)
-        self.joint_qd = wp.zeros(shape, dtype=vec8, requires_grad=grad)
-        self.momentum = wp.zeros(shape, dtype=wp.spatial_vector, requires_grad=grad)
-        self.anchors = wp.zeros(shape + (CORNER_COUNT,), dtype=wp.vec3, requires_grad=grad)
-        self.alive = wp.zeros(shape, dtype=int)
-        self.base_vel = wp.zeros(shape, dtype=wp.spatial_vector)  # diagnostics, see step.substep
-        self.motor_u = wp.zeros((world_count, max(steps, 1)), dtype=vec8, requires_grad=grad)
+        self.slot_count = steps * self.config.substeps + 1 if differentiable else 2
+        self.state = State.zeros(world_count, self.slot_count, requires_grad=differentiable)
+        self.motor_u = wp.zeros((world_count, max(steps, 1)), dtype=vec8, requires_grad=differentiable)
         self.start = wp.zeros(world_count, dtype=wp.vec3)
-        self.distance = wp.zeros(world_count, dtype=float, requires_grad=grad)
+        self.distance = wp.zeros(world_count, dtype=float, requires_grad=differentiable)
         rec = (world_count, steps + 1) if record else (1, 1)
         self.rec_body_pos = wp.zeros(rec + (BODY_COUNT,), dtype=wp.vec3)
         self.rec_body_quat = wp.zeros(rec + (BODY_COUNT,), dtype=wp.quat)
@@ -131,89 +142,79 @@ class Simulator:
                                     masses[w % len(masses)], inertias[w % len(inertias)])
         if self.config.fixed_base:
             h[:] = 0.0
-        self._write_start({"base_pos": p, "base_rot": r, "joint_q": q, "joint_qd": qd, "momentum": h,
-                           "anchors": np.zeros((W, CORNER_COUNT, 3)), "alive": np.ones(W, dtype=np.int32)})
+        anchors = np.zeros((W,) + State.FIELDS["anchors"][1] + (3,))
+        self.state.assign({"base_pos": p, "base_rot": r, "joint_q": q, "joint_qd": qd, "momentum": h,
+                           "anchors": anchors, "alive": np.ones(W, dtype=np.int32)})
         self.start.assign(p.astype(np.float32))
-
-    STATE_FIELDS = ("base_pos", "base_rot", "joint_q", "joint_qd", "momentum", "anchors", "alive")
 
     def get_state(self, slot: int | None = None) -> dict:
         """Host copy of every world's physics state at `slot` (default: after the last step)."""
-        slot = self.final_slot if slot is None else slot
-        return {name: getattr(self, name).numpy()[:, slot].copy() for name in self.STATE_FIELDS}
+        return self.state.numpy(self.final_slot if slot is None else slot)
 
     def set_state(self, state: dict, start: np.ndarray | None = None) -> None:
         """Make `state` (from `get_state`, any simulator with the same worlds) the start state.
 
         The distance is then measured from `start` (W, 3), by default the torso position given.
         """
-        self._write_start(state)
+        self.state.assign(state)
         self.start.assign(np.asarray(state["base_pos"] if start is None else start, dtype=np.float32))
 
-    def _write_start(self, state: dict) -> None:
-        """Write every world's state into slot 0 (only slot 0: the rollout writes the rest)."""
-        def device(name, dtype):
-            return wp.array(np.asarray(state[name], dtype=np.int32 if dtype is int else np.float32), dtype=dtype)
-
-        wp.launch(set_start_state_kernel, dim=self.world_count, inputs=[
-            device("base_pos", wp.vec3), device("base_rot", wp.quat), device("joint_q", vec8),
-            device("joint_qd", vec8), device("momentum", wp.spatial_vector), device("anchors", wp.vec3),
-            device("alive", int), self.base_pos, self.base_rot, self.joint_q, self.joint_qd, self.momentum,
-            self.anchors, self.alive])
-
     # -- running -------------------------------------------------------------------------
-    def _launch(self, controller: "_DeviceController", begin: int, end: int, lo: int, hi: int) -> None:
-        wp.launch(
-            rollout_kernel,
-            dim=hi - lo,
-            inputs=[
-                self.model, lo, begin, end, self.slot_count, controller.gait,
-                controller.w_ih[lo:hi] if controller.per_world else controller.w_ih,
-                controller.w_ho[lo:hi] if controller.per_world else controller.w_ho,
-                controller.rho[lo:hi] if controller.per_world else controller.rho,
-                controller.targets[lo:hi] if controller.per_world_targets else controller.targets,
-                self.base_pos[lo:hi], self.base_rot[lo:hi], self.joint_q[lo:hi], self.joint_qd[lo:hi],
-                self.momentum[lo:hi], self.anchors[lo:hi], self.alive[lo:hi], self.base_vel[lo:hi], self.motor_u[lo:hi],
-                int(self.recording),
-                self.rec_body_pos[lo:hi] if self.recording else self.rec_body_pos,
-                self.rec_body_quat[lo:hi] if self.recording else self.rec_body_quat,
-                self.rec_joint[lo:hi] if self.recording else self.rec_joint,
-                self.rec_touch[lo:hi] if self.recording else self.rec_touch,
-            ],
-        )
+    def simulate(self, controller: "_DeviceController", threads: int = 1,
+                 cancel: threading.Event | None = None) -> None:
+        """Run all control steps for every world, split into `threads` groups of worlds.
 
-    def simulate(self, controller: "_DeviceController", threads: int = 1) -> None:
-        """Run all control steps for every world, split into `threads` chunks of worlds."""
+        Ctrl-C (KeyboardInterrupt) or setting `cancel` (RolloutCancelled) stops every group after
+        its current launch, and the state is left part-way through the episode.
+        """
         threads = max(1, min(int(threads), self.world_count))
         bounds = np.linspace(0, self.world_count, threads + 1).round().astype(int)
-        chunks = [(lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:]) if hi > lo]
-        if len(chunks) == 1 or self.differentiable:
-            self._launch(controller, 0, self.steps, 0, self.world_count)
+        groups = [(lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:]) if hi > lo]
+        stop = threading.Event()  # set when one group fails or the main thread is interrupted
+
+        def stopped() -> bool:
+            return stop.is_set() or (cancel is not None and cancel.is_set())
+
+        if len(groups) == 1 or self.differentiable:
+            self._run_worlds(controller, 0, self.world_count, stopped)
         else:
-            # Warp's CPU launches release the GIL, so chunks run on separate cores.
-            workers = [threading.Thread(target=self._launch, args=(controller, 0, self.steps, lo, hi)) for lo, hi in chunks]
-            for worker in workers:
-                worker.start()
-            for worker in workers:
-                worker.join()
+            # Warp's CPU launches release the GIL, so the groups run on separate cores.
+            _run_in_threads([lambda lo=lo, hi=hi: self._run_worlds(controller, lo, hi, stopped)
+                             for lo, hi in groups], stop)
         wp.launch(horizontal_distance_kernel, dim=self.world_count,
-                  inputs=[self.base_pos, self.alive, self.start, self.final_slot, self.distance])
+                  inputs=[self.state.base_pos, self.state.alive, self.start, self.final_slot],
+                  outputs=[self.distance])
+
+    def _run_worlds(self, controller: "_DeviceController", lo: int, hi: int, stopped) -> None:
+        """All control steps of worlds [lo, hi), as launches of at most `launch_steps` steps."""
+        launch_steps = self.steps_per_launch or max(1, LAUNCH_CREATURE_STEPS // (hi - lo))
+        state = self.state.worlds(lo, hi)
+        control_in = controller.worlds(lo, hi)
+        records = [self.rec_body_pos, self.rec_body_quat, self.rec_joint, self.rec_touch]
+        outputs = [*state.arrays(), state.base_vel, self.motor_u[lo:hi],
+                   *(r[lo:hi] if self.recording else r for r in records)]
+        for begin in range(0, self.steps, launch_steps):
+            if stopped():
+                raise RolloutCancelled("the rollout was cancelled")
+            end = min(begin + launch_steps, self.steps)
+            wp.launch(rollout_kernel, dim=hi - lo, outputs=outputs, inputs=[
+                self.model, lo, begin, end, self.slot_count, int(controller.kind), int(self.recording), *control_in])
 
     @property
     def final_slot(self) -> int:
         return (self.steps * self.config.substeps) % self.slot_count
 
-    def run(self, controller: Controller, threads: int = 1) -> RolloutBatch:
+    def run(self, controller: Controller, threads: int = 1, cancel: threading.Event | None = None) -> RolloutBatch:
         self.reset()
-        self.simulate(self.upload(controller), threads)
+        self.simulate(self.upload(controller), threads, cancel)
         return self.result()
 
     def upload(self, controller: Controller, requires_grad: bool = False) -> "_DeviceController":
         return _DeviceController(controller, self.world_count, self.steps, requires_grad)
 
     def result(self) -> RolloutBatch:
-        final = self.base_pos.numpy()[:, self.final_slot].astype(np.float64)
-        valid = self.alive.numpy()[:, self.final_slot].astype(bool)
+        final = self.state.base_pos.numpy()[:, self.final_slot].astype(np.float64)
+        valid = self.state.alive.numpy()[:, self.final_slot].astype(bool)
         return RolloutBatch(self.distance.numpy().astype(np.float64), valid, final,
                             self.records() if self.recording else None)
 
@@ -230,11 +231,42 @@ class Simulator:
         }
 
 
+def _run_in_threads(tasks: list, stop: threading.Event) -> None:
+    """Run each task in its own thread and re-raise the first failure.
+
+    Only the main thread receives KeyboardInterrupt, while it waits in join(): it then sets `stop`,
+    which every task checks between launches, waits for them (at most one launch each) and
+    re-raises. A task that fails sets `stop` too, so the others end early.
+    """
+    failures = []
+
+    def work(task):
+        try:
+            task()
+        except BaseException as exc:  # handed to the main thread
+            failures.append(exc)
+            stop.set()
+
+    workers = [threading.Thread(target=work, args=(task,), daemon=True) for task in tasks]
+    for worker in workers:
+        worker.start()
+    try:
+        for worker in workers:
+            worker.join()
+    except KeyboardInterrupt:
+        stop.set()
+        for worker in workers:
+            worker.join()
+        raise
+    if failures:
+        raise next((f for f in failures if not isinstance(f, RolloutCancelled)), failures[0])
+
+
 class _DeviceController:
-    """A Controller's arrays on the Warp device (dummies where the gait needs none)."""
+    """A Controller's arrays on the Warp device (dummies where the controller needs none)."""
 
     def __init__(self, controller: Controller, world_count: int, steps: int, requires_grad: bool):
-        self.gait = controller.gait
+        self.kind = controller.kind
         self.per_world = controller.w_ih is not None
         if self.per_world:
             if len(controller.w_ih) != world_count:
@@ -243,9 +275,9 @@ class _DeviceController:
             self.w_ho = wp.array(controller.w_ho, dtype=float, requires_grad=requires_grad)
             self.rho = wp.array(controller.rho, dtype=float)
         else:
-            self.w_ih = wp.zeros((1, 13, control.HIDDEN_MAX), dtype=float)
-            self.w_ho = wp.zeros((1, control.HIDDEN_MAX + 1, 8), dtype=float)
-            self.rho = wp.zeros((1, control.HIDDEN_MAX), dtype=float)
+            self.w_ih = wp.zeros((1, 13, HIDDEN_MAX), dtype=float)
+            self.w_ho = wp.zeros((1, HIDDEN_MAX + 1, 8), dtype=float)
+            self.rho = wp.zeros((1, HIDDEN_MAX), dtype=float)
         self.per_world_targets = controller.targets is not None
         if self.per_world_targets:
             targets = np.asarray(controller.targets, dtype=np.float32)
@@ -254,3 +286,9 @@ class _DeviceController:
             self.targets = wp.array(targets, dtype=vec8, requires_grad=requires_grad)
         else:
             self.targets = wp.zeros((1, 1), dtype=vec8)
+
+    def worlds(self, lo: int, hi: int) -> list:
+        """The kernel's control inputs for worlds [lo, hi): w_ih, w_ho, rho, targets."""
+        network = [self.w_ih, self.w_ho, self.rho]
+        return ([a[lo:hi] for a in network] if self.per_world else network) + [
+            self.targets[lo:hi] if self.per_world_targets else self.targets]

@@ -1,17 +1,16 @@
 """The physics step of one creature: state slot `slot_in` -> state slot `slot_out`.
 
-State arrays are world first, then slot: (W, slots, ...). A differentiable rollout keeps every
-slot (nothing is overwritten, so the tape's adjoint is exact); a forward-only rollout ping-pongs
-between two slots with the very same code, so both compute bitwise the same trajectory.
+State arrays are world first, then slot: (W, slots, ...), as `sandbox.sim.state.State` documents
+them. A differentiable rollout keeps every slot (nothing is overwritten, so the tape's adjoint is
+exact); a forward-only rollout ping-pongs between two slots with the very same code, so both
+compute bitwise the same trajectory. The step takes each state array twice, `_in` (read at
+slot_in) and `_out` (written at slot_out); the rollout passes the same array for both.
 """
 
 import warp as wp
 
 from sandbox.sim.dynamics import box_contact, joint_drive, leg_pose, mat46, solve_spd6, velocity_from_momentum, world_inertia
 from sandbox.sim.model import Model, vec8
-
-mat43 = wp.types.matrix(shape=(4, 3), dtype=wp.float32)
-mat44 = wp.types.matrix(shape=(4, 4), dtype=wp.float32)
 from sandbox.sim.spatial import (
     body_apply,
     body_inertia_about_origin,
@@ -24,6 +23,9 @@ from sandbox.sim.spatial import (
     top,
 )
 
+mat43 = wp.types.matrix(shape=(4, 3), dtype=wp.float32)  # one vec3 per leg
+mat44 = wp.types.matrix(shape=(4, 4), dtype=wp.float32)  # one quaternion per leg
+
 
 @wp.func
 def outer_blocks(a: wp.spatial_vector, b: wp.spatial_vector, p: wp.mat33, q: wp.mat33, r: wp.mat33):
@@ -33,19 +35,24 @@ def outer_blocks(a: wp.spatial_vector, b: wp.spatial_vector, p: wp.mat33, q: wp.
 
 @wp.func
 def copy_state(w: int, slot_in: int, slot_out: int,
-               base_pos: wp.array2d(dtype=wp.vec3), base_rot: wp.array2d(dtype=wp.quat),
-               joint_q: wp.array2d(dtype=vec8), joint_qd: wp.array2d(dtype=vec8),
-               momentum: wp.array2d(dtype=wp.spatial_vector), anchors: wp.array3d(dtype=wp.vec3),
-               alive: wp.array2d(dtype=int)):
+               # State in:
+               base_pos_in: wp.array2d(dtype=wp.vec3), base_rot_in: wp.array2d(dtype=wp.quat),
+               joint_q_in: wp.array2d(dtype=vec8), joint_qd_in: wp.array2d(dtype=vec8),
+               momentum_in: wp.array2d(dtype=wp.spatial_vector), anchors_in: wp.array3d(dtype=wp.vec3),
+               # State out:
+               base_pos_out: wp.array2d(dtype=wp.vec3), base_rot_out: wp.array2d(dtype=wp.quat),
+               joint_q_out: wp.array2d(dtype=vec8), joint_qd_out: wp.array2d(dtype=vec8),
+               momentum_out: wp.array2d(dtype=wp.spatial_vector), anchors_out: wp.array3d(dtype=wp.vec3),
+               alive_out: wp.array2d(dtype=int)):
     """Freeze an invalid creature: its state no longer changes."""
-    base_pos[w, slot_out] = base_pos[w, slot_in]
-    base_rot[w, slot_out] = base_rot[w, slot_in]
-    joint_q[w, slot_out] = joint_q[w, slot_in]
-    joint_qd[w, slot_out] = joint_qd[w, slot_in]
-    momentum[w, slot_out] = momentum[w, slot_in]
-    for i in range(anchors.shape[2]):
-        anchors[w, slot_out, i] = anchors[w, slot_in, i]
-    alive[w, slot_out] = 0
+    base_pos_out[w, slot_out] = base_pos_in[w, slot_in]
+    base_rot_out[w, slot_out] = base_rot_in[w, slot_in]
+    joint_q_out[w, slot_out] = joint_q_in[w, slot_in]
+    joint_qd_out[w, slot_out] = joint_qd_in[w, slot_in]
+    momentum_out[w, slot_out] = momentum_in[w, slot_in]
+    for i in range(anchors_out.shape[2]):
+        anchors_out[w, slot_out, i] = anchors_in[w, slot_in, i]
+    alive_out[w, slot_out] = 0
 
 
 @wp.func
@@ -62,19 +69,27 @@ def state_is_sane(max_position: float, max_speed: float, p: wp.vec3, r: wp.quat,
 
 @wp.func
 def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
-            base_pos: wp.array2d(dtype=wp.vec3), base_rot: wp.array2d(dtype=wp.quat),
-            joint_q: wp.array2d(dtype=vec8), joint_qd: wp.array2d(dtype=vec8),
-            momentum: wp.array2d(dtype=wp.spatial_vector), anchors: wp.array3d(dtype=wp.vec3),
-            alive: wp.array2d(dtype=int), base_vel: wp.array2d(dtype=wp.spatial_vector)):
-    if alive[w, slot_in] == 0:
-        copy_state(w, slot_in, slot_out, base_pos, base_rot, joint_q, joint_qd, momentum, anchors, alive)
+            # State in:
+            base_pos_in: wp.array2d(dtype=wp.vec3), base_rot_in: wp.array2d(dtype=wp.quat),
+            joint_q_in: wp.array2d(dtype=vec8), joint_qd_in: wp.array2d(dtype=vec8),
+            momentum_in: wp.array2d(dtype=wp.spatial_vector), anchors_in: wp.array3d(dtype=wp.vec3),
+            alive_in: wp.array2d(dtype=int),
+            # State out:
+            base_pos_out: wp.array2d(dtype=wp.vec3), base_rot_out: wp.array2d(dtype=wp.quat),
+            joint_q_out: wp.array2d(dtype=vec8), joint_qd_out: wp.array2d(dtype=vec8),
+            momentum_out: wp.array2d(dtype=wp.spatial_vector), anchors_out: wp.array3d(dtype=wp.vec3),
+            alive_out: wp.array2d(dtype=int), base_vel_out: wp.array2d(dtype=wp.spatial_vector)):
+    """Advance world w by one physics substep of model.sim_dt under held motor targets u."""
+    if alive_in[w, slot_in] == 0:
+        copy_state(w, slot_in, slot_out, base_pos_in, base_rot_in, joint_q_in, joint_qd_in, momentum_in, anchors_in,
+                   base_pos_out, base_rot_out, joint_q_out, joint_qd_out, momentum_out, anchors_out, alive_out)
         return
     dt = model.sim_dt
-    p0 = base_pos[w, slot_in]
-    r0 = base_rot[w, slot_in]
-    q = joint_q[w, slot_in]
-    qd = joint_qd[w, slot_in]
-    h = momentum[w, slot_in]
+    p0 = base_pos_in[w, slot_in]
+    r0 = base_rot_in[w, slot_in]
+    q = joint_q_in[w, slot_in]
+    qd = joint_qd_in[w, slot_in]
+    h = momentum_in[w, slot_in]
     row_m = wg % model.body_mass.shape[0]
     row_i = wg % model.body_inertia.shape[0]
     row_l = wg % model.leg_enabled.shape[0]
@@ -120,11 +135,11 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
     v0 = wp.spatial_vector()
     if model.fixed_base == 0:
         v0 = velocity_from_momentum(inertia_total, moment_total, mass_total, h - joint_momentum)
-    base_vel[w, slot_in] = v0  # diagnostics only: the velocity this state's momentum implies
+    base_vel_out[w, slot_in] = v0  # diagnostics only: the velocity this state's momentum implies
 
     # 2-4. Contacts, bias forces (RNEA, base acceleration 0) and joint torques, leg by leg,
     # folding each leg's 2 x 2 block into the base block (Schur complement).
-    f_ext0 = box_contact(model.contact, mu, p0, r0, v0, model.body_half[0], anchors, anchors, w, slot_in, slot_out, 0)
+    f_ext0 = box_contact(model.contact, mu, p0, r0, v0, model.body_half[0], anchors_in, anchors_out, w, slot_in, slot_out, 0)
     f_ext0 = f_ext0 + force_at(m0 * g, p0)
     f_ext_total = f_ext0
     f_base = cross_force(v0, body_apply(m0, p0, world_inertia(r0, model.body_inertia[row_i, 0]), v0)) - f_ext0
@@ -153,9 +168,9 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
         motion_k = sk * qd[2 * l + 1]
         v_up = v0 + motion_h
         v_lo = v_up + motion_k
-        fe_up = box_contact(model.contact, mu, c_up, r_up, v_up, model.body_half[1 + 2 * l], anchors, anchors, w, slot_in, slot_out, 8 * (1 + 2 * l))
+        fe_up = box_contact(model.contact, mu, c_up, r_up, v_up, model.body_half[1 + 2 * l], anchors_in, anchors_out, w, slot_in, slot_out, 8 * (1 + 2 * l))
         fe_up = fe_up + force_at(m_up * g, c_up)
-        fe_lo = box_contact(model.contact, mu, c_lo, r_lo, v_lo, model.body_half[2 + 2 * l], anchors, anchors, w, slot_in, slot_out, 8 * (2 + 2 * l))
+        fe_lo = box_contact(model.contact, mu, c_lo, r_lo, v_lo, model.body_half[2 + 2 * l], anchors_in, anchors_out, w, slot_in, slot_out, 8 * (2 + 2 * l))
         fe_lo = fe_lo + force_at(m_lo * g, c_lo)
         f_ext_total = f_ext_total + fe_up + fe_lo
         a_up = cross_motion(v_up, motion_h)
@@ -225,22 +240,29 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
         r_new = wp.normalize(r0 + (0.5 * dt) * spin)
         h_new = h + dt * f_ext_total
     if not state_is_sane(model.max_position, model.max_speed, p_new, r_new, q_new, qd_new, v_new):
-        copy_state(w, slot_in, slot_out, base_pos, base_rot, joint_q, joint_qd, momentum, anchors, alive)
+        copy_state(w, slot_in, slot_out, base_pos_in, base_rot_in, joint_q_in, joint_qd_in, momentum_in, anchors_in,
+                   base_pos_out, base_rot_out, joint_q_out, joint_qd_out, momentum_out, anchors_out, alive_out)
         return
-    base_pos[w, slot_out] = p_new
-    base_rot[w, slot_out] = r_new
-    joint_q[w, slot_out] = q_new
-    joint_qd[w, slot_out] = qd_new
-    momentum[w, slot_out] = h_new
-    alive[w, slot_out] = 1
+    base_pos_out[w, slot_out] = p_new
+    base_rot_out[w, slot_out] = r_new
+    joint_q_out[w, slot_out] = q_new
+    joint_qd_out[w, slot_out] = qd_new
+    momentum_out[w, slot_out] = h_new
+    alive_out[w, slot_out] = 1
 
 
 @wp.func_replay(substep)
 def replay_substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
-                   base_pos: wp.array2d(dtype=wp.vec3), base_rot: wp.array2d(dtype=wp.quat),
-                   joint_q: wp.array2d(dtype=vec8), joint_qd: wp.array2d(dtype=vec8),
-                   momentum: wp.array2d(dtype=wp.spatial_vector), anchors: wp.array3d(dtype=wp.vec3),
-                   alive: wp.array2d(dtype=int), base_vel: wp.array2d(dtype=wp.spatial_vector)):
+                   # State in:
+                   base_pos_in: wp.array2d(dtype=wp.vec3), base_rot_in: wp.array2d(dtype=wp.quat),
+                   joint_q_in: wp.array2d(dtype=vec8), joint_qd_in: wp.array2d(dtype=vec8),
+                   momentum_in: wp.array2d(dtype=wp.spatial_vector), anchors_in: wp.array3d(dtype=wp.vec3),
+                   alive_in: wp.array2d(dtype=int),
+                   # State out:
+                   base_pos_out: wp.array2d(dtype=wp.vec3), base_rot_out: wp.array2d(dtype=wp.quat),
+                   joint_q_out: wp.array2d(dtype=vec8), joint_qd_out: wp.array2d(dtype=vec8),
+                   momentum_out: wp.array2d(dtype=wp.spatial_vector), anchors_out: wp.array3d(dtype=wp.vec3),
+                   alive_out: wp.array2d(dtype=int), base_vel_out: wp.array2d(dtype=wp.spatial_vector)):
     # The reverse pass replays each loop iteration before differentiating it. A step's results
     # are already in its output slot and its adjoint recomputes its own forward pass, so the
     # replay has nothing to restore: skipping it saves one forward evaluation per step.
