@@ -30,9 +30,9 @@ from sandbox.sim.state import State
 
 # Creature control steps per launch. A launch cannot be interrupted (Ctrl-C waits until it
 # returns), and one creature step (8 substeps) costs about 10 us on this machine's cores, so a
-# launch lasts about 0.2 s at most; the cost of a launch itself (about 0.1 ms) is then under 0.1 %
-# of its work. A launch over fewer worlds runs more steps: a 500-step rollout of 30 creatures is
-# still one launch.
+# launch lasts about 0.2 s at most, while the cost of a launch itself (about 0.15 ms: 2000
+# one-step launches of 30 worlds against one launch) stays under 0.1 % of it. A launch over
+# fewer worlds runs more steps: a 500-step rollout of 30 creatures is still one launch.
 LAUNCH_CREATURE_STEPS = 20_000
 
 

@@ -19,7 +19,11 @@ import numpy as np
 import warp as wp
 
 from sandbox.morphology import CORNER_COUNT
+from sandbox.sim.kernel import CPU_COMPILER_FLAGS
 from sandbox.sim.model import vec8
+
+# The same flags as the rollout's (SANDBOX_CPU_FLAGS), so that one setting targets every kernel.
+wp.set_module_options({"cpu_compiler_flags": CPU_COMPILER_FLAGS})
 
 
 @dataclasses.dataclass
