@@ -6,8 +6,9 @@ slots that the rollout ping-pongs; a differentiable one keeps steps * substeps +
 physics substep, so nothing is overwritten and the tape's adjoint is exact. Step k of the rollout
 reads slot k % slot_count and writes slot (k + 1) % slot_count.
 
-A new state variable is one field here (its dtype in `FIELDS`) plus its place in the step's
-signatures (`sandbox.sim.step`, `sandbox.sim.kernel`): the helpers below loop over `FIELDS`.
+A new state variable is one field here (its dtype in `FIELDS`, a line in `_set_slot_kernel`) plus
+its place in the step's signatures (`sandbox.sim.step`, `sandbox.sim.kernel`); the other helpers
+loop over `FIELDS`.
 """
 
 from __future__ import annotations
@@ -93,24 +94,36 @@ class State:
         Only that slot is written (a differentiable state holds thousands); the rollout writes
         every later slot before it reads it.
         """
-        for name, (dtype, tail) in self.FIELDS.items():
-            host = np.asarray(values[name], dtype=np.int32 if dtype is int else np.float32)
-            source = wp.array(host, dtype=dtype)
-            kernel = _set_slot_kernel if not tail else _set_slot_per_corner_kernel
-            wp.launch(kernel, dim=(self.world_count,) + tail, inputs=[source, slot], outputs=[getattr(self, name)])
+        sources = [wp.array(np.asarray(values[name], dtype=np.int32 if dtype is int else np.float32), dtype=dtype)
+                   for name, (dtype, _) in self.FIELDS.items()]
+        wp.launch(_set_slot_kernel, dim=self.world_count, inputs=[*sources, slot], outputs=self.arrays())
 
     def nbytes(self) -> int:
         """Bytes held by the fields of `FIELDS` (values only, not their adjoints)."""
         return sum(array.capacity for array in self.arrays())
 
 
+# One fused launch rather than one per field: a reset is on the path of every short rollout, and
+# seven launches of a generic kernel took 0.23 ms more than this one (4 % of a 500-step rollout of
+# one creature). Its parameters follow FIELDS.
 @wp.kernel
-def _set_slot_kernel(values: wp.array(dtype=Any), slot: int, state_out: wp.array2d(dtype=Any)):
+def _set_slot_kernel(
+    # In:
+    base_pos: wp.array(dtype=wp.vec3), base_rot: wp.array(dtype=wp.quat), joint_q: wp.array(dtype=vec8),
+    joint_qd: wp.array(dtype=vec8), momentum: wp.array(dtype=wp.spatial_vector), anchors: wp.array2d(dtype=wp.vec3),
+    alive: wp.array(dtype=int), slot: int,
+    # State out:
+    base_pos_out: wp.array2d(dtype=wp.vec3), base_rot_out: wp.array2d(dtype=wp.quat),
+    joint_q_out: wp.array2d(dtype=vec8), joint_qd_out: wp.array2d(dtype=vec8),
+    momentum_out: wp.array2d(dtype=wp.spatial_vector), anchors_out: wp.array3d(dtype=wp.vec3),
+    alive_out: wp.array2d(dtype=int),
+):
     w = wp.tid()
-    state_out[w, slot] = values[w]
-
-
-@wp.kernel
-def _set_slot_per_corner_kernel(values: wp.array2d(dtype=Any), slot: int, state_out: wp.array3d(dtype=Any)):
-    w, i = wp.tid()
-    state_out[w, slot, i] = values[w, i]
+    base_pos_out[w, slot] = base_pos[w]
+    base_rot_out[w, slot] = base_rot[w]
+    joint_q_out[w, slot] = joint_q[w]
+    joint_qd_out[w, slot] = joint_qd[w]
+    momentum_out[w, slot] = momentum[w]
+    for i in range(anchors_out.shape[2]):
+        anchors_out[w, slot, i] = anchors[w, i]
+    alive_out[w, slot] = alive[w]

@@ -79,7 +79,13 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
             joint_q_out: wp.array2d(dtype=vec8), joint_qd_out: wp.array2d(dtype=vec8),
             momentum_out: wp.array2d(dtype=wp.spatial_vector), anchors_out: wp.array3d(dtype=wp.vec3),
             alive_out: wp.array2d(dtype=int), base_vel_out: wp.array2d(dtype=wp.spatial_vector)):
-    """Advance world w by one physics substep of model.sim_dt under held motor targets u."""
+    """Advance world w by one physics substep of model.sim_dt under held motor targets u.
+
+    One function on purpose, its phases marked 1-6: with phase 1 and phases 5-6 moved into
+    `wp.func`s of their own (bitwise the same results), a forward step ran 1.4 % more instructions
+    (callgrind) and a gradient took about 10 % longer, because Warp's adjoint of every function
+    call re-runs that function's forward pass (docs/simulator-state.md).
+    """
     if alive_in[w, slot_in] == 0:
         copy_state(w, slot_in, slot_out, base_pos_in, base_rot_in, joint_q_in, joint_qd_in, momentum_in, anchors_in,
                    base_pos_out, base_rot_out, joint_q_out, joint_qd_out, momentum_out, anchors_out, alive_out)
