@@ -41,7 +41,11 @@ def _array_bytes(simulator) -> int:
     import warp as wp
 
     total = 0
-    for value in vars(simulator).values():
+    values = list(vars(simulator).values())
+    state = getattr(simulator, "state", None)
+    if state is not None:  # the physics state's arrays live in sandbox.sim.state.State
+        values += list(vars(state).values())
+    for value in values:
         if isinstance(value, wp.array):
             total += value.capacity + (value.grad.capacity if value.grad is not None else 0)
     return total

@@ -26,9 +26,9 @@ def counted(monkeypatch):
     counts = {"forward": 0, "differentiated": 0}
     simulate = Simulator.simulate
 
-    def counting(self, controller, threads=1):
+    def counting(self, controller, threads=1, cancel=None):
         counts["differentiated" if controller.w_ih.requires_grad else "forward"] += self.world_count * self.steps
-        return simulate(self, controller, threads)
+        return simulate(self, controller, threads, cancel)
 
     monkeypatch.setattr(Simulator, "simulate", counting)
     return counts
