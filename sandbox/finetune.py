@@ -193,3 +193,15 @@ def _clip(g_ih, g_ho, clip: float | None, frozen, non_finite: list) -> np.ndarra
     reported = torch.where(overflowed, wide, norm.double()).numpy().copy()
     reported[bad.numpy() > 0] = np.nan
     return reported
+
+
+def planned_cost(config: FinetuneConfig, count: int) -> tuple[int, int]:
+    """(forward, differentiated) creature-steps that `finetune` spends on `count` genomes whose
+    `before` is given: per iteration, one estimate (for the pathwise default: the forward run to
+    the last window start and every window on the tape); then one forward `after` run. Equal to the
+    counts it reports (a test checks)."""
+    from sandbox.estimators import steps_per_estimate
+
+    forward, differentiated = steps_per_estimate(config.estimator, config.steps, config.horizon)
+    after = config.steps if config.iterations else 0
+    return count * (config.iterations * forward + after), count * config.iterations * differentiated

@@ -16,6 +16,7 @@ import numpy as np
 from sandbox.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 
+EPS_RANGE = (1e-6, 1.0)  # finite-difference steps on O(1) float32 weights
 # JSON has no NaN or infinity; strict parsers reject them, so they are written as null.
 NULL_MEANS = ("null stands for a non-finite value (inf or NaN), which strict JSON cannot hold: a gradient "
               "entry or norm that overflowed float32 or came from an undefined adjoint (see 'finite')")
@@ -61,14 +62,19 @@ def run(args) -> int:
     from sandbox import estimators, gradients
     from sandbox.genome import load_genome
     from sandbox.io import to_json, versions
+    from sandbox.memory import check_fits, simulator_bytes
     from sandbox.rollout import check_steps, evaluate_genomes
 
     steps = check_steps(args.steps)
-    if args.check < 0 or not args.eps > 0:
-        raise UsageError("--check must be >= 0 and --eps positive")
+    if args.check < 0:
+        raise UsageError(f"--check must be >= 0, got {args.check}")
+    if not EPS_RANGE[0] <= args.eps <= EPS_RANGE[1]:  # NaN and inf fail too
+        raise UsageError(f"--eps must be in [{EPS_RANGE[0]:g}, {EPS_RANGE[1]:g}] (float32 weights cannot resolve a "
+                         f"smaller step; a larger one measures no derivative), got {args.eps}")
     config = estimator_from_args(args)
     sim = sim_config_from_args(args)
     genome = load_genome(args.genome)
+    check_fits(simulator_bytes(sim, 1, steps, differentiable=True), f"the tape of {steps} steps")
     est = estimators.estimate(genome, config, sim, steps, np.random.default_rng(args.seed), grad_cost=args.grad_cost)
     flat = est.flat[0]
     own = evaluate_genomes(genome, steps, sim)  # bit for bit the tape's distance (not in the cost)
