@@ -40,12 +40,14 @@ from sandbox.methods.guided import GuidedConfig
 from sandbox.methods.nsga2 import NSGA2Config
 from sandbox.methods.tuning import TuningConfig
 from sandbox.pareto import HV_REF, hypervolume_2d, non_dominated
+from sandbox.statistics import holm, mann_whitney, spread
 from sandbox.termination import CreatureStepBudget
 
 METRICS = ("hypervolume", "best_distance", "front_spread", "simulations", "wall_seconds")
 PAPER_BUDGET = 600 * 500  # the paper's 600 simulations of 500 steps, in creature-steps
 MAX_STEPS = 1_000_000  # an episode longer than this (4.6 simulated hours) is a typo, not a study
 HISTORY_FIELDS = ("generation", "spent", "hypervolume", "best_distance", "wall_seconds")
+TESTED = ("hypervolume", "best_distance", "wall_seconds")  # metrics tested against pde
 
 
 @dataclasses.dataclass(frozen=True)
@@ -210,32 +212,20 @@ def budget_curve(cells: list[dict], grid: np.ndarray) -> dict:
     return {"budget": grid.tolist(), "median": median.tolist(), "q1": q1.tolist(), "q3": q3.tolist()}
 
 
-def mann_whitney(a, b) -> dict:
-    """Two-sided Mann-Whitney U of a against b (scipy's, exact for small samples without ties)."""
-    from scipy.stats import mannwhitneyu
-
-    if len(a) < 1 or len(b) < 1:
-        return {"U": None, "p": None}
-    result = mannwhitneyu(a, b, alternative="two-sided")
-    return {"U": float(result.statistic), "p": float(result.pvalue)}
-
-
 def summarize(cells: list[dict], config: CompareConfig, settings: dict) -> dict:
     methods = [m for m in config.methods if any(c["method"] == m for c in cells)]
     by_method = {m: [c for c in cells if c["method"] == m] for m in methods}
-    table = {}
-    for m, group in by_method.items():
-        table[m] = {}
-        for metric in METRICS:
-            values = np.array([c[metric] for c in group], dtype=np.float64)
-            q1, med, q3 = np.percentile(values, [25, 50, 75])
-            table[m][metric] = {"median": float(med), "q1": float(q1), "q3": float(q3), "values": values.tolist()}
+    table = {m: {metric: spread([c[metric] for c in group]) for metric in METRICS} for m, group in by_method.items()}
     tests = {}
     if "pde" in by_method:
         for m in methods:
             if m != "pde":
                 tests[m] = {metric: mann_whitney(table[m][metric]["values"], table["pde"][metric]["values"])
-                            for metric in ("hypervolume", "best_distance", "wall_seconds")}
+                            for metric in TESTED}
+        for metric in TESTED:  # Holm over the methods compared with pde, one family per metric
+            adjusted = holm({m: t[metric]["p"] for m, t in tests.items()})
+            for m in tests:
+                tests[m][metric]["p_holm"] = adjusted[m]
     grid = np.linspace(0, config.budget, 41)
     return {
         "settings": settings, "seeds": config.seeds, "methods": methods, "grad_cost": settings["grad_cost"],
@@ -266,11 +256,12 @@ def markdown(summary: dict) -> str:
         lines += ["", f"Fine-tunings that raised the {steps}-step distance: " + ", ".join(counts) + ".",
                   "Fine-tunings stopped at a non-finite gradient: " + ", ".join(stopped) + "."]
     if summary["mann_whitney_vs_pde"]:
-        lines += ["", "Two-sided Mann-Whitney U against pde (p):", "",
+        lines += ["", "Two-sided Mann-Whitney U against pde: p, Holm-corrected p over the methods, and the "
+                  "rank-biserial effect r (+1: every run of the method beats every run of pde):", "",
                   "| method | hypervolume | best distance | wall time |", "|---|---|---|---|"]
         for m, t in summary["mann_whitney_vs_pde"].items():
-            fmt = [f"U={t[k]['U']:.1f}, p={t[k]['p']:.3g}" if t[k]["p"] is not None else "n/a"
-                   for k in ("hypervolume", "best_distance", "wall_seconds")]
+            fmt = [f"p={t[k]['p']:.3g}, Holm {t[k].get('p_holm', t[k]['p']):.3g}, r={t[k].get('effect', 0):+.2f}"
+                   if t[k]["p"] is not None else "n/a" for k in TESTED]
             lines.append(f"| {m} | " + " | ".join(fmt) + " |")
     return "\n".join(lines) + "\n"
 

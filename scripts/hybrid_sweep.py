@@ -18,7 +18,8 @@ import pathlib
 
 import numpy as np
 
-from sandbox.compare import CompareConfig, compare, mann_whitney
+from sandbox.compare import CompareConfig, compare
+from sandbox.statistics import mann_whitney
 
 VARIANTS = {
     "default": {},

@@ -9,6 +9,7 @@ import pytest
 from sandbox import pde
 from sandbox.driver import Evaluator, run
 from sandbox.errors import UsageError
+from sandbox.estimators import EstimatorConfig
 from sandbox.finetune import FinetuneConfig, planned_cost
 from sandbox.methods import METHODS, Baldwinian, Lamarckian, RandomSearch
 from sandbox.methods.pde import PDE
@@ -87,7 +88,8 @@ def test_every_method_stays_within_its_budget_counted_independently():
             return Evaluator(steps=STEPS)(X)
 
         settings = types.SimpleNamespace(population=4, crossover=0.2, mutation=0.1, tune_count=1, every=1,
-                                         finetune=dataclasses.replace(TUNE, iterations=1))
+                                         finetune=dataclasses.replace(TUNE, iterations=1,
+                                                                      estimator=EstimatorConfig(samples=2)))
         method = cls.build(settings, 0)
         final = run(method, Evaluator(steps=STEPS, evaluate=evaluate), CreatureStepBudget(budget, grad_cost), 0)
         spent = [h["forward_steps"] + grad_cost * h["differentiated_steps"] for h in final.history]
@@ -96,7 +98,8 @@ def test_every_method_stays_within_its_budget_counted_independently():
         # a budget too small for one more generation: the run stopped because the next would not fit
         assert spent[-1] + method.next_cost(final.method_state, EVALUATOR).forward_steps > budget or \
             method.next_cost(final.method_state, EVALUATOR).forward_steps == 0
-        assert (final.spent.differentiated_steps > 0) == method.uses_gradients, name
+        tapes = method.uses_gradients and getattr(method, "estimator_kind", None) != "zeroth"  # zeroth: rollouts only
+        assert (final.spent.differentiated_steps > 0) == tapes, name
 
 
 def test_a_budget_that_cannot_pay_for_the_first_generation_is_a_usage_error():
@@ -129,3 +132,17 @@ def test_a_run_resumed_from_any_checkpoint_ends_bitwise_the_same():
         resumed = run(PDE(config), EVALUATOR, MaxGenerations(5), 7, resume=pickle.loads(blob))
         assert resumed.method_state.records == whole.method_state.records
         assert [h["hypervolume"] for h in resumed.history] == [h["hypervolume"] for h in whole.history]
+
+
+def test_estimator_variants_tune_with_their_estimator_and_pay_its_cost():
+    from sandbox.methods import METHODS
+
+    settings = types.SimpleNamespace(population=4, crossover=0.2, mutation=0.1, tune_count=1, every=1,
+                                     finetune=dataclasses.replace(TUNE, iterations=1))
+    zeroth = METHODS["lamarckian_zeroth"].build(settings, 0)
+    assert zeroth.tuning.finetune.estimator.kind == "zeroth" and METHODS["lamarckian"].build(settings, 0) \
+        .tuning.finetune.estimator.kind == "pathwise"
+    final = run(zeroth, EVALUATOR, MaxGenerations(1), 0)
+    assert final.spent.differentiated_steps == 0 < final.spent.forward_steps - 4 * STEPS  # no tape, only rollouts
+    for kind in ("smoothed", "alpha"):
+        assert METHODS[f"baldwinian_{kind}"].build(settings, 0).tuning.finetune.estimator.kind == kind

@@ -39,6 +39,14 @@ def add_arguments(parser) -> None:
                      help=f"gradient norm clip, 0 for none (default {ft.clip or 0:g})")
     hyb.add_argument("--smoothing", type=float, default=ft.smoothing,
                      help=f"contact smoothing [m] of the gradients (default {ft.smoothing:g})")
+    est = d.finetune.estimator
+    hyb.add_argument("--estimator", choices=("pathwise", "smoothed", "zeroth", "alpha"), default=est.kind,
+                     help=f"gradient estimator of lamarckian, baldwinian, gradients_early (default {est.kind}; the "
+                          "*_smoothed, *_zeroth, *_alpha methods fix their own)")
+    hyb.add_argument("--samples", type=int, default=est.samples,
+                     help=f"perturbations or antithetic pairs per estimate (default {est.samples})")
+    hyb.add_argument("--sigma", type=float, default=est.sigma,
+                     help=f"perturbation scale of the weights (default {est.sigma})")
     hyb.add_argument("--tune-until", type=int, default=d.tune_until,
                      help=f"gradients_early: tune only in generations below this (default {d.tune_until})")
     other = parser.add_argument_group("guided and nsga2")
@@ -65,8 +73,10 @@ def config_from_args(args):
     methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
     if args.threads < 1 or args.horizon < 0 or args.clip < 0:
         raise UsageError("--threads must be >= 1, --horizon and --clip >= 0")
-    finetune = dataclasses.replace(CompareConfig().finetune, iterations=args.iterations, horizon=args.horizon or None,
-                                   lr=args.lr, clip=args.clip or None, smoothing=args.smoothing)
+    default = CompareConfig().finetune
+    estimator = dataclasses.replace(default.estimator, kind=args.estimator, samples=args.samples, sigma=args.sigma)
+    finetune = dataclasses.replace(default, iterations=args.iterations, horizon=args.horizon or None, lr=args.lr,
+                                   clip=args.clip or None, smoothing=args.smoothing, estimator=estimator)
     d = CompareConfig()
     guided = dataclasses.replace(d.guided, alpha=args.guided_alpha, sigma=args.guided_sigma, k=args.guided_k)
     return CompareConfig(methods=methods, seeds=args.seeds, budget=args.budget, population=args.population,

@@ -9,6 +9,7 @@ from __future__ import annotations
 from sandbox.errors import UsageError
 from sandbox.methods.baldwinian import Baldwinian
 from sandbox.methods.base import Cost, Method
+from sandbox.methods.estimator_variants import VARIANTS
 from sandbox.methods.gradients_early import GradientsEarly
 from sandbox.methods.guided import Guided
 from sandbox.methods.lamarckian import Lamarckian
@@ -17,7 +18,7 @@ from sandbox.methods.pde import PDE
 from sandbox.methods.random_search import RandomSearch
 
 METHODS: dict[str, type[Method]] = {m.name: m for m in (PDE, Lamarckian, Baldwinian, RandomSearch, Guided,
-                                                        GradientsEarly, NSGA2)}
+                                                        GradientsEarly, NSGA2, *VARIANTS)}
 
 
 def method_class(name: str) -> type[Method]:

@@ -51,10 +51,16 @@ class GradientTuned(PDE):
         super().__init__(config)
         self.tuning = tuning
 
+    estimator_kind: str | None = None  # a variant's gradient estimator; None: the settings' (pathwise)
+
     @classmethod
     def build(cls, settings, seed: int):
-        return cls(pde_config(settings, seed),
-                   TuningConfig(tune_count=settings.tune_count, every=settings.every, finetune=settings.finetune))
+        finetune = settings.finetune
+        if cls.estimator_kind is not None:
+            finetune = dataclasses.replace(finetune, estimator=dataclasses.replace(finetune.estimator,
+                                                                                 kind=cls.estimator_kind))
+        return cls(pde_config(settings, seed), TuningConfig(tune_count=settings.tune_count, every=settings.every,
+                                                            finetune=finetune))
 
     def init(self, rng):
         return TunedState(pde.init(self.config, rng), {})

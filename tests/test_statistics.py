@@ -1,0 +1,23 @@
+"""The comparison's statistics against hand-computed cases."""
+
+import pytest
+
+from sandbox.statistics import holm, mann_whitney, spread
+
+
+def test_holm_multiplies_the_kth_smallest_by_m_minus_k_and_keeps_order():
+    adjusted = holm({"a": 0.01, "b": 0.04, "c": 0.03, "d": None})
+    assert adjusted == {"a": pytest.approx(0.03), "b": pytest.approx(0.06), "c": pytest.approx(0.06), "d": None}
+    assert holm({"x": 0.6, "y": 0.7}) == {"x": 1.0, "y": 1.0}  # capped at 1
+
+
+def test_rank_biserial_effect_is_plus_one_when_every_a_beats_every_b():
+    assert mann_whitney([5, 6, 7], [1, 2, 3])["effect"] == 1.0
+    assert mann_whitney([1, 2, 3], [5, 6, 7])["effect"] == -1.0
+    assert mann_whitney([1, 3, 5], [2, 4, 6])["effect"] == pytest.approx(2 * 3 / 9 - 1)
+    assert mann_whitney([], [1])["p"] is None
+
+
+def test_spread_gives_numpy_quartiles():
+    s = spread([1, 2, 3, 4])
+    assert (s["q1"], s["median"], s["q3"]) == (1.75, 2.5, 3.25) and s["values"] == [1.0, 2.0, 3.0, 4.0]
