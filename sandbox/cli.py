@@ -23,6 +23,7 @@ COMMANDS = {
     "finetune": ("sandbox.commands.finetune", "gradient fine-tuning of a genome's weights"),
     "compare": ("sandbox.commands.compare", "compare pure PDE with gradient hybrids"),
     "robustness": ("sandbox.commands.robustness", "the paper's robustness study of one controller"),
+    "sweep": ("sandbox.commands.sweep", "run a grid of evolve runs (the paper's 480-run study) locally or on Ray"),
 }
 
 

@@ -1,0 +1,71 @@
+"""`sandbox sweep`: a grid of `evolve` runs into DIR, resumably, then the paper's analysis.
+
+    sandbox sweep --grid paper --out runs/paper                 # the paper's 480 runs, all cores
+    sandbox sweep --grid my.toml --out runs/my --engine ray --address auto
+    sandbox sweep --report runs/paper                           # report.md of a (partial) sweep
+
+A progress bar (cells done of total, failures, elapsed, ETA) goes to stderr; stdout gets a short
+summary, or with `--json` the summary as JSON. Exit status 1 when a cell failed (re-run to retry).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import sys
+
+from sandbox.errors import UsageError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    what = parser.add_mutually_exclusive_group(required=True)
+    what.add_argument("--grid", metavar="paper|FILE.toml", help="the built-in paper grid or a TOML grid file")
+    what.add_argument("--report", metavar="DIR", help="only (re)write DIR's sweep.csv, report.md and figures")
+    parser.add_argument("--out", metavar="DIR", help="sweep directory: new, empty, or a sweep of the same grid")
+    parser.add_argument("--engine", choices=("local", "ray"), default="local",
+                        help="local: a process pool on this machine (default); ray: a Ray cluster")
+    parser.add_argument("--workers", metavar="N", type=int, default=None,
+                        help="runs at once (default: the cores divided by --threads-per-run)")
+    parser.add_argument("--address", metavar="auto|HOST:PORT", default=None,
+                        help="join this Ray cluster (default: start a local Ray instance)")
+    parser.add_argument("--threads-per-run", metavar="T", type=int, default=1,
+                        help="simulator threads of each run (default 1: measured fastest, docs/sweep.md)")
+    parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
+
+
+def run(args: argparse.Namespace) -> int:
+    from sandbox.sweep import load_grid, make_engine, run_sweep
+
+    if args.report is not None:
+        return _report(pathlib.Path(args.report), args)
+    if args.out is None:
+        raise UsageError("--out DIR is required with --grid")
+    grid = load_grid(args.grid)
+    engine = make_engine(args.engine, workers=args.workers, threads_per_task=args.threads_per_run,
+                         address=args.address)
+    summary = run_sweep(grid, args.out, engine, threads_per_run=args.threads_per_run)
+    if args.json:
+        print(json.dumps(summary, sort_keys=True, indent=2))
+    else:
+        print(f"{args.out}: {summary['finished']} of {summary['cells']} cells finished ({summary['ran']} now, "
+              f"{summary['skipped']} before), {summary['failed']} failed, {summary['wall_seconds']:.1f} s; "
+              f"report {pathlib.Path(args.out) / 'report.md'}")
+    if summary["failed"]:
+        print(f"sandbox: {summary['failed']} cells failed (see {args.out}/failures/); re-run the command to retry them",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+def _report(out_dir: pathlib.Path, args) -> int:
+    from sandbox.sweep.driver import report_sweep
+
+    if args.out is not None:
+        raise UsageError("--report DIR takes no --out")
+    summary = report_sweep(out_dir)
+    if args.json:
+        print(json.dumps(summary, sort_keys=True, indent=2))
+    else:
+        print(f"{out_dir}: {summary['finished']} of {summary['cells']} cells finished; report {summary['report']}")
+    return 0
