@@ -87,7 +87,9 @@ class Grid:
 
     def to_dict(self) -> dict:
         """The canonical form (JSON-ready) that sweep.json records and a re-run must match."""
-        return {"axes": [[name, [jsonable(v) for v in values]] for name, values in self.axes],
+        # axes as lists, not tables: the settings' order names the cells, and JSON writers sort keys
+        return {"axes": [{"name": name, "settings": list(values[0]),
+                          "values": [[jsonable(v[k]) for k in values[0]] for v in values]} for name, values in self.axes],
                 "seeds": list(self.seeds), "exclude": [jsonable(rule) for rule in self.exclude]}
 
 
@@ -116,8 +118,8 @@ def grid_from_canonical(data: dict) -> Grid:
     def value(name, v):
         return tuple((str(p), float(k)) for p, k in v) if name == "mass_scale" else coerce(name, v)
 
-    axes = tuple((name, tuple({k: value(k, v) for k, v in table.items()} for table in values))
-                 for name, values in data["axes"])
+    axes = tuple((axis["name"], tuple({k: value(k, v) for k, v in zip(axis["settings"], row)} for row in axis["values"]))
+                 for axis in data["axes"])
     exclude = tuple({k: (v if k == "seed" else value(k, v)) for k, v in rule.items()} for rule in data["exclude"])
     return Grid(axes=axes, seeds=tuple(data["seeds"]), exclude=exclude)
 

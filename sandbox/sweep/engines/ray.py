@@ -27,7 +27,7 @@ class RayEngine:
     def __init__(self, address: str | None = None, workers: int = 1, threads_per_task: int = 1,
                  temp_dir: str | None = None):
         self.address, self.workers, self.threads_per_task = address, workers, threads_per_task
-        self.temp_dir = temp_dir or os.environ.get("SANDBOX_RAY_TEMP_DIR")
+        self.temp_dir = temp_dir  # None: Ray's default, /tmp/ray or $RAY_TMPDIR
 
     def run(self, tasks: list[Task], on_result) -> None:
         import ray

@@ -1,0 +1,54 @@
+"""Shared by the sweep tests: tiny grids, and module-level task functions that spawned workers can
+import (a test's own functions would drag pytest's fixtures along)."""
+
+import os
+import pathlib
+
+import pandas as pd
+
+from sandbox.sweep.cells import PLACEMENT, run_cell
+
+TINY_TOML = """\
+seeds = 2
+[grid]
+budget = [{population = 4, generations = 2}, {population = 5, generations = 3}]
+crossover = [0, 0.5]
+mutation = [0, 1]
+steps = [20]
+[[exclude]]
+crossover = 0
+mutation = 0
+"""  # 2 x 3 x 2 = 12 cells
+
+
+def write_grid(directory: pathlib.Path, text: str = TINY_TOML) -> pathlib.Path:
+    path = directory / "grid.toml"
+    path.write_text(text)
+    return path
+
+
+def results_table(out_dir) -> pd.DataFrame:
+    """sweep.csv without the columns that say where and how fast a cell ran."""
+    return pd.read_csv(pathlib.Path(out_dir) / "sweep.csv", keep_default_na=False).drop(columns=list(PLACEMENT))
+
+
+def square(x):
+    return x * x
+
+
+def raise_on_three(x):
+    if x == 3:
+        raise RuntimeError("planted failure")
+    return x
+
+
+def die_on_three(x):
+    if x == 3:
+        os._exit(7)  # the worker process vanishes mid-task
+    return x
+
+
+def cell_failing_for_seed_1(cell, threads):
+    if cell.seed == 1:
+        raise RuntimeError(f"planted failure in {cell.name}")
+    return run_cell(cell, threads)
