@@ -4,6 +4,7 @@ import (a test's own functions would drag pytest's fixtures along)."""
 import os
 import pathlib
 
+import numpy as np
 import pandas as pd
 
 from sandbox.sweep.cells import PLACEMENT, run_cell
@@ -52,3 +53,24 @@ def cell_failing_for_seed_1(cell, threads):
     if cell.seed == 1:
         raise RuntimeError(f"planted failure in {cell.name}")
     return run_cell(cell, threads)
+
+
+RATES = (0.0, 0.1, 0.2, 0.5, 1.0)  # the paper's crossover and mutation rates
+
+
+def synthetic_table(quality, spread, seeds: int = 10, rng_seed: int = 0) -> pd.DataFrame:
+    """The paper grid's layout with quality(population, cr, mr) and spread(cr, mr) plus seeded noise."""
+    rng = np.random.default_rng(rng_seed)
+    rows = [{"population": p, "generations": 600 // p, "crossover": cr, "mutation": mr, "seed": s,
+             "steps": 500, "quality": quality(p, cr, mr) + rng.normal(0, 0.1),
+             "spread": max(1, round(spread(cr, mr) + rng.normal(0, 0.5)))}
+            for p in (20, 30) for cr in RATES for mr in RATES if (cr, mr) != (0, 0) for s in range(seeds)]
+    return pd.DataFrame(rows)
+
+
+def paper_like_quality(p, cr, mr):
+    return 3.0 - 1.5 * (mr == 1.0)
+
+
+def paper_like_spread(cr, mr):
+    return 6 if mr == 1.0 else 2

@@ -1,0 +1,38 @@
+"""The sweep report: medians over seeds per (crossover, mutation), figures, verdict lines."""
+
+import numpy as np
+import pandas as pd
+
+from sandbox.sweep import cells, report
+
+from sweep_helpers import paper_like_quality, paper_like_spread, synthetic_table
+
+
+def test_the_median_grid_is_the_median_over_seeds_with_gaps_where_no_run_is():
+    df = synthetic_table(paper_like_quality, paper_like_spread)
+    grid = report.median_grid(df, "quality", 30, 20)
+    assert list(grid.index) == list(grid.columns) == [0.0, 0.1, 0.2, 0.5, 1.0]
+    assert np.isnan(grid.loc[0.0, 0.0])
+    part = df[(df["population"] == 30) & (df["crossover"] == 0.5) & (df["mutation"] == 1.0)]
+    assert grid.loc[0.5, 1.0] == np.median(part["quality"])
+    assert report.populations(df) == [(20, 30), (30, 20)]
+
+
+def test_the_report_writes_figures_tables_and_one_verdict_per_claim(tmp_path):
+    df = synthetic_table(paper_like_quality, paper_like_spread)
+    df["cell"] = [f"c{k}" for k in range(len(df))]
+    (tmp_path / "sweep.csv").write_text(df.to_csv(index=False))
+    text = report.write_report(tmp_path).read_text()
+    assert all((tmp_path / name).stat().st_size > 1000 for name in report.FIGURES)
+    assert "480 runs finished" in text
+    assert text.count("## Median quality, population") == 2 and text.count("## Median spread, population") == 2
+    verdicts = [line for line in text.splitlines() if line.startswith("- Claim ")]
+    assert len(verdicts) == 2 and "holds here" in verdicts[1]
+    median = np.median(df[(df["population"] == 20) & (df["crossover"] == 1.0) & (df["mutation"] == 0.1)]["quality"])
+    assert f"| 1 | {np.median(df[(df.population == 20) & (df.crossover == 1) & (df.mutation == 0)].quality):.3f} | {median:.3f} |" in text
+
+
+def test_an_empty_table_gives_a_report_that_says_so(tmp_path):
+    (tmp_path / "sweep.csv").write_text(cells.csv_text([]))
+    assert "No run has finished yet" in report.write_report(tmp_path).read_text()
+    assert pd.read_csv(tmp_path / "sweep.csv").columns.tolist() == list(cells.COLUMNS)
