@@ -4,6 +4,10 @@ and the paper grid's wall time.
     python -m sandbox.sweep.benchmark split --cells 16 --rounds 2      # workers x threads, interleaved
     python -m sandbox.sweep.benchmark overhead --cells 480             # everything but the run itself
     python -m sandbox.sweep.benchmark paper --engine local             # the whole 480-run grid, timed
+    python -m sandbox.sweep.benchmark engines --cells 48 --rounds 2     # local against ray, interleaved
+
+`engines` and `paper --engine ray` start Ray: run them only inside a loopback-only network
+namespace (docs/sweep.md shows the `unshare` line).
 
 Each prints one JSON object with the settings, the `uptime` load averages before and after, and
 the figures. The machine may be shared: `split` alternates its candidates round by round and
@@ -107,9 +111,21 @@ def paper(args) -> dict:
     return {"benchmark": "paper", "engine": args.engine, **result, "load_before": load_before, "load_after": _load()}
 
 
+def engines(args) -> dict:
+    """The same subset on both engines, alternating; Ray's time includes starting its instance."""
+    cores, grid, rounds = available_cores(), paper_subset(args.cells), []
+    load_before = _load()
+    for _ in range(args.rounds):
+        rounds.append({name: time_sweep(grid, name, cores // args.threads, args.threads, args.work)
+                       for name in ("local", "ray")})
+    best = {name: min(r[name]["wall_seconds"] for r in rounds) for name in ("local", "ray")}
+    return {"benchmark": "engines", "cells": args.cells, "rounds": rounds, "best_wall_seconds": best,
+            "ray_over_local": best["ray"] / best["local"], "load_before": load_before, "load_after": _load()}
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("benchmark", choices=("split", "overhead", "paper"))
+    parser.add_argument("benchmark", choices=("split", "overhead", "paper", "engines"))
     parser.add_argument("--cells", type=int, default=16)
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--engine", choices=("local", "ray"), default="local")
@@ -118,7 +134,7 @@ def main(argv=None) -> None:
     parser.add_argument("--work", type=pathlib.Path, default=pathlib.Path(tempfile.gettempdir()))
     args = parser.parse_args(argv)
     args.work.mkdir(parents=True, exist_ok=True)
-    print(json.dumps({"split": split, "overhead": overhead, "paper": paper}[args.benchmark](args), indent=2))
+    print(json.dumps({"split": split, "overhead": overhead, "paper": paper, "engines": engines}[args.benchmark](args), indent=2))
 
 
 if __name__ == "__main__":
