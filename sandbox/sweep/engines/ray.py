@@ -16,7 +16,6 @@ node's workers have the environment `ray start` had there.
 
 from __future__ import annotations
 
-
 from sandbox.sweep.engines import Task, TaskResult, execute
 
 
