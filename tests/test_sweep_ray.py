@@ -26,7 +26,8 @@ def ray_processes():  # in this PID namespace every other process is Ray's
     found = []
     for pid in filter(str.isdigit, os.listdir("/proc")):
         try:
-            if int(pid) != os.getpid():
+            state = pathlib.Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+            if int(pid) != os.getpid() and state != "Z":  # a zombie has exited (we, PID 1, never reap it)
                 found.append(pathlib.Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\\0", b" ").decode()[:80])
         except OSError:
             continue
