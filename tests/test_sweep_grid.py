@@ -109,3 +109,13 @@ def test_an_existing_directory_of_another_kind_or_grid_is_refused(tmp_path, caps
     assert cli.main(["sweep", "--grid", str(grid), "--out", str(sweep_dir)]) == 2
     assert "another grid" in capsys.readouterr().err
     assert sorted(p.name for p in sweep_dir.iterdir()) == ["sweep.json"]
+
+
+def test_report_of_a_directory_without_a_readable_sweep_is_one_line(tmp_path, capsys):
+    for content in (None, "{", json.dumps({"grid": {"axes": [["crossover", [{"crossover": 0.1}]]]}})):
+        target = tmp_path / f"r{len(content or '')}"
+        target.mkdir()
+        if content is not None:
+            (target / "sweep.json").write_text(content)
+        assert cli.main(["sweep", "--report", str(target)]) == 2
+        assert capsys.readouterr().err.count("\n") == 1

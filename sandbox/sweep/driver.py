@@ -108,7 +108,10 @@ def report_sweep(out_dir) -> dict:
     stored = check_sweep_dir(out_dir, None)
     with DirectoryLock(out_dir):
         rows = cell_io.finished_rows(out_dir)
-        order = [c.name for c in grid_from_canonical(stored["grid"]).cells()]
+        try:
+            order = [c.name for c in grid_from_canonical(stored["grid"]).cells()]
+        except (KeyError, TypeError, ValueError) as exc:
+            raise UsageError(f"{out_dir}/sweep.json holds no grid this version can read ({exc!r})") from None
         cell_io.write_csv(out_dir, [rows[name] for name in order if name in rows])
         path = write_report(out_dir)
     return {"out": str(out_dir), "cells": len(order), "finished": len(rows), "report": str(path)}

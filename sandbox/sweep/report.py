@@ -46,15 +46,18 @@ def heatmap_figure(df, value: str):
     import matplotlib.figure
 
     pops = populations(df)
+    grids = [median_grid(df, value, p, g) for p, g in pops]
+    low = min(np.nanmin(g.to_numpy(np.float64)) for g in grids)  # one colour scale: panels compare
+    high = max(np.nanmax(g.to_numpy(np.float64)) for g in grids)
     fig = matplotlib.figure.Figure(figsize=(4.6 * len(pops), 4.0), layout="constrained")
     axes = fig.subplots(1, len(pops), squeeze=False)[0]
-    for ax, (population, generations) in zip(axes, pops):
-        grid = median_grid(df, value, population, generations)
-        image = ax.imshow(grid.to_numpy(np.float64), origin="lower", cmap="viridis", aspect="auto")
+    for ax, (population, generations), grid in zip(axes, pops, grids):
+        image = ax.imshow(grid.to_numpy(np.float64), origin="lower", cmap="viridis", aspect="auto", vmin=low, vmax=high)
         for (i, j), v in np.ndenumerate(grid.to_numpy(np.float64)):
             if math.isfinite(v):
+                light = high > low and (v - low) / (high - low) > 0.6  # viridis is light at the top
                 ax.text(j, i, f"{v:.2f}" if value == "quality" else f"{v:g}", ha="center", va="center",
-                        color="white", fontsize=8)
+                        color="black" if light else "white", fontsize=8)
         ax.set_xticks(range(grid.shape[1]), [f"{m:g}" for m in grid.columns])
         ax.set_yticks(range(grid.shape[0]), [f"{c:g}" for c in grid.index])
         ax.set_xlabel("mutation rate")
