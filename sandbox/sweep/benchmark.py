@@ -64,6 +64,7 @@ def time_sweep(grid, engine_name: str, workers: int, threads: int, work: pathlib
     return {"workers": workers, "threads": threads, "cells": len(rows), "wall_seconds": wall,
             "run_seconds": run_seconds, "failed": summary["failed"],
             "driver_seconds_per_cell": summary["driver_seconds_per_cell"],
+            "driver_cpu_seconds_per_cell": summary["driver_cpu_seconds_per_cell"],
             "overhead_seconds_per_cell": (wall * workers - run_seconds) / max(1, len(rows))}
 
 
@@ -100,6 +101,7 @@ def overhead(args) -> dict:
     shutil.rmtree(out.parent)
     return {"benchmark": "overhead", "cells": args.cells, "workers": 1, "wall_seconds": wall,
             "seconds_per_cell": wall / args.cells, "driver_seconds_per_cell": summary["driver_seconds_per_cell"],
+            "driver_cpu_seconds_per_cell": summary["driver_cpu_seconds_per_cell"],
             "result_bytes": len(pickle.dumps(output)), "load_before": load_before, "load_after": _load()}
 
 
@@ -115,9 +117,9 @@ def engines(args) -> dict:
     """The same subset on both engines, alternating; Ray's time includes starting its instance."""
     cores, grid, rounds = available_cores(), paper_subset(args.cells), []
     load_before = _load()
-    for _ in range(args.rounds):
-        rounds.append({name: time_sweep(grid, name, cores // args.threads, args.threads, args.work)
-                       for name in ("local", "ray")})
+    for k in range(args.rounds):  # the order alternates too: the load drifts within a round
+        order = ("local", "ray") if k % 2 == 0 else ("ray", "local")
+        rounds.append({name: time_sweep(grid, name, cores // args.threads, args.threads, args.work) for name in order})
     best = {name: min(r[name]["wall_seconds"] for r in rounds) for name in ("local", "ray")}
     return {"benchmark": "engines", "cells": args.cells, "rounds": rounds, "best_wall_seconds": best,
             "ray_over_local": best["ray"] / best["local"], "load_before": load_before, "load_after": _load()}

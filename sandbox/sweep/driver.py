@@ -73,12 +73,12 @@ def _run_cells(out_dir, cells, todo, rows, engine, threads, progress, cell_fn) -
     from tqdm import tqdm
 
     by_name = {c.name: c for c in todo}
-    counts = {"ran": 0, "failed": 0, "driver_seconds": 0.0}
+    counts = {"ran": 0, "failed": 0, "driver_seconds": 0.0, "driver_cpu_seconds": 0.0}
     bar = tqdm(total=len(cells), initial=len(cells) - len(todo), desc="sweep", unit="run", file=sys.stderr,
                disable=not progress, mininterval=0.5, dynamic_ncols=True)
 
     def on_result(result: TaskResult) -> None:
-        handled = time.perf_counter()
+        handled, handled_cpu = time.perf_counter(), time.process_time()
         cell = by_name[result.key]
         if result.ok:
             rows[cell.name] = cell_io.write_cell(out_dir, cell, result.value, engine.name)
@@ -89,6 +89,7 @@ def _run_cells(out_dir, cells, todo, rows, engine, threads, progress, cell_fn) -
             counts["failed"] += 1
             bar.write(f"sweep: cell {cell.name} failed: {result.error}", file=sys.stderr)
         counts["driver_seconds"] += time.perf_counter() - handled
+        counts["driver_cpu_seconds"] += time.process_time() - handled_cpu  # on a loaded machine: << wall
         bar.set_postfix_str(f"failed {counts['failed']}", refresh=False)
         bar.update()
 
@@ -96,7 +97,9 @@ def _run_cells(out_dir, cells, todo, rows, engine, threads, progress, cell_fn) -
         engine.run([Task(c.name, cell_fn, (c, threads)) for c in todo], on_result)
     finally:
         bar.close()
-    counts["driver_seconds_per_cell"] = counts["driver_seconds"] / max(1, counts["ran"] + counts["failed"])
+    handled = max(1, counts["ran"] + counts["failed"])
+    counts["driver_seconds_per_cell"] = counts["driver_seconds"] / handled
+    counts["driver_cpu_seconds_per_cell"] = counts["driver_cpu_seconds"] / handled
     return counts
 
 
