@@ -170,33 +170,70 @@ def _load_cell(path: pathlib.Path, method: str, seed: int) -> dict:
     return cell
 
 
-def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None) -> dict:
-    """Run (or resume) every cell, then write the summary files; returns compare.json's content."""
+def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None, engine=None) -> dict:
+    """Run (or resume) every cell, then write the summary files; returns compare.json's content.
+
+    `engine` (`sandbox.sweep.engines.make_engine`: "local" processes or "ray") runs the unfinished
+    cells in parallel, `threads` simulator threads each; None runs them here, one after another.
+    Either way this process alone writes the cell files, so remote workers need no shared disk.
+    """
     out = pathlib.Path(out_dir)
     io.check_output_dir(out, allow_existing=True)
     if out.is_dir() and not (out / "settings.json").exists() and any(p.name != ".lock" for p in out.iterdir()):
         raise UsageError(f"output {out} is not empty and holds no comparison (no settings.json)")
     with io.DirectoryLock(out):
         settings = _settings(config, out)
-        if any(method_class(m).uses_gradients for m in config.methods):
+        if engine is None and any(method_class(m).uses_gradients for m in config.methods):
             import torch  # noqa: F401  (imported before the cells, so no cell's wall time includes it)
-        cells = []
-        for seed in range(config.seeds):
-            for method in config.methods:
-                path = out / "cells" / f"{method}-{seed}.json"
-                if path.exists():
-                    cell, skipped = _load_cell(path, method, seed), True
-                else:
-                    cell, skipped = run_cell(config, method, seed, settings["grad_cost"], threads), False
-                    io.write_json(path, cell)
-                cells.append(cell)
-                if progress is not None:
-                    progress(cell, skipped)
+        keys = [(method, seed) for seed in range(config.seeds) for method in config.methods]
+        paths = {key: out / "cells" / f"{key[0]}-{key[1]}.json" for key in keys}
+        done = {key: _load_cell(paths[key], *key) for key in keys if paths[key].exists()}
+        for key in done:
+            if progress is not None:
+                progress(done[key], True)
+
+        def finished(key, cell):
+            io.write_json(paths[key], cell)
+            done[key] = cell
+            if progress is not None:
+                progress(cell, False)
+
+        todo = [key for key in keys if key not in done]
+        if engine is None:
+            for key in todo:
+                finished(key, run_cell(config, *key, settings["grad_cost"], threads))
+        else:
+            _run_on(engine, config, todo, settings["grad_cost"], threads, finished)
+        cells = [done[key] for key in keys]
         summary = summarize(cells, config, settings)
         io.write_json(out / "compare.json", summary)
         io.write_text(out / "compare.md", markdown(summary))
         plot(summary, cells, out)
     return summary
+
+
+def _run_on(engine, config: CompareConfig, todo: list, grad_cost: float, threads: int, finished) -> None:
+    """The cells through a sweep engine; a failed cell is named, the others kept for a re-run."""
+    from sandbox.sweep.engines import Task
+
+    tasks = [Task(f"{method}-{seed}", run_cell, (config, method, seed, grad_cost, threads)) for method, seed in todo]
+    by_name = {f"{method}-{seed}": (method, seed) for method, seed in todo}
+    failed = []
+
+    def on_result(result):
+        if result.ok:
+            finished(by_name[result.key], {**result.value, "host": result.host})
+        else:
+            failed.append(f"{result.key} ({result.error})")
+
+    engine.run(tasks, on_result)
+    if failed:
+        raise CellsFailed(f"{len(failed)} of {len(todo)} cells failed: {'; '.join(failed)}; the finished ones "
+                          "are kept, run the same command again to retry the rest")
+
+
+class CellsFailed(RuntimeError):
+    """Some cells raised or lost their worker; the command reports it in one line (exit 1)."""
 
 
 def budget_curve(cells: list[dict], grid: np.ndarray) -> dict:

@@ -117,3 +117,25 @@ def test_a_foreign_non_empty_directory_is_refused(tmp_path, capsys):
     assert cli.main(["compare", "--methods", "pde", "--seeds", "1", "--grad-cost", "4", "--out",
                      str(tmp_path / "c")]) == 2
     assert "no settings.json" in capsys.readouterr().err
+
+
+def test_the_local_engine_gives_the_serial_cells(tmp_path, capsys):
+    """Cells run in worker processes and written by the driver equal the cells run here, apart from
+    wall times and where they ran."""
+    base = ["compare", "--methods", "pde,lamarckian,random_search", "--seeds", "2", "--budget", "2400",
+            "--population", "4", "--steps", "20", "--tune-count", "1", "--every", "1", "--iterations", "1",
+            "--horizon", "10", "--grad-cost", "4"]
+    assert cli.main([*base, "--out", str(tmp_path / "serial")]) == 0
+    assert cli.main([*base, "--engine", "local", "--workers", "2", "--out", str(tmp_path / "local")]) == 0
+
+    def cells(d):
+        def strip(cell):
+            cell = {k: v for k, v in cell.items() if k not in ("wall_seconds", "host")}
+            cell["history"] = [{k: v for k, v in h.items() if k != "wall_seconds"} for h in cell["history"]]
+            return cell
+        return {p.name: strip(json.loads(p.read_text())) for p in (d / "cells").glob("*.json")}
+
+    serial, local = cells(tmp_path / "serial"), cells(tmp_path / "local")
+    assert len(serial) == 6 and serial == local
+    assert "host" in json.loads((tmp_path / "local" / "cells" / "pde-0.json").read_text())
+    assert cli.main([*base, "--workers", "2", "--out", str(tmp_path / "x")]) == 2  # --workers needs an engine

@@ -71,3 +71,25 @@ def test_ray_gives_the_local_table_in_a_loopback_only_namespace(tmp_path):
     assert set(table["engine"]) == {"ray"} and len(table) == 12
     assert json.loads((tmp_path / "ray" / "sweep.json").read_text())["engine"]["name"] == "ray"
     pd.testing.assert_frame_equal(results_table(tmp_path / "ray"), results_table(tmp_path / "local"))
+
+
+def test_compare_cells_through_ray_equal_the_serial_ones(tmp_path):
+    """`sandbox compare --engine ray` in the same loopback-only namespace: the cells of a serial run."""
+    base = ["compare", "--methods", "pde,random_search", "--seeds", "2", "--budget", "1200", "--population", "4",
+            "--steps", "20", "--grad-cost", "4"]
+    assert cli.main([*base, "--out", str(tmp_path / "serial")]) == 0
+    ray_tmp = tempfile.mkdtemp(prefix="ray", dir="/tmp")
+    result = subprocess.run(["unshare", "--net", "--pid", "--fork", "--mount-proc", "sh", "-c",
+                             'ip link set lo up && exec "$0" "$@"', sys.executable, "-c", INSIDE, *base,
+                             "--engine", "ray", "--workers", "2", "--out", str(tmp_path / "ray")],
+                            env={**os.environ, "RAY_TMPDIR": ray_tmp}, capture_output=True, text=True, timeout=600)
+    subprocess.run(["rm", "-rf", ray_tmp])
+    assert result.returncode == 0, result.stderr[-3000:]
+    inside = json.loads(result.stdout.strip().splitlines()[-1])
+    assert inside["links"] == ["lo"] and inside["code"] == 0 and inside["ray"] == []
+
+    def cells(d):
+        return {p.name: {k: v for k, v in json.loads(p.read_text()).items() if k not in ("wall_seconds", "host", "history")}
+                for p in (d / "cells").glob("*.json")}
+
+    assert len(cells(tmp_path / "serial")) == 4 and cells(tmp_path / "serial") == cells(tmp_path / "ray")

@@ -60,7 +60,13 @@ def add_arguments(parser) -> None:
                        help=f"nsga2: weights lie in [-b, b] (default {d.nsga2.weight_bound:g})")
     parser.add_argument("--grad-cost", type=float, default=d.grad_cost,
                         help="cost of a differentiated step in forward steps (default: measure once per DIR)")
-    parser.add_argument("--threads", type=int, default=1, help="simulator threads (default 1)")
+    parser.add_argument("--threads", type=int, default=1, help="simulator threads per cell (default 1)")
+    where = parser.add_argument_group("where the cells run (sandbox.sweep.engines, as for sandbox sweep)")
+    where.add_argument("--engine", choices=("serial", "local", "ray"), default="serial",
+                       help="serial: one cell after another in this process (default); local: a process per "
+                            "core; ray: a Ray cluster (see docs/sweep.md)")
+    where.add_argument("--workers", type=int, default=None, help="parallel cells (default: cores / threads)")
+    where.add_argument("--address", default=None, help="with --engine ray: join this cluster (auto|HOST:PORT)")
     parser.add_argument("--out", required=True, metavar="DIR", help="comparison directory (resumed if it exists)")
     parser.add_argument("--json", action="store_true", help="print compare.json")
 
@@ -89,9 +95,16 @@ def config_from_args(args):
 def run(args) -> int:
     from sandbox import io
     from sandbox.commands.progress import Progress
-    from sandbox.compare import compare, markdown
+    from sandbox.compare import CellsFailed, compare, markdown
 
     config = config_from_args(args)
+    engine = None
+    if args.engine != "serial":
+        from sandbox.sweep.engines import make_engine
+
+        engine = make_engine(args.engine, args.workers, args.threads, args.address)
+    elif args.workers is not None or args.address is not None:
+        raise UsageError("--workers and --address need --engine local or ray")
     done = 0
     with Progress(config.seeds * len(config.methods), "compare", unit="cell") as bar:
         def progress(cell, skipped):
@@ -101,7 +114,11 @@ def run(args) -> int:
                              f"hypervolume {cell['hypervolume']:.3f}, best {cell['best_distance']:.3f} m, "
                              f"{cell['simulations']:.0f} sims, {cell['wall_seconds']:.1f} s")
 
-        summary = compare(config, args.out, threads=args.threads, progress=progress)
+        try:
+            summary = compare(config, args.out, threads=args.threads, progress=progress, engine=engine)
+        except CellsFailed as exc:
+            print(f"sandbox: {exc}", file=sys.stderr)
+            return 1
     print(io.to_json(summary) if args.json else markdown(summary), end="\n" if args.json else "")
     print(f"wrote {args.out}: compare.md, compare.json, cells/, hypervolume_vs_budget.png, final_metrics.png",
           file=sys.stderr)
