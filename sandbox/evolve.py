@@ -215,6 +215,7 @@ def _csv_text(records) -> str:
 def evolution_figure(run: dict):
     """The final front (distance against hidden units) and the best distance over generations."""
     import matplotlib.figure
+    from matplotlib.ticker import MaxNLocator
 
     fig = matplotlib.figure.Figure(figsize=(9, 3.5))  # no pyplot: leaves a notebook's backend alone
     front, history = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
@@ -222,6 +223,7 @@ def evolution_figure(run: dict):
     front.step([m["hidden_units"] for m in members], [m["distance"] for m in members], "o-", where="post")
     front.set(xlabel="active hidden units", ylabel=f"distance in {run['config']['steps']} steps [m]",
               title=f"final front ({len(members)} members)")
+    front.xaxis.set_major_locator(MaxNLocator(integer=True))  # hidden units are counts
     history.plot([h["generation"] for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")
     history.set(xlabel="generation", ylabel="best distance [m]", title="best distance")
     fig.tight_layout()
