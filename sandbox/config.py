@@ -15,6 +15,7 @@ import math
 from sandbox.errors import UsageError
 from sandbox.morphology import BODY_NAMES, DEFAULT_MJCF, LEG_NAMES
 
+FRICTION_MODELS = ("cone", "box")  # index = the kernel's Contact.friction_model
 GRAVITY_PRESETS = {"moon": 1.62, "mars": 3.71, "earth": 9.81, "jupiter": 24.79}
 
 # Named groups of bodies for mass scaling; every body and leg name is a part too.
@@ -41,6 +42,10 @@ class SimConfig:
     substeps: int = 8  # physics steps per control step (sim_dt = control_dt / substeps)
     gravity: float = 9.81  # [m/s^2] along -z; presets moon, mars, earth, jupiter
     friction: float = 20.0  # Coulomb coefficient of the ground (the paper's 20)
+    # "cone": |f_t| <= mu f_n (isotropic); "box": |f_x|, |f_y| <= limit each, along the world axes
+    # (anisotropic, Vortex's box friction), the limit mu f_n or friction_force_limit.
+    friction_model: str = "cone"
+    friction_force_limit: float = 0.0  # [N] per corner, box only; 0: mu f_n (Vortex's "scaled box")
     mass_scale: tuple[tuple[str, float], ...] = ()  # (part, factor) pairs, applied in order
     disabled_legs: tuple[str, ...] = ()  # legs whose sensors read 0 and whose motors give no torque
     drop_height: float = 0.0  # [m] start this far above the standing pose
@@ -48,6 +53,9 @@ class SimConfig:
     motors: bool = True  # False: every joint is passive (the "off" gait)
     ground: bool = True  # False: no ground plane (free flight)
     fixed_base: bool = False  # True: the torso is pinned where it starts
+    # Factors on the MJCF's motor limits (ctrlrange: speed, forcerange: torque), for sensitivity studies.
+    motor_speed_scale: float = 1.0  # (0, inf)
+    motor_torque_scale: float = 1.0  # (0, inf)
     # Compliant contact at the box corners, per corner.
     contact_stiffness: float = 5000.0  # [N/m]
     contact_damping: float = 20.0  # [N s/m] explicit: 50 chatters at the default step
@@ -89,14 +97,20 @@ class SimConfig:
 
 def validate(cfg: SimConfig) -> SimConfig:
     """Check every setting; raise `UsageError` naming the first bad one."""
-    for name in ("control_dt", "contact_stiffness", "friction_stiffness", "limit_stiffness", "max_position", "max_speed"):
+    for name in ("control_dt", "contact_stiffness", "friction_stiffness", "limit_stiffness", "max_position", "max_speed",
+                 "motor_speed_scale", "motor_torque_scale"):
         value = getattr(cfg, name)
         if not (math.isfinite(value) and value > 0):
             raise UsageError(f"{name} must be a positive number, got {value}")
-    for name in ("gravity", "friction", "drop_height", "start_fold", "contact_damping", "friction_damping", "limit_damping", "joint_damping", "contact_smoothing"):
+    for name in ("gravity", "friction", "drop_height", "start_fold", "contact_damping", "friction_damping", "limit_damping", "joint_damping", "contact_smoothing",
+                 "friction_force_limit"):
         value = getattr(cfg, name)
         if not (math.isfinite(value) and value >= 0):
             raise UsageError(f"{name} must be a non-negative number, got {value}")
+    if cfg.friction_model not in FRICTION_MODELS:
+        raise UsageError(f"friction model must be one of {', '.join(FRICTION_MODELS)}, got {cfg.friction_model!r}")
+    if cfg.friction_force_limit > 0 and cfg.friction_model != "box":
+        raise UsageError("friction_force_limit applies to the box friction model only")
     if not (isinstance(cfg.substeps, int) and 1 <= cfg.substeps <= 1000):
         raise UsageError(f"substeps must be an integer in [1, 1000], got {cfg.substeps}")
     for part, factor in cfg.mass_scale:
@@ -140,6 +154,10 @@ def add_sim_arguments(parser: argparse.ArgumentParser) -> None:
     """The perturbation options shared by rollout, view, grad and finetune."""
     group = parser.add_argument_group("world and creature")
     group.add_argument("--friction", type=float, default=None, help="ground friction coefficient (default 20)")
+    group.add_argument("--friction-model", choices=FRICTION_MODELS, default=None,
+                       help="cone: Coulomb cone (default); box: each horizontal axis limited separately (Vortex's box)")
+    group.add_argument("--friction-force-limit", type=float, default=None, metavar="N",
+                       help="box only: a constant limit [N] per corner and axis instead of friction x normal force")
     group.add_argument("--gravity", default=None, help="m/s^2 or moon|mars|earth|jupiter (default earth)")
     group.add_argument("--mass-scale", action="append", default=[], metavar="PART=K",
                        help="scale the mass of a body or group: torso, front_legs, back_legs, FL_BR, FR_BL, legs, FL.. or a body name")
@@ -154,6 +172,9 @@ def sim_config_from_args(args: argparse.Namespace, base: SimConfig | None = None
     changes = {}
     if args.friction is not None:
         changes["friction"] = args.friction
+    for name in ("friction_model", "friction_force_limit"):
+        if getattr(args, name, None) is not None:
+            changes[name] = getattr(args, name)
     if args.gravity is not None:
         changes["gravity"] = parse_gravity(args.gravity)
     if args.mass_scale:

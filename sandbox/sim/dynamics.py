@@ -10,7 +10,7 @@ motors do. Then, per step (semi-implicit Euler, sim_dt):
   1. kinematics: poses, motion subspaces S_j, composite inertias, F_j = I^c_j S_j
   2. contacts: spring-damper normal force at every box corner below z = 0; Coulomb friction by a
      tangential stick spring whose anchor slides when the force reaches mu * f_n (true static
-     friction: no creep under a sub-critical load)
+     friction: no creep under a sub-critical load), or Vortex's box: x and y capped separately
   3. bias forces C(q, qd) by the recursive Newton-Euler algorithm, external forces included
   4. joint torques: velocity servo clamp(kv (u - qd), +-tau_max) (explicit) and limit springs
      (implicit in joint space: their stiffness goes on the diagonal of the mass matrix)
@@ -94,7 +94,8 @@ def box_contact(contact: Contact, mu: float, c: wp.vec3, r: wp.quat, v: wp.spati
 
     Per corner below z = 0: normal force k_n pen - c_n v_z (>= 0; softplus of pen when
     contact_smoothing > 0) and a tangential stick spring to the corner's anchor (x, y, active),
-    capped at mu f_n; when capped the anchor slides along with the corner. The corner code is
+    capped at mu f_n in magnitude (the cone) or along each world axis (the box, whose cap may
+    instead be a constant force); when capped the anchor slides along with the corner. The corner code is
     written inline, not as a function: each level of function nesting costs Warp's reverse
     pass one more forward evaluation.
     """
@@ -133,15 +134,30 @@ def box_contact(contact: Contact, mu: float, c: wp.vec3, r: wp.quat, v: wp.spati
             fx = -kt * (x[0] - ax) - contact.friction_damping * xv[0]
             fy = -kt * (x[1] - ay) - contact.friction_damping * xv[1]
             cap = mu * fn
-            ft2 = fx * fx + fy * fy
-            if ft2 > cap * cap:
-                # Sliding: the force sits on the friction cone and the anchor follows the corner.
-                # (sqrt only here, where ft2 > 0: its adjoint is infinite at 0.)
-                scale = cap / wp.sqrt(ft2)
-                fx = fx * scale
-                fy = fy * scale
-                ax = x[0] + fx / kt
-                ay = x[1] + fy / kt
+            if contact.friction_model == 0:
+                ft2 = fx * fx + fy * fy
+                if ft2 > cap * cap:
+                    # Sliding: the force sits on the friction cone and the anchor follows the corner.
+                    # (sqrt only here, where ft2 > 0: its adjoint is infinite at 0.)
+                    scale = cap / wp.sqrt(ft2)
+                    fx = fx * scale
+                    fy = fy * scale
+                    ax = x[0] + fx / kt
+                    ay = x[1] + fy / kt
+            else:
+                # Box: each world axis is limited on its own, so a corner may slide along x while it
+                # sticks along y; no sqrt, so no adjoint pitfall. A constant limit acts only while
+                # the corner presses on the ground.
+                if contact.friction_force_limit > 0.0:
+                    cap = float(0.0)
+                    if fn > 0.0:
+                        cap = contact.friction_force_limit
+                if wp.abs(fx) > cap:
+                    fx = wp.sign(fx) * cap
+                    ax = x[0] + fx / kt
+                if wp.abs(fy) > cap:
+                    fy = wp.sign(fy) * cap
+                    ay = x[1] + fy / kt
             anchors_out[w, slot_out, first + i] = wp.vec3(ax, ay, 1.0)
             wrench = wrench + force_at(wp.vec3(fx, fy, fn), x)
         else:

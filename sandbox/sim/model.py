@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from sandbox.config import MASS_GROUPS, SimConfig
+from sandbox.config import FRICTION_MODELS, MASS_GROUPS, SimConfig
 from sandbox.morphology import BODY_NAMES, LEG_COUNT, LEG_NAMES, Morphology, load_morphology
 
 vec8 = wp.types.vector(length=8, dtype=wp.float32)
@@ -41,6 +41,8 @@ class Contact:
     friction_stiffness: float  # [N/m] tangential stick spring
     friction_damping: float  # [N s/m]
     contact_smoothing: float  # [m] 0: exact contact; > 0: softplus width for gradients
+    friction_model: int  # index into sandbox.config.FRICTION_MODELS: 0 cone, 1 box
+    friction_force_limit: float  # [N] per corner and axis (box only); 0: mu * normal force
 
 
 @wp.struct
@@ -73,9 +75,12 @@ class Model:
 
 # SimConfig fields copied into the Model's scalars and its Contact (flags become 0/1 ints).
 CONTACT_FIELDS = ("ground", "contact_stiffness", "contact_damping", "friction_stiffness", "friction_damping",
-                  "contact_smoothing")
+                  "contact_smoothing", "friction_force_limit")
 SCALAR_FIELDS = ("substeps", "limit_stiffness", "limit_damping", "joint_damping", "max_position", "max_speed",
                  "fixed_base", "motors") + CONTACT_FIELDS
+# Settings that are scalars in the kernel but not copied as they are (a name becomes an index, a
+# factor multiplies the MJCF's limits): they too must agree across worlds.
+SHARED_FIELDS = ("control_dt", "mjcf", "friction_model", "motor_speed_scale", "motor_torque_scale") + SCALAR_FIELDS
 
 
 def mass_scale_factors(cfg: SimConfig) -> np.ndarray:
@@ -105,7 +110,7 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
     cfg = configs[0]
     morph = morphology or load_morphology(cfg.mjcf)
     for other in configs[1:]:
-        for name in ("control_dt", "mjcf") + SCALAR_FIELDS:
+        for name in SHARED_FIELDS:
             if getattr(other, name) != getattr(cfg, name):
                 raise ValueError(f"per-world configs must share {name}")
 
@@ -127,8 +132,8 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
     m.joint_lower = vec8(*morph.joint_range[:, 0])
     m.joint_upper = vec8(*morph.joint_range[:, 1])
     m.motor_kv = vec8(*morph.motor_kv)
-    m.motor_tau_max = vec8(*morph.motor_tau_max)
-    m.motor_v_max = vec8(*morph.motor_v_max)
+    m.motor_tau_max = vec8(*(morph.motor_tau_max * cfg.motor_torque_scale))
+    m.motor_v_max = vec8(*(morph.motor_v_max * cfg.motor_speed_scale))
 
     factors = [mass_scale_factors(c) for c in configs]
     m.body_mass = wp.array(_per_world([morph.body_mass * f for f in factors]), dtype=float)
@@ -146,5 +151,6 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
     for name in SCALAR_FIELDS:
         value = getattr(cfg, name)
         setattr(contact if name in CONTACT_FIELDS else m, name, int(value) if isinstance(value, (bool, int)) else float(value))
+    contact.friction_model = FRICTION_MODELS.index(cfg.friction_model)
     m.contact = contact
     return m
