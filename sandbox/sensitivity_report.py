@@ -1,0 +1,67 @@
+"""The sensitivity study's summary (`sandbox.sensitivity`) as Markdown: the readings' table, the
+claims' checks per watched controller, and the path measures behind them."""
+
+from __future__ import annotations
+
+
+def _m(value) -> str:
+    return "-" if value is None else f"{value:.2f}"
+
+
+def readings_table(summary: dict) -> list[str]:
+    study = summary["study"]
+    lines = [f"{study['seeds']} seeds per reading; PDE population {study['population']}, {study['generations']} "
+             f"generations, CR {study['crossover']}, MR {study['mutation']}, {study['steps']} steps.", "",
+             "| reading | setting | best distance, median [m] | IQR [m] | 0-unit distance, median [m] | seeds with a 0-unit member | run time [s] |",
+             "|---|---|---|---|---|---|---|"]
+    for row in summary["rows"]:
+        q25, q75 = row["best_iqr"]
+        lines.append(f"| {row['reading']} | {row['setting']} | {_m(row['best_median'])} | {q25:.2f} - {q75:.2f} | "
+                     f"{_m(row['zero_median'])} | {row['zero_count']} / {row['seeds']} | {row['wall_seconds']:.0f} |")
+    near = summary["closest"]
+    lines += ["", f"Closest to the paper's almost 10 m: **{near['best'] or '-'}**; to its about 0.5 m: "
+                  f"**{near['zero'] or '-'}** (by ratio of the medians)."]
+    return lines
+
+
+def claims_table(summary: dict) -> list[str]:
+    watches = summary["watches"]
+    if not watches:
+        return []
+    names = list(watches)
+    lines = ["| check | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
+    for claim in ("claim5", "claim7"):
+        for check in watches[names[0]][claim]["checks"]:
+            cells = ["yes" if watches[n][claim]["checks"][check] else "no" for n in names]
+            lines.append(f"| {claim[-1]}: {check} | " + " | ".join(cells) + " |")
+        lines.append(f"| **claim {claim[-1]} holds** | " +
+                     " | ".join("**yes**" if watches[n][claim]["holds"] else "**no**" for n in names) + " |")
+    lines.append("| controller: seed, 500-step distance [m] | " +
+                 " | ".join(f"{watches[n]['seed']}, {watches[n]['distance_500']:.2f}" for n in names) + " |")
+    return lines
+
+
+def measures_table(name: str, watch: dict) -> list[str]:
+    lines = [f"**{name}** (seed {watch['seed']}'s farthest member)"
+             + ("" if watch["friction_conditions_apply"] else "; a constant friction limit ignores the friction "
+                "conditions") + ":", "",
+             "| condition | distance [m] | straightness | turning [deg] | curvature [rad/m] | 2nd half: straightness, off-axis [deg] |",
+             "|---|---|---|---|---|---|"]
+    for condition, m in watch["measures"].items():
+        half = m["second_half"]
+        lines.append(f"| {condition} | {m['distance']:.2f} | {m['straightness']:.2f} | {m['turning_deg']:.0f} | "
+                     f"{m['curvature']:.3f} | {half['straightness']:.2f}, {half['off_axis_deg']:.0f} |")
+    return lines
+
+
+def report(summary: dict) -> str:
+    lines = ["# Sensitivity of claim 1 to the unknown constants", "", *readings_table(summary), ""]
+    if summary["watches"]:
+        lines += [f"## Claims 5 and 7 ({summary['study']['watch_steps']} steps)", "", *claims_table(summary), ""]
+        for name, watch in summary["watches"].items():
+            lines += [*measures_table(name, watch), ""]
+    load = summary["load_average"]
+    lines += [f"Commit {summary['commit']}, {summary['threads']} threads, {summary['wall_seconds']:.0f} s wall; "
+              f"load average (1, 5, 15 min) {', '.join(f'{x:.1f}' for x in load[0])} at the start, "
+              f"{', '.join(f'{x:.1f}' for x in load[1])} at the end."]
+    return "\n".join(lines) + "\n"
