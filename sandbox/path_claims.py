@@ -1,11 +1,13 @@
 """The shape of a torso path, and the paper's claims 5 (friction) and 7 (mass) as tests on it.
 
 Measures, on the horizontal torso path smoothed by a moving average over `SMOOTH_SECONDS` (so the
-gait's sway, which makes the raw path several times longer than the walk, does not count):
+gait's sway, which makes the raw path several times longer than the walk, does not count) and
+resampled every `SEGMENT_METRES` of its length (so a creature that stands still, whose smoothed
+path is a small wobble, has no heading to turn):
 
   straightness   |end - start| / path length, in [0, 1]; 1 for a straight line
   turning        total signed change of heading [deg], counter-clockwise (a left turn) positive:
-                 the sum of the wrapped heading changes between segments of SEGMENT_SECONDS
+                 the sum of the wrapped heading changes between consecutive segments
   curvature      turning / path length [rad/m]: the mean signed curvature; its sign is the
                  turn direction
 
@@ -28,9 +30,11 @@ import math
 
 import numpy as np
 
-SMOOTH_SECONDS = 2.0  # [s] moving-average window: several gait cycles
-SEGMENT_SECONDS = 0.5  # [s] heading sampled this often on the smoothed path
-MIN_SEGMENT = 1e-3  # [m] shorter segments have no meaningful heading and are skipped
+# A 2 s window and 0.5 s segments (the first version) left the sway of a 1.45 s gait in the path:
+# the champion, which walks a gentle curve, turned -302 deg by it, and standing creatures turned
+# over 1000 deg on the spot.
+SMOOTH_SECONDS = 5.0  # [s] moving-average window: several gait cycles (the champion's: 1.45 s)
+SEGMENT_METRES = 0.25  # [m] heading sampled this often along the smoothed path
 
 
 def smoothed(xy: np.ndarray, control_dt: float) -> np.ndarray:
@@ -43,12 +47,12 @@ def smoothed(xy: np.ndarray, control_dt: float) -> np.ndarray:
 def shape(torso_path: np.ndarray, control_dt: float) -> dict:
     """Straightness, turning [deg] and curvature [rad/m] of a torso path (T, 3)."""
     path = smoothed(np.asarray(torso_path, dtype=float)[:, :2], control_dt)
-    stride = max(1, int(round(SEGMENT_SECONDS / control_dt)))
-    points = path[::stride] if (len(path) - 1) % stride == 0 else np.vstack([path[::stride], path[-1:]])
+    arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    length = float(arc[-1])
+    marks = np.arange(0.0, length, SEGMENT_METRES)
+    points = np.stack([np.interp(marks, arc, path[:, 0]), np.interp(marks, arc, path[:, 1])], axis=1)
     segments = np.diff(points, axis=0)
-    lengths = np.linalg.norm(segments, axis=1)
-    length = float(lengths.sum())
-    headings = np.arctan2(segments[lengths > MIN_SEGMENT, 1], segments[lengths > MIN_SEGMENT, 0])
+    headings = np.arctan2(segments[:, 1], segments[:, 0])
     turning = float(np.sum((np.diff(headings) + math.pi) % (2 * math.pi) - math.pi)) if len(headings) > 1 else 0.0
     chord = float(np.linalg.norm(path[-1] - path[0]))
     return {"straightness": chord / length if length > 0 else 0.0, "turning_deg": math.degrees(turning),

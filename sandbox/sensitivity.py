@@ -159,25 +159,32 @@ def closest(rows: list[dict]) -> dict:
     return {"best": nearest("best_median", PAPER_BEST), "zero": nearest("zero_median", PAPER_ZERO)}
 
 
-def watch(out: pathlib.Path, study: StudyConfig, name: str, cell: dict, threads: int) -> dict:
-    """The robustness study of a reading's median-seed controller, written to DIR/watch/NAME;
-    its path measures and the claims 5 and 7 checks."""
-    from sandbox.genome import load_genome
+def claims(genome, sim: SimConfig, steps: int = 5000, threads: int = 2):
+    """The robustness study of one genome in the world `sim` and what it says of claims 5 and 7:
+    (RobustnessResult, {measures, claim5, claim7})."""
     from sandbox.path_claims import claim5, claim7, describe
-    from sandbox.robustness import robustness, write_results
+    from sandbox.robustness import robustness
+
+    result = robustness(genome, steps=steps, base=sim, threads=threads)
+    measures = describe(result.rows, result.torso_path, sim.control_dt)
+    return result, {"measures": measures, "claim5": claim5(measures), "claim7": claim7(measures),
+                    "friction_conditions_apply": sim.friction_force_limit == 0.0}
+
+
+def watch(out: pathlib.Path, study: StudyConfig, name: str, cell: dict, threads: int) -> dict:
+    """`claims` of a reading's median-seed controller; the robustness files go to DIR/watch/NAME."""
+    from sandbox.genome import load_genome
+    from sandbox.robustness import write_results
 
     sim = reading(name).sim()
     genome = load_genome(_cell_dir(out, name, cell["seed"]) / "best.npz")
-    result = robustness(genome, steps=study.watch_steps, base=sim, threads=threads)
+    result, found = claims(genome, sim, study.watch_steps, threads)
     directory = out / "watch" / name.replace("/", "_")
     if not directory.exists():
         directory.parent.mkdir(parents=True, exist_ok=True)
         write_results(directory, result, {"reading": name, "seed": cell["seed"], "sim": sim.to_dict(),
                                           "steps": study.watch_steps, "versions": io.versions()})
-    measures = describe(result.rows, result.torso_path, sim.control_dt)
-    return {"seed": cell["seed"], "distance_500": cell["best_distance"], "measures": measures,
-            "claim5": claim5(measures), "claim7": claim7(measures),
-            "friction_conditions_apply": sim.friction_force_limit == 0.0}
+    return {"seed": cell["seed"], "distance_500": cell["best_distance"], **found}
 
 
 def _study_record(study: StudyConfig) -> dict:

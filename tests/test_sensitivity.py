@@ -12,7 +12,7 @@ import pytest
 from sandbox import sensitivity
 from sandbox.config import SimConfig
 from sandbox.errors import UsageError
-from sandbox.path_claims import SMOOTH_SECONDS, claim7, shape
+from sandbox.path_claims import SEGMENT_METRES, SMOOTH_SECONDS, claim7, shape
 from sandbox.robustness import PAPER_CONDITIONS
 from sandbox.sim.model import build_model
 from sandbox.sim.simulator import Controller, Simulator
@@ -121,7 +121,9 @@ def test_path_shape_of_a_line_and_of_left_and_right_circles():
     assert shape(line, 1 / 60)["straightness"] == pytest.approx(1.0) and shape(line, 1 / 60)["turning_deg"] == 0
     left, right = shape(circle(5.0, 0.75), 1 / 60), shape(circle(5.0, 0.75, clockwise=True), 1 / 60)
     kept = 1 - SMOOTH_SECONDS * 60 / 6000  # the moving average drops one window of the 6000 steps
-    assert left["turning_deg"] == pytest.approx(270 * kept, abs=2) and right["turning_deg"] == pytest.approx(-270 * kept, abs=2)
+    ends = math.degrees(1.5 * SEGMENT_METRES / 5.0)  # headings start and end within 1.5 segments of the ends
+    assert left["turning_deg"] == pytest.approx(270 * kept, abs=ends)
+    assert right["turning_deg"] == pytest.approx(-270 * kept, abs=ends)
     assert left["curvature"] == pytest.approx(1 / 5.0, rel=0.02)  # the mean signed curvature is 1/R
     chord = 2 * math.sin(math.radians(270 * kept) / 2) / math.radians(270 * kept)  # chord / arc
     assert left["straightness"] == pytest.approx(chord, rel=0.02)
