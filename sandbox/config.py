@@ -43,9 +43,12 @@ class SimConfig:
     gravity: float = 9.81  # [m/s^2] along -z; presets moon, mars, earth, jupiter
     friction: float = 20.0  # Coulomb coefficient of the ground (the paper's 20)
     # "cone": |f_t| <= mu f_n (isotropic); "box": |f_x|, |f_y| <= limit each, along the world axes
-    # (anisotropic, Vortex's box friction), the limit mu f_n or friction_force_limit.
+    # (anisotropic, Vortex's box friction), the limit mu f_n or, with a reference load, a constant.
     friction_model: str = "cone"
-    friction_force_limit: float = 0.0  # [N] per corner, box only; 0: mu f_n (Vortex's "scaled box")
+    # [N] box only: > 0, the limit is the constant friction * this load (Vortex's "box", whose limit
+    # is set from the load at rest); 0, friction * the corner's normal force ("scaled box"). A load
+    # rather than a force, so that the per-world friction scales the constant limit too.
+    friction_reference_load: float = 0.0
     mass_scale: tuple[tuple[str, float], ...] = ()  # (part, factor) pairs, applied in order
     disabled_legs: tuple[str, ...] = ()  # legs whose sensors read 0 and whose motors give no torque
     drop_height: float = 0.0  # [m] start this far above the standing pose
@@ -103,14 +106,14 @@ def validate(cfg: SimConfig) -> SimConfig:
         if not (math.isfinite(value) and value > 0):
             raise UsageError(f"{name} must be a positive number, got {value}")
     for name in ("gravity", "friction", "drop_height", "start_fold", "contact_damping", "friction_damping", "limit_damping", "joint_damping", "contact_smoothing",
-                 "friction_force_limit"):
+                 "friction_reference_load"):
         value = getattr(cfg, name)
         if not (math.isfinite(value) and value >= 0):
             raise UsageError(f"{name} must be a non-negative number, got {value}")
     if cfg.friction_model not in FRICTION_MODELS:
         raise UsageError(f"friction model must be one of {', '.join(FRICTION_MODELS)}, got {cfg.friction_model!r}")
-    if cfg.friction_force_limit > 0 and cfg.friction_model != "box":
-        raise UsageError("friction_force_limit applies to the box friction model only")
+    if cfg.friction_reference_load > 0 and cfg.friction_model != "box":
+        raise UsageError("friction_reference_load applies to the box friction model only")
     if not (isinstance(cfg.substeps, int) and 1 <= cfg.substeps <= 1000):
         raise UsageError(f"substeps must be an integer in [1, 1000], got {cfg.substeps}")
     for part, factor in cfg.mass_scale:
@@ -156,8 +159,9 @@ def add_sim_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--friction", type=float, default=None, help="ground friction coefficient (default 20)")
     group.add_argument("--friction-model", choices=FRICTION_MODELS, default=None,
                        help="cone: Coulomb cone (default); box: each horizontal axis limited separately (Vortex's box)")
-    group.add_argument("--friction-force-limit", type=float, default=None, metavar="N",
-                       help="box only: a constant limit [N] per corner and axis instead of friction x normal force")
+    group.add_argument("--friction-reference-load", type=float, default=None, metavar="N",
+                       help="box only: the limit per corner and axis is friction x this load [N], a constant, "
+                            "instead of friction x the normal force")
     group.add_argument("--gravity", default=None, help="m/s^2 or moon|mars|earth|jupiter (default earth)")
     group.add_argument("--mass-scale", action="append", default=[], metavar="PART=K",
                        help="scale the mass of a body or group: torso, front_legs, back_legs, FL_BR, FR_BL, legs, FL.. or a body name")
@@ -172,7 +176,7 @@ def sim_config_from_args(args: argparse.Namespace, base: SimConfig | None = None
     changes = {}
     if args.friction is not None:
         changes["friction"] = args.friction
-    for name in ("friction_model", "friction_force_limit"):
+    for name in ("friction_model", "friction_reference_load"):
         if getattr(args, name, None) is not None:
             changes[name] = getattr(args, name)
     if args.gravity is not None:

@@ -37,7 +37,8 @@ import numpy as np
 from sandbox import io
 from sandbox.config import SimConfig
 from sandbox.errors import UsageError
-from sandbox.morphology import load_morphology
+from sandbox.genome import load_genome
+from sandbox.morphology import ASSETS_DIR, load_morphology
 
 
 @dataclasses.dataclass(frozen=True)
@@ -56,8 +57,8 @@ def _standing_corner_load() -> float:
 
 
 # Vortex's box friction (and OpenPLX's DryBoxFriction) sets the constant limit from the normal
-# force at rest: mu times the standing load of a corner, 61 N at friction 20.
-BOX_CONSTANT_LIMIT = round(SimConfig().friction * _standing_corner_load(), 1)
+# force at rest: mu times the standing load of a corner, 3.07 N (61 N at friction 20).
+STANDING_CORNER_LOAD = _standing_corner_load()
 
 READINGS = (
     Reading("defaults", "none (speed 3 rad/s, torque 30 N m, 1/60 s, 5000 N/m, cone)"),
@@ -69,10 +70,13 @@ READINGS = (
     Reading("stiffness_x0.5", "contact stiffness 2500 N/m", (("contact_stiffness", 2500.0),)),
     Reading("stiffness_x4", "contact stiffness 20000 N/m", (("contact_stiffness", 20000.0),)),
     Reading("box_scaled", "box friction, limit mu f_n per axis", (("friction_model", "box"),)),
-    Reading("box_constant", f"box friction, constant {BOX_CONSTANT_LIMIT:g} N per axis",
-            (("friction_model", "box"), ("friction_force_limit", BOX_CONSTANT_LIMIT))),
+    Reading("box_constant", f"box friction, constant mu x {STANDING_CORNER_LOAD:.2f} N "
+            f"({SimConfig().friction * STANDING_CORNER_LOAD:.0f} N) per axis",
+            (("friction_model", "box"), ("friction_reference_load", STANDING_CORNER_LOAD))),
 )
 READING_NAMES = tuple(r.name for r in READINGS)
+CHAMPION = ASSETS_DIR / "champion.npz"  # evolved with other settings, but a controller that walks
+CHAMPION_WORLDS = ("defaults", "box_scaled", "box_constant")
 PAPER_BEST, PAPER_ZERO = 10.0, 0.5  # [m] claim 1
 
 
@@ -134,13 +138,27 @@ def _write_cell(directory: pathlib.Path, cell: dict, genome) -> None:
         io.write_json(tmp / "cell.json", cell)
 
 
-def summarise(name: str, cells: list[dict]) -> dict:
-    """A table row: median and IQR of the best distance, median 0-unit distance and its count."""
+def paired_p(cells: list[dict], reference: list[dict]) -> float | None:
+    """Two-sided Wilcoxon signed-rank p of the best distances against the reference reading's, seed
+    by seed: a seed fixes the initial population whatever the physics, so the runs are paired."""
+    from scipy.stats import wilcoxon
+
+    pairs = {c["seed"]: c["best_distance"] for c in reference}
+    diffs = [c["best_distance"] - pairs[c["seed"]] for c in cells if c["seed"] in pairs]
+    if len(diffs) < 2 or not any(diffs):
+        return None
+    return float(wilcoxon(diffs).pvalue)
+
+
+def summarise(name: str, cells: list[dict], reference: list[dict] | None = None) -> dict:
+    """A table row: median and IQR of the best distance, its paired p against `reference` (the
+    defaults), median 0-unit distance and its count."""
     best = np.array([c["best_distance"] for c in cells])
     zero = np.array([c["zero_unit_distance"] for c in cells if c["zero_unit_distance"] is not None])
     q25, q50, q75 = np.percentile(best, [25, 50, 75])
     return {"reading": name, "setting": reading(name).setting, "seeds": len(cells),
             "best_median": float(q50), "best_iqr": [float(q25), float(q75)],
+            "p_vs_defaults": paired_p(cells, reference) if reference and name != "defaults" else None,
             "zero_median": float(np.median(zero)) if len(zero) else None, "zero_count": int(len(zero)),
             "wall_seconds": float(sum(c["wall_seconds"] for c in cells))}
 
@@ -167,13 +185,11 @@ def claims(genome, sim: SimConfig, steps: int = 5000, threads: int = 2):
 
     result = robustness(genome, steps=steps, base=sim, threads=threads)
     measures = describe(result.rows, result.torso_path, sim.control_dt)
-    return result, {"measures": measures, "claim5": claim5(measures), "claim7": claim7(measures),
-                    "friction_conditions_apply": sim.friction_force_limit == 0.0}
+    return result, {"measures": measures, "claim5": claim5(measures), "claim7": claim7(measures)}
 
 
 def watch(out: pathlib.Path, study: StudyConfig, name: str, cell: dict, threads: int) -> dict:
     """`claims` of a reading's median-seed controller; the robustness files go to DIR/watch/NAME."""
-    from sandbox.genome import load_genome
     from sandbox.robustness import write_results
 
     sim = reading(name).sim()
@@ -228,7 +244,7 @@ def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), thread
                 zero = cell["zero_unit_distance"]
                 log(f"[{done}/{total}] {name} seed {seed}: best {cell['best_distance']:.2f} m, "
                     f"0-unit {'-' if zero is None else f'{zero:.2f} m'} ({cell['wall_seconds']:.1f} s)")
-        rows = [summarise(name, cells[name]) for name in study.readings]
+        rows = [summarise(name, cells[name], cells.get("defaults")) for name in study.readings]
         near = closest(rows)
         watched = [n for n in ("defaults", "box_scaled", near["best"], near["zero"]) if n in study.readings]
         watches = {}
@@ -236,7 +252,13 @@ def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), thread
             watches[name] = watch(out, study, name, median_seed(cells[name]), threads)
             log(f"watched {name}: claim 5 {'holds' if watches[name]['claim5']['holds'] else 'fails'}, "
                 f"claim 7 {'holds' if watches[name]['claim7']['holds'] else 'fails'}")
+        champion = {}  # a controller that walks (docs/champion.md), for paths worth measuring
+        for name in (n for n in CHAMPION_WORLDS if n in study.readings):
+            champion[name] = claims(load_genome(CHAMPION), reading(name).sim(), study.watch_steps, threads)[1]
+            log(f"champion in {name}: claim 5 {'holds' if champion[name]['claim5']['holds'] else 'fails'}, "
+                f"claim 7 {'holds' if champion[name]['claim7']['holds'] else 'fails'}")
         summary = {"study": _study_record(study), "rows": rows, "closest": near, "watches": watches,
+                   "champion": champion,
                    "cells": cells, "commit": _commit(), "threads": threads,
                    "wall_seconds": time.perf_counter() - start, "load_average": [load_start, os.getloadavg()],
                    "versions": io.versions()}

@@ -12,11 +12,12 @@ def readings_table(summary: dict) -> list[str]:
     study = summary["study"]
     lines = [f"{study['seeds']} seeds per reading; PDE population {study['population']}, {study['generations']} "
              f"generations, CR {study['crossover']}, MR {study['mutation']}, {study['steps']} steps.", "",
-             "| reading | setting | best distance, median [m] | IQR [m] | 0-unit distance, median [m] | seeds with a 0-unit member | run time [s] |",
-             "|---|---|---|---|---|---|---|"]
+             "| reading | setting | best distance, median [m] | IQR [m] | p vs defaults | 0-unit distance, median [m] | seeds with a 0-unit member | run time [s] |",
+             "|---|---|---|---|---|---|---|---|"]
     for row in summary["rows"]:
         q25, q75 = row["best_iqr"]
-        lines.append(f"| {row['reading']} | {row['setting']} | {_m(row['best_median'])} | {q25:.2f} - {q75:.2f} | "
+        p = "-" if row["p_vs_defaults"] is None else f"{row['p_vs_defaults']:.2f}"
+        lines.append(f"| {row['reading']} | {row['setting']} | {_m(row['best_median'])} | {q25:.2f} - {q75:.2f} | {p} | "
                      f"{_m(row['zero_median'])} | {row['zero_count']} / {row['seeds']} | {row['wall_seconds']:.0f} |")
     near = summary["closest"]
     lines += ["", f"Closest to the paper's almost 10 m: **{near['best'] or '-'}**; to its about 0.5 m: "
@@ -24,8 +25,7 @@ def readings_table(summary: dict) -> list[str]:
     return lines
 
 
-def claims_table(summary: dict) -> list[str]:
-    watches = summary["watches"]
+def claims_table(watches: dict) -> list[str]:
     if not watches:
         return []
     names = list(watches)
@@ -36,15 +36,15 @@ def claims_table(summary: dict) -> list[str]:
             lines.append(f"| {claim[-1]}: {check} | " + " | ".join(cells) + " |")
         lines.append(f"| **claim {claim[-1]} holds** | " +
                      " | ".join("**yes**" if watches[n][claim]["holds"] else "**no**" for n in names) + " |")
-    lines.append("| controller: seed, 500-step distance [m] | " +
-                 " | ".join(f"{watches[n]['seed']}, {watches[n]['distance_500']:.2f}" for n in names) + " |")
+    if "seed" in watches[names[0]]:
+        lines.append("| controller: seed, 500-step distance [m] | " +
+                     " | ".join(f"{watches[n]['seed']}, {watches[n]['distance_500']:.2f}" for n in names) + " |")
     return lines
 
 
 def measures_table(name: str, watch: dict) -> list[str]:
-    lines = [f"**{name}** (seed {watch['seed']}'s farthest member)"
-             + ("" if watch["friction_conditions_apply"] else "; a constant friction limit ignores the friction "
-                "conditions") + ":", "",
+    who = f"seed {watch['seed']}'s farthest member" if "seed" in watch else "the shipped champion"
+    lines = [f"**{name}** ({who}):", "",
              "| condition | distance [m] | straightness | turning [deg] | curvature [rad/m] | 2nd half: straightness, off-axis [deg] |",
              "|---|---|---|---|---|---|"]
     for condition, m in watch["measures"].items():
@@ -56,9 +56,15 @@ def measures_table(name: str, watch: dict) -> list[str]:
 
 def report(summary: dict) -> str:
     lines = ["# Sensitivity of claim 1 to the unknown constants", "", *readings_table(summary), ""]
+    steps = summary["study"]["watch_steps"]
     if summary["watches"]:
-        lines += [f"## Claims 5 and 7 ({summary['study']['watch_steps']} steps)", "", *claims_table(summary), ""]
+        lines += [f"## Claims 5 and 7: the median seed's farthest member ({steps} steps)", "",
+                  *claims_table(summary["watches"]), ""]
         for name, watch in summary["watches"].items():
+            lines += [*measures_table(name, watch), ""]
+    if summary.get("champion"):
+        lines += [f"## Claims 5 and 7: the shipped champion ({steps} steps)", "", *claims_table(summary["champion"]), ""]
+        for name, watch in summary["champion"].items():
             lines += [*measures_table(name, watch), ""]
     load = summary["load_average"]
     lines += [f"Commit {summary['commit']}, {summary['threads']} threads, {summary['wall_seconds']:.0f} s wall; "

@@ -94,12 +94,12 @@ def test_off_the_diagonal_the_box_slides_along_the_loaded_axis_only():
 
 
 def test_a_constant_box_limit_does_not_depend_on_the_normal_force():
-    """With friction_force_limit F the creature holds while M g_t < 16 F (16 foot corners touch)
-    under any load, where the scaled box (mu f_n) holds or slides with the load."""
-    limit = 0.3 * MASS * G / 16  # holds up to a pull of 0.3 M g
+    """With a reference load L the limit is mu L per corner: the creature holds while M g_t < 16 mu L
+    (16 foot corners touch) under any load, where the scaled box (mu f_n) holds or slides with it."""
+    reference = MASS * G / 16  # the standing load: holds up to a pull of mu M g = 0.3 M g
     loads = [0.5 * G, G, 2.0 * G]
     pulls = {0.2 * G: "holds", 0.4 * G: "slides"}
-    constant = SimConfig(friction_model="box", friction_force_limit=limit, friction=MU)
+    constant = SimConfig(friction_model="box", friction_reference_load=reference, friction=MU)
     for pull, expect in pulls.items():
         gravity = np.array([[pull, 0.0, -n] for n in loads])
         moved, _ = slide(constant, gravity)
@@ -108,6 +108,19 @@ def test_a_constant_box_limit_does_not_depend_on_the_normal_force():
     gravity = np.array([[0.25 * G, 0.0, -n] for n in loads])  # mu = 0.3: slides at 0.5 g load only
     scaled = np.linalg.norm(slide(SimConfig(friction_model="box", friction=MU), gravity)[0], axis=1)
     assert scaled[0] > 0.1 and scaled[1] < 0.01 and scaled[2] < 0.01, scaled
+
+
+def test_the_per_world_friction_scales_the_constant_limit():
+    """Worlds of one batch with friction 0.3 and 0.1 and the same reference load, under a pull of
+    0.2 M g: the first holds, the second slides (so the robustness study's friction conditions
+    apply to the constant box too)."""
+    base = SimConfig(friction_model="box", friction_reference_load=MASS * G / 16)
+    configs = [base.replace(friction=0.3), base.replace(friction=0.1)]
+    gravity = np.array([[0.2 * G, 0.0, -G]] * 2)
+    sim = Simulator(configs, world_count=2, steps=STEPS, record=True, gravity_vectors=gravity)
+    torso = sim.run(Controller.zero()).record["body_pos"][:, :, 0, :2]
+    moved = np.linalg.norm(torso[:, -1] - torso[:, 30], axis=1)
+    assert moved[0] < 0.01 and moved[1] > 0.1, moved
 
 
 @pytest.mark.parametrize("mu", [0.2, 20.0])
@@ -124,12 +137,12 @@ def test_friction_settings_are_checked_and_reach_the_config_from_the_command_lin
     with pytest.raises(UsageError, match="friction model"):
         SimConfig().replace(friction_model="pyramid")
     with pytest.raises(UsageError, match="box friction model only"):
-        SimConfig().replace(friction_force_limit=5.0)
-    with pytest.raises(UsageError, match="friction_force_limit"):
-        SimConfig().replace(friction_model="box", friction_force_limit=-1.0)
+        SimConfig().replace(friction_reference_load=5.0)
+    with pytest.raises(UsageError, match="friction_reference_load"):
+        SimConfig().replace(friction_model="box", friction_reference_load=-1.0)
     parser = argparse.ArgumentParser()
     add_sim_arguments(parser)
-    cfg = sim_config_from_args(parser.parse_args(["--friction-model", "box", "--friction-force-limit", "4"]))
-    assert (cfg.friction_model, cfg.friction_force_limit) == ("box", 4.0)
+    cfg = sim_config_from_args(parser.parse_args(["--friction-model", "box", "--friction-reference-load", "4"]))
+    assert (cfg.friction_model, cfg.friction_reference_load) == ("box", 4.0)
     assert sim_config_from_args(parser.parse_args([])) == SimConfig()
     assert SimConfig.from_dict(cfg.to_dict()) == cfg

@@ -39,6 +39,8 @@ def test_the_table_has_one_row_per_reading_over_every_seed(tiny):
             members = [m["distance"] for m in cell["front"] if m["hidden_units"] == 0]
             assert cell["zero_unit_distance"] == (members[0] if members else None)
             assert cell["best_distance"] == max(m["distance"] for m in cell["front"])
+    assert rows[0]["reading"] == "defaults" and rows[0]["p_vs_defaults"] is None
+    assert all(r["p_vs_defaults"] is None or 0 < r["p_vs_defaults"] <= 1 for r in rows[1:])
     assert json.loads((out / "sensitivity.json").read_text())["rows"] == rows
     assert "| box_scaled |" in (out / "sensitivity.md").read_text()
 
@@ -57,6 +59,8 @@ def test_each_reading_changed_exactly_what_it_says_in_the_recorded_config(tiny):
 def test_the_box_and_the_defaults_are_watched_under_the_papers_conditions(tiny):
     out, summary = tiny
     assert {"defaults", "box_scaled"} <= set(summary["watches"])
+    assert list(summary["champion"]) == list(sensitivity.CHAMPION_WORLDS)
+    assert all(isinstance(w["claim5"]["holds"], bool) for w in summary["champion"].values())
     for name, watch in summary["watches"].items():
         cells = summary["cells"][name]
         assert watch["seed"] == sensitivity.median_seed(cells)["seed"]

@@ -148,10 +148,10 @@ def box_contact(contact: Contact, mu: float, c: wp.vec3, r: wp.quat, v: wp.spati
                 # Box: each world axis is limited on its own, so a corner may slide along x while it
                 # sticks along y; no sqrt, so no adjoint pitfall. A constant limit acts only while
                 # the corner presses on the ground.
-                if contact.friction_force_limit > 0.0:
+                if contact.friction_reference_load > 0.0:
                     cap = float(0.0)
                     if fn > 0.0:
-                        cap = contact.friction_force_limit
+                        cap = mu * contact.friction_reference_load
                 if wp.abs(fx) > cap:
                     fx = wp.sign(fx) * cap
                     ax = x[0] + fx / kt

@@ -42,7 +42,7 @@ class Contact:
     friction_damping: float  # [N s/m]
     contact_smoothing: float  # [m] 0: exact contact; > 0: softplus width for gradients
     friction_model: int  # index into sandbox.config.FRICTION_MODELS: 0 cone, 1 box
-    friction_force_limit: float  # [N] per corner and axis (box only); 0: mu * normal force
+    friction_reference_load: float  # [N] box only: > 0, limit mu * this (constant); 0: mu * normal force
 
 
 @wp.struct
@@ -75,7 +75,7 @@ class Model:
 
 # SimConfig fields copied into the Model's scalars and its Contact (flags become 0/1 ints).
 CONTACT_FIELDS = ("ground", "contact_stiffness", "contact_damping", "friction_stiffness", "friction_damping",
-                  "contact_smoothing", "friction_force_limit")
+                  "contact_smoothing", "friction_reference_load")
 SCALAR_FIELDS = ("substeps", "limit_stiffness", "limit_damping", "joint_damping", "max_position", "max_speed",
                  "fixed_base", "motors") + CONTACT_FIELDS
 # Settings that are scalars in the kernel but not copied as they are (a name becomes an index, a
