@@ -226,7 +226,7 @@ def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), thread
               log=lambda line: None) -> dict:
     """Run (or resume) every cell, then the watches; write and return the summary."""
     out = pathlib.Path(out)
-    start, load_start = time.perf_counter(), os.getloadavg()
+    start, load_start, commit = time.perf_counter(), os.getloadavg(), _commit()  # the code that runs
     io.check_output_dir(out, allow_existing=True)  # before the lock creates DIR
     with io.DirectoryLock(out):
         _open(out, study)
@@ -259,7 +259,7 @@ def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), thread
                 f"claim 7 {'holds' if champion[name]['claim7']['holds'] else 'fails'}")
         summary = {"study": _study_record(study), "rows": rows, "closest": near, "watches": watches,
                    "champion": champion,
-                   "cells": cells, "commit": _commit(), "threads": threads,
+                   "cells": cells, "commit": commit, "threads": threads,
                    "wall_seconds": time.perf_counter() - start, "load_average": [load_start, os.getloadavg()],
                    "versions": io.versions()}
         io.write_json(out / "sensitivity.json", summary)
