@@ -1,0 +1,79 @@
+"""`sandbox paper`: every experiment of Teo & Abbass (2002) and DIR/REPORT.md, a verdict per claim.
+
+    sandbox paper --out runs/paper                          # the full study (runs the 480-run sweep)
+    sandbox paper --out runs/paper --sweep runs/sweep       # reuse a finished (or partial) sweep
+    sandbox paper --out runs/quick --quick                  # the same pipeline at a toy size
+
+Resumable: each stage is a directory of DIR written when complete; run the same command again after
+an interruption and it continues. Progress bars go to stderr; stdout gets the verdicts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import shlex
+import sys
+
+from sandbox.errors import UsageError
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", metavar="DIR", required=True,
+                        help="report directory: new, empty, or a report of the same settings (resumes)")
+    parser.add_argument("--quick", action="store_true", help="the whole pipeline at a toy size (a minute or less)")
+    parser.add_argument("--sweep", metavar="SWEEP_DIR", default=None,
+                        help="take claims 2 and 3 from this existing sweep directory instead of running one")
+    parser.add_argument("--seeds", metavar="N", type=int, default=None,
+                        help="runs at the paper's settings, the typical run among them (default 10; --quick 3)")
+    parser.add_argument("--engine", choices=("local", "ray"), default="local",
+                        help="where the sweep and the runs go: a process pool here (default) or Ray")
+    parser.add_argument("--workers", metavar="N", type=int, default=None,
+                        help="runs at once (default: the cores)")
+    parser.add_argument("--address", metavar="auto|HOST:PORT", default=None, help="join this Ray cluster")
+    parser.add_argument("--threads", metavar="T", type=int, default=1,
+                        help="simulator threads of the analyses' simulations (default 1)")
+    parser.add_argument("--json", action="store_true", help="print the verdicts as JSON on stdout")
+
+
+def run(args: argparse.Namespace) -> int:
+    import dataclasses
+
+    from sandbox.paper import QUICK, PaperConfig, run_paper
+    from sandbox.sweep import make_engine
+
+    config = QUICK if args.quick else PaperConfig()
+    if args.seeds is not None:
+        if args.seeds < 1:
+            raise UsageError(f"--seeds must be at least 1, got {args.seeds}")
+        config = dataclasses.replace(config, seeds=args.seeds)
+    if args.threads < 1:
+        raise UsageError(f"--threads must be at least 1, got {args.threads}")
+    engine = make_engine(args.engine, workers=args.workers, address=args.address)
+    command = _command(args)
+    data = run_paper(config, args.out, engine, sweep_dir=args.sweep, threads=args.threads, command=command)
+    verdicts = {subject: {n: c["verdict"] for n, c in claims.items()} for subject, claims in data["claims"].items()}
+    if args.json:
+        print(json.dumps(verdicts, indent=2, sort_keys=True))
+    else:
+        for n in range(1, 9):
+            champion = data["claims"]["champion"].get(str(n))
+            print(f"claim {n}: {data['claims']['typical'][str(n)]['verdict']}"
+                  + (f" (champion: {champion['verdict']})" if champion else ""))
+    where = pathlib.Path(args.out) / "REPORT.md"
+    print(f"wrote {where} in {data['made']['wall_seconds']:.0f} s", file=sys.stderr if args.json else sys.stdout)
+    return 1 if data["sweep"]["failed"] else 0
+
+
+def _command(args: argparse.Namespace) -> str:
+    """The command as a user would type it again, from the parsed options (for the report's header)."""
+    words = ["sandbox", "paper", "--out", args.out]
+    for option in ("sweep", "seeds", "workers", "address"):
+        if getattr(args, option) is not None:
+            words += [f"--{option}", str(getattr(args, option))]
+    if args.engine != "local":
+        words += ["--engine", args.engine]
+    if args.threads != 1:
+        words += ["--threads", str(args.threads)]
+    return shlex.join(words + (["--quick"] if args.quick else []))
