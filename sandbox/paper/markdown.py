@@ -41,8 +41,8 @@ def _f(value, digits: int = 2) -> str:
 def definitions() -> list[str]:
     rows = [
         ("distance", "the paper's fitness: horizontal distance of the torso from its start at the end", "-"),
-        ("smoothed path", f"torso x-y path, moving average over {measures.SMOOTHING_STEPS} control steps (2 s, "
-                          "longer than a stride), so the gait's sway is not counted as path", "-"),
+        ("smoothed path", f"torso x-y path, Gaussian average of sigma {measures.SMOOTHING_SIGMA_STEPS:g} control "
+                          "steps (1 s; a stride is about 1.5 s), so the gait's sway is not counted as path", "-"),
         ("straightness", "displacement over length of the smoothed path (1: a straight line)",
          f"straighter: higher by more than {claims.STRAIGHTER_BY}"),
         ("turn, turn direction", f"signed total heading change of the smoothed path resampled every "

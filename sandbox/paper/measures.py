@@ -7,8 +7,8 @@ control step, `path` of shape (T + 1, 3) [m] with z up, +x forward, +y left (see
 positive turn is counter-clockwise, to the creature's left).
 
 The gait sways the torso sideways once a stride (about 1.45 s for the champion), so every
-horizontal measure is taken on the smoothed path: a moving average over `SMOOTHING_STEPS`, which
-removes the sway and keeps turns that take tens of seconds. Turning is measured on that path
+horizontal measure is taken on the smoothed path: a Gaussian average over `SMOOTHING_SIGMA_STEPS`,
+which removes the sway and keeps turns that take tens of seconds. Turning is measured on that path
 resampled every `RESAMPLE_M` metres of arc, so a creature that stands still adds no heading noise.
 
 The thresholds that turn numbers into words (here `TURN_MIN_DEG`, the rest in
@@ -21,21 +21,28 @@ import math
 
 import numpy as np
 
-SMOOTHING_STEPS = 120  # [control steps] 2 s: longer than a stride (~87 steps), shorter than any turn
+# [control steps] 1 s. The champion's stride is ~87 steps: a Gaussian of this width (cut at 3 sigma)
+# leaves 0.02 % of a sway of that period and 1 % of one of 120 steps, but 93 % of a turn that takes
+# 1000 steps (a moving average of 120 steps left 21 % of the stride's sway).
+SMOOTHING_SIGMA_STEPS = 60.0
 RESAMPLE_M = 0.25  # [m] a quarter of a limb's length: finer than any turn, coarser than the residual sway
 PATTERN_POINTS = 100  # samples along a path when comparing shapes
 TURN_MIN_DEG = 45.0  # a path "turns" when its heading changes by more than an eighth of a circle
 
 
-def smoothed_xy(path: np.ndarray, window: int = SMOOTHING_STEPS) -> np.ndarray:
-    """(n, 2) horizontal path relative to the start, moving-averaged over `window` samples.
+def smoothed_xy(path: np.ndarray, sigma: float = SMOOTHING_SIGMA_STEPS) -> np.ndarray:
+    """(n, 2) horizontal path relative to the start, Gaussian-smoothed over `sigma` samples.
 
-    A path shorter than the window is averaged over its own length (one point, no shape)."""
+    The ends are padded with the first and last positions, so the smoothed path keeps every sample
+    and ends near where the creature ended; `sigma` 0 returns the raw path."""
     xy = np.asarray(path, np.float64)[:, :2] - np.asarray(path, np.float64)[0, :2]
-    window = max(1, min(int(window), len(xy)))
-    kernel = np.ones(window) / window
-    smooth = np.stack([np.convolve(xy[:, k], kernel, mode="valid") for k in range(2)], axis=1)
-    return smooth - smooth[0] + xy[0]  # the smoothed path starts where the creature started
+    half = int(math.ceil(3 * sigma))
+    if half == 0:
+        return xy
+    offsets = np.arange(-half, half + 1)
+    kernel = np.exp(-0.5 * (offsets / sigma) ** 2)
+    padded = np.pad(xy, ((half, half), (0, 0)), mode="edge")
+    return np.stack([np.convolve(padded[:, k], kernel / kernel.sum(), mode="valid") for k in range(2)], axis=1)
 
 
 def path_length(xy: np.ndarray) -> float:
@@ -97,10 +104,10 @@ def pattern_similarity(xy_a: np.ndarray, xy_b: np.ndarray, points: int = PATTERN
     return float(np.sum(a * b) / norm) if norm > 0 else math.nan
 
 
-def describe(path: np.ndarray, window: int = SMOOTHING_STEPS) -> dict:
+def describe(path: np.ndarray, sigma: float = SMOOTHING_SIGMA_STEPS) -> dict:
     """Every measure of one torso path; the claims compare these between conditions."""
     path = np.asarray(path, np.float64)
-    xy = smoothed_xy(path, window)
+    xy = smoothed_xy(path, sigma)
     raw = path[:, :2] - path[0, :2]
     length = path_length(xy)
     turn = total_turn(xy)

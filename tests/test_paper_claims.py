@@ -1,0 +1,110 @@
+"""The claims' verdicts on synthetic measurements built to satisfy, or to break, each part."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from sandbox.paper import claims
+
+
+def world(distance=20.0, straightness=0.6, curvature=0.05, turn_deg=180.0, second_half=0.6, height_std=0.1,
+          similarity=1.0) -> dict:
+    turn = "left" if turn_deg > 45 else "right" if turn_deg < -45 else "straight"
+    return {"distance": distance, "straightness": straightness, "curvature": curvature, "turn_deg": turn_deg,
+            "turn": turn, "second_half_straightness": second_half, "height_std": height_std, "similarity": similarity}
+
+
+def paper_like_worlds() -> dict:
+    """Every robustness condition as the paper describes it, against a left-turning U of 20 m."""
+    return {
+        "unchanged": world(),
+        "friction 0": world(distance=0.2, similarity=math.nan),
+        "friction 5": world(distance=10.0, straightness=0.9, curvature=0.01),
+        "friction 10": world(distance=13.0, curvature=0.02),
+        "friction 15": world(distance=16.0, curvature=0.04),
+        "moon": world(distance=12.0, height_std=0.3),
+        "mars": world(distance=12.0, similarity=0.9),
+        "jupiter": world(distance=1.0),
+        "front legs mass x2": world(straightness=0.9),
+        "back legs mass x2": world(curvature=0.2, turn_deg=330.0),
+        "torso mass x2": world(second_half=0.9),
+        "FL+BR legs mass x2": world(distance=12.0, similarity=0.95),
+        "FR+BL legs mass x2": world(turn_deg=-120.0),
+        "FR leg disabled": world(distance=0.01, similarity=math.nan),
+        "BL leg disabled": world(distance=8.0, similarity=0.85),
+    }
+
+
+@pytest.mark.parametrize("number", [5, 6, 7, 8])
+def test_worlds_as_the_paper_describes_them_make_each_robustness_claim_hold(number):
+    assert claims.ROBUSTNESS_CLAIMS[number](paper_like_worlds())["verdict"] == "holds"
+
+
+@pytest.mark.parametrize("number, condition, change, failing", [
+    (5, "friction 0", {"distance": 3.0}, "friction 0: no horizontal motion"),
+    (5, "friction 15", {"curvature": 0.015}, "more curvature as friction rises"),
+    (6, "moon", {"height_std": 0.105}, "Moon: more vertical movement"),
+    (6, "jupiter", {"distance": 5.0}, "Jupiter: little motion"),
+    (7, "FR+BL legs mass x2", {"turn_deg": 120.0}, "the turn direction flips"),
+    (7, "back legs mass x2", {"turn_deg": 200.0}, "nearly a full circle"),
+    (8, "BL leg disabled", {"similarity": 0.5}, "the pattern kept"),
+])
+def test_breaking_one_part_makes_the_claim_partly_hold_and_names_that_part(number, condition, change, failing):
+    worlds = paper_like_worlds()
+    worlds[condition] = {**worlds[condition], **change}
+    if "turn_deg" in change:
+        worlds[condition]["turn"] = "left" if change["turn_deg"] > 45 else "right" if change["turn_deg"] < -45 else "straight"
+    result = claims.ROBUSTNESS_CLAIMS[number](worlds)
+    assert result["verdict"] == "partly"
+    assert failing in result["reason"]
+    assert sum(not p["holds"] for p in result["parts"]) == 1
+
+
+def test_a_flip_needs_a_turn_to_flip_from():
+    worlds = paper_like_worlds()
+    worlds["unchanged"] = world(turn_deg=10.0)
+    flip = [p for p in claims.claim_7(worlds)["parts"] if "flips" in p["words"]][0]
+    assert not flip["holds"]
+
+
+def test_verdicts_holds_partly_does_not_hold():
+    yes, no = claims.Part("a", "1", True), claims.Part("b", "2", False)
+    assert claims.verdict([yes, yes])[0] == "holds"
+    assert claims.verdict([yes, no]) == ("partly", "fails: b (2)")
+    assert claims.verdict([no, no])[0] == "does not hold"
+
+
+def test_claim_1_on_the_papers_front_holds_and_a_short_walk_is_partly():
+    front = [{"hidden_units": h, "distance": d} for h, d in [(0, 0.5), (1, 2.0), (2, 4.0), (3, 6.0), (4, 9.6)]]
+    assert claims.claim_1(front)["verdict"] == "holds"
+    short = [{**m, "distance": m["distance"] / 2} for m in front]
+    assert claims.claim_1(short)["verdict"] == "partly"  # 4.8 m is not almost 10 m, 0.25 m is about 0.5 m
+    assert claims.claim_1(front[3:])["verdict"] == "partly"  # 9.6 m, but no 0-unit member and 2 sizes
+    assert claims.claim_1(front[3:4])["verdict"] == "does not hold"
+
+
+def test_claim_4_far_more_is_two_more_and_twice_the_most_of_the_smaller_members():
+    def member(n):
+        return {"strong_positive": n, "strong_negative": 0}
+
+    assert claims.claim_4(member(6), [member(0), member(3)])["verdict"] == "holds"
+    assert claims.claim_4(member(6), [member(4)])["verdict"] == "partly"  # 6 < 2 x 4
+    assert claims.claim_4(member(1), [member(0)])["verdict"] == "does not hold"  # 1 is not 2 more, nor near 6
+    assert claims.claim_4(member(6), [])["parts"][0]["measured"] == "no smaller member"
+
+
+@pytest.mark.parametrize("line, verdict", [
+    ("holds here: no significant difference", "holds"),
+    ("holds in part here: no significant difference, but", "partly"),
+    ("does not hold here: population 20 is significantly better", "does not hold"),
+    ("cannot be tested here: no runs", "cannot be tested"),
+])
+def test_sweep_verdict_lines_map_onto_the_four_verdicts(line, verdict):
+    assert claims.from_sweep(2, {"verdict": line})["verdict"] == verdict
+
+
+def test_an_unknown_sweep_verdict_is_an_error_not_a_guess():
+    with pytest.raises(ValueError):
+        claims.from_sweep(3, {"verdict": "maybe"})
