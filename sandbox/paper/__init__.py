@@ -49,6 +49,8 @@ def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int
     start = time.perf_counter()
     load = os.getloadavg()
     check_paper_dir(out_dir, config)
+    if sweep_dir is not None:
+        stages.check_sweep(sweep_dir)  # before DIR is created: a bad --sweep writes nothing
     with DirectoryLock(out_dir):
         check_paper_dir(out_dir, config)  # again, now that no other command can write DIR
         write_json(out_dir / "config.json", config.to_dict())

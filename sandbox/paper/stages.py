@@ -26,17 +26,31 @@ from sandbox.errors import UsageError
 from sandbox.io import atomic_dir, read_json, write_json
 
 
-def sweep_table(config, out_dir: pathlib.Path, engine, sweep_dir, progress: bool):
-    """The parameter study's table (a DataFrame) and where it came from."""
-    from sandbox.sweep import parse_grid, run_sweep
+def check_sweep(sweep_dir) -> dict:
+    """An existing sweep directory with a table; returns its sweep.json."""
     from sandbox.sweep.driver import check_sweep_dir
+
+    sweep_dir = pathlib.Path(sweep_dir)
+    if not sweep_dir.is_dir():
+        raise UsageError(f"sweep {sweep_dir} is not a directory")
+    stored = check_sweep_dir(sweep_dir, None)
+    if not (sweep_dir / "sweep.csv").is_file():
+        raise UsageError(f"sweep {sweep_dir} has no sweep.csv yet; run `sandbox sweep --report {sweep_dir}`")
+    from sandbox.sweep.report import load_table
+
+    if len(load_table(sweep_dir)) == 0:
+        raise UsageError(f"sweep {sweep_dir} has no finished run yet")
+    return stored
+
+
+def sweep_table(config, out_dir: pathlib.Path, engine, sweep_dir, progress: bool):
+    """The parameter study's table (a DataFrame) and where it came from: an existing sweep (read,
+    never written) or DIR/sweep, run now (resuming the cells already there)."""
+    from sandbox.sweep import parse_grid, run_sweep
     from sandbox.sweep.report import load_table
 
     if sweep_dir is not None:
-        sweep_dir = pathlib.Path(sweep_dir)
-        stored = check_sweep_dir(sweep_dir, None)
-        if not (sweep_dir / "sweep.csv").is_file():
-            raise UsageError(f"sweep {sweep_dir} has no sweep.csv yet; run `sandbox sweep --report {sweep_dir}`")
+        stored = check_sweep(sweep_dir)
         df = load_table(sweep_dir)
         return df, {"dir": str(sweep_dir), "reused": True, "cells": stored.get("cells"), "finished": len(df),
                     "failed": 0}

@@ -1,0 +1,109 @@
+"""`sandbox paper --quick`: the whole pipeline at a toy size writes every section and figure, resumes
+stage by stage to the same numbers, reuses an existing sweep, and refuses bad input in one line."""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+
+import pytest
+
+from sandbox.cli import main
+from sandbox.paper import QUICK, claims, markdown
+from sandbox.paper.report import figure_names
+
+STAGES = ("seeds", "typical", "champion", "robustness/typical", "robustness/champion")
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    out = tmp_path_factory.mktemp("paper") / "quick"
+    assert main(["paper", "--out", str(out), "--quick", "--workers", "2"]) == 0
+    return out
+
+
+def verdict_rows(report: str) -> list[list[str]]:
+    table = report.split("## Verdicts", 1)[1].split("\n## ", 1)[0]
+    rows = [line for line in table.splitlines() if re.match(r"^\| \d\. ", line)]
+    return [[c.strip() for c in re.split(r"(?<!\\)\|", row)[1:-1]] for row in rows]
+
+
+def test_the_report_has_every_claims_section_and_figure(quick):
+    report = (quick / "REPORT.md").read_text()
+    for n in range(1, 9):
+        assert f"## Claim {n}: {markdown.TITLES[n]}" in report
+    for name in figure_names():
+        assert (quick / name).stat().st_size > 10_000, name  # a drawn figure, not an empty canvas
+        assert f"]({name})" in report
+    for header in ("- command: `sandbox paper", "- commit: ", "- versions: ", "- wall time: "):
+        assert header in report
+
+
+def test_the_verdict_table_has_eight_rows_with_allowed_verdicts(quick):
+    rows = verdict_rows((quick / "REPORT.md").read_text())
+    assert [row[0].split(".")[0] for row in rows] == [str(n) for n in range(1, 9)]
+    assert all(len(row) == 6 for row in rows)
+    for n, row in enumerate(rows, 1):
+        assert row[3].strip("*") in claims.VERDICTS[:3]  # the quick grid holds the runs claims 2 and 3 need
+        assert (row[5] == "-") == (n < 4)
+        if n >= 4:
+            assert row[5].strip("*") in claims.VERDICTS[:3]
+
+
+def test_paper_json_matches_the_report_and_the_config(quick):
+    data = json.loads((quick / "paper.json").read_text())
+    rows = verdict_rows((quick / "REPORT.md").read_text())
+    assert [data["claims"]["typical"][str(n)]["verdict"] for n in range(1, 9)] == [r[3].strip("*") for r in rows]
+    assert sorted(data["claims"]["champion"]) == ["4", "5", "6", "7", "8"]
+    assert json.loads((quick / "config.json").read_text())["long_steps"] == QUICK.long_steps
+    assert len(data["typical"]["best_distances"]) == QUICK.seeds
+
+
+def test_a_rerun_skips_finished_stages_redoes_a_lost_one_to_the_same_numbers_and_reuses_a_sweep(quick, tmp_path):
+    """DIR without its sweep and one stage: given the first sweep, the re-run reads that sweep (runs none),
+    keeps every finished stage and simulates the lost one again, bit for bit."""
+    out = tmp_path / "copy"
+    shutil.copytree(quick, out, ignore=shutil.ignore_patterns(".lock"))
+    shutil.rmtree(out / "sweep")
+    shutil.rmtree(out / "robustness" / "typical")
+    cells = [f"seeds/runs/seed={seed}" for seed in range(QUICK.seeds)]
+    kept = {stage: (out / stage).stat().st_mtime_ns for stage in [*STAGES[1:], *cells] if (out / stage).exists()}
+    assert len(kept) == 3 + QUICK.seeds
+    assert main(["paper", "--out", str(out), "--quick", "--sweep", str(quick / "sweep")]) == 0
+    assert {stage: (out / stage).stat().st_mtime_ns for stage in kept} == kept
+    assert not (out / "sweep").exists()
+    before, after = (json.loads((d / "paper.json").read_text()) for d in (quick, out))
+    assert after["worlds"] == before["worlds"]  # the same genome, the same simulation, bit for bit
+    assert after["claims"] == before["claims"]  # claims 2 and 3 included: the same sweep's table
+    assert after["sweep"]["reused"] and after["sweep"]["dir"] == str(quick / "sweep")
+    assert not before["sweep"]["reused"]
+
+
+@pytest.mark.parametrize("extra, message", [
+    (["--seeds", "0"], "--seeds must be at least 1"),
+    (["--threads", "0"], "--threads must be at least 1"),
+    (["--engine", "spark"], "invalid choice"),
+])
+def test_bad_options_are_one_line_errors_and_nothing_is_written(tmp_path, capsys, extra, message):
+    out = tmp_path / "out"
+    assert main(["paper", "--out", str(out), "--quick", *extra]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+    assert not out.exists()
+
+
+def test_a_directory_of_other_settings_or_a_non_sweep_is_refused(quick, tmp_path, capsys):
+    other = tmp_path / "other"
+    shutil.copytree(quick, other)
+    before = sorted(p.name for p in other.iterdir())
+    assert main(["paper", "--out", str(other), "--quick", "--seeds", "2"]) == 2
+    assert "holds a paper report of other settings" in capsys.readouterr().err
+    assert sorted(p.name for p in other.iterdir()) == before
+    stranger = tmp_path / "stranger"
+    stranger.mkdir()
+    (stranger / "notes.txt").write_text("mine")
+    assert main(["paper", "--out", str(stranger), "--quick"]) == 2
+    assert "not a paper report directory" in capsys.readouterr().err
+    assert main(["paper", "--out", str(tmp_path / "new"), "--quick", "--sweep", str(stranger)]) == 2
+    assert "not a sweep directory" in capsys.readouterr().err
