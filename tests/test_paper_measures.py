@@ -71,7 +71,8 @@ def test_a_creature_standing_still_has_no_turn_and_no_pattern():
     still = path_from_xy(jitter)
     described = measures.describe(still)
     assert described["distance"] < 1e-3
-    assert described["turn"] == "straight"
+    assert described["turn"] == "straight" and described["curvature"] == 0.0
+    assert math.isnan(described["straightness"])  # jitter has no straightness
     assert math.isnan(measures.pattern_similarity(measures.smoothed_xy(path_from_xy(np.zeros((100, 2)))),
                                                   measures.smoothed_xy(line())))
 
@@ -101,3 +102,11 @@ def test_heading_more_directly_after_a_turn_shows_in_the_second_half():
     assert described["second_half_straightness"] > 0.99
     assert described["straightness"] < described["second_half_straightness"]
     assert described["turn"] == "left"
+
+
+def test_still_moving_is_the_displacement_over_the_last_fifth():
+    lunge_then_stop = np.concatenate([line(n=1000),
+                                      np.repeat(line(n=1000)[-1:], 4000, axis=0)])
+    walking = line(n=5001)  # 5000 steps
+    assert measures.describe(lunge_then_stop)["late_distance"] == 0.0
+    assert measures.describe(walking)["late_distance"] == pytest.approx(1000 * 0.01, rel=1e-9)

@@ -43,10 +43,13 @@ def definitions() -> list[str]:
         ("distance", "the paper's fitness: horizontal distance of the torso from its start at the end", "-"),
         ("smoothed path", f"torso x-y path, Gaussian average of sigma {measures.SMOOTHING_SIGMA_STEPS:g} control "
                           "steps (1 s; a stride is about 1.5 s), so the gait's sway is not counted as path", "-"),
-        ("straightness", "displacement over length of the smoothed path (1: a straight line)",
+        ("straightness", "displacement over length of the smoothed path (1: a straight line); none (n/a) for "
+                         f"a path under {measures.MIN_SHAPE_M:g} m, which has only jitter",
          f"straighter: higher by more than {claims.STRAIGHTER_BY}"),
+        ("still moving", f"displacement over the run's last {measures.LATE_FRACTION:.0%} of steps", "reported only"),
         ("turn, turn direction", f"signed total heading change of the smoothed path resampled every "
-                                 f"{measures.RESAMPLE_M} m (+ is left, counter-clockwise from above)",
+                                 f"{measures.RESAMPLE_M} m (+ is left, counter-clockwise from above); 0 for a path "
+                                 f"under {measures.MIN_SHAPE_M:g} m",
          f"left or right beyond {measures.TURN_MIN_DEG:g} deg, else straight"),
         ("curvature", "mean signed curvature: total turn over smoothed path length [1/m]",
          f"more: |curvature| above {claims.MORE:g} x the reference's"),
@@ -60,7 +63,8 @@ def definitions() -> list[str]:
         ("less / more distance", "distance", f"below {claims.LESS:g} x / above {claims.MORE:g} x the reference's"),
         ("pattern kept, about the same path, the U-shaped path again", "pattern similarity with the unchanged "
          f"world's path: both smoothed paths resampled at {measures.PATTERN_POINTS} equal steps of their own arc, "
-         "uncentred correlation of the points (1: same shape and orientation at any scale)",
+         "uncentred correlation of the points (1: same shape and orientation at any scale); n/a for a path under "
+         f"{measures.MIN_SHAPE_M:g} m",
          f"at least {claims.PATTERN_KEPT:g}"),
         ("almost 10 m", "the typical run's best distance in its 500-step episode", f"at least {claims.ALMOST_10_M:g} m"),
         ("about 0.5 m", "the 0-hidden-unit member's distance", f"{claims.ABOUT_HALF_M[0]:g} to {claims.ABOUT_HALF_M[1]:g} m"),
@@ -116,21 +120,24 @@ def seeds_table(runs: dict, typical_seed: int) -> list[str]:
 
 
 def members_table(members: list[dict], champion: dict) -> list[str]:
-    lines = ["| controller | distance in the run [m] | distance, long run [m] | strong + | strong - | pairs | "
-             "touch-downs FL, FR, BL, BR |", "|---|---:|---:|---:|---:|---|---|"]
+    lines = ["| controller | distance in the run [m] | distance, long run [m] | over its last fifth [m] | strong + | "
+             "strong - | pairs | touch-downs FL, FR, BL, BR |", "|---|---:|---:|---:|---:|---:|---|---|"]
     for name, m in [*((f"{m['hidden_units']} hidden units", m) for m in members), ("champion", champion)]:
         pairs = ", ".join(f"{a}-{b} {r:.2f}" for (a, b), r in ((p["limbs"], p["r"]) for p in m["strong_pairs"]))
         touches = ", ".join(str(m["touchdowns"][leg]) for leg in ("FL", "FR", "BL", "BR"))
-        lines.append(f"| {name} | {_f(m['distance'])} | {m['distance_long']:.2f} | {m['strong_positive']} | "
+        lines.append(f"| {name} | {_f(m['distance'])} | {m['distance_long']:.2f} | "
+                     f"{m['measures']['late_distance']:.2f} | {m['strong_positive']} | "
                      f"{m['strong_negative']} | {pairs or '-'} | {touches} |")
     return lines
 
 
 def worlds_table(worlds: dict) -> list[str]:
-    lines = ["| condition | distance [m] | smoothed path [m] | straightness | turn [deg] | curvature [1/m] | "
-             "2nd-half straightness | height std [m] | similarity |", "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    lines = ["| condition | distance [m] | over the last fifth [m] | smoothed path [m] | straightness | turn [deg] | "
+             "curvature [1/m] | 2nd-half straightness | height std [m] | similarity |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for name, w in worlds.items():
-        lines.append(f"| {name} | {w['distance']:.2f} | {w['path_length']:.2f} | {_f(w['straightness'])} | "
+        lines.append(f"| {name} | {w['distance']:.2f} | {w['late_distance']:.2f} | {w['path_length']:.2f} | "
+                     f"{_f(w['straightness'])} | "
                      f"{w['turn_deg']:.0f} ({w['turn']}) | {w['curvature']:.4f} | "
                      f"{_f(w['second_half_straightness'])} | {w['height_std']:.3f} | {_f(w['similarity'])} |")
     return lines

@@ -27,6 +27,8 @@ import numpy as np
 SMOOTHING_SIGMA_STEPS = 60.0
 RESAMPLE_M = 0.25  # [m] a quarter of a limb's length: finer than any turn, coarser than the residual sway
 PATTERN_POINTS = 100  # samples along a path when comparing shapes
+MIN_SHAPE_M = 1.0  # [m] a smoothed path shorter than a limb has no shape: straightness and pattern are NaN
+LATE_FRACTION = 0.2  # "still moving": the displacement over the run's last fifth (1000 of 5000 steps)
 TURN_MIN_DEG = 45.0  # a path "turns" when its heading changes by more than an eighth of a circle
 
 
@@ -84,9 +86,10 @@ def turn_direction(turn_deg: float, threshold: float = TURN_MIN_DEG) -> str:
 
 
 def straightness(xy: np.ndarray) -> float:
-    """Displacement over path length, in [0, 1]; NaN for a path of no length."""
+    """Displacement over path length, in [0, 1]; NaN for a path shorter than `MIN_SHAPE_M` (a
+    creature standing still has only jitter, whose straightness means nothing)."""
     length = path_length(xy)
-    return float(np.linalg.norm(xy[-1] - xy[0]) / length) if length > 0 else math.nan
+    return float(np.linalg.norm(xy[-1] - xy[0]) / length) if length >= MIN_SHAPE_M else math.nan
 
 
 def pattern_similarity(xy_a: np.ndarray, xy_b: np.ndarray, points: int = PATTERN_POINTS) -> float:
@@ -95,11 +98,11 @@ def pattern_similarity(xy_a: np.ndarray, xy_b: np.ndarray, points: int = PATTERN
     Each path (relative to its start) is resampled at `points` equal steps of its own arc and the
     two point sequences are compared by uncentred correlation (the cosine of the angle between
     them as vectors): 1 for the same shape in the same orientation at any scale, 0 for unrelated,
-    -1 for the same shape pointing the other way. NaN when either path has no length."""
+    -1 for the same shape pointing the other way. NaN when either path is shorter than `MIN_SHAPE_M`."""
+    if path_length(xy_a) < MIN_SHAPE_M or path_length(xy_b) < MIN_SHAPE_M:
+        return math.nan
     a = resample_by_arc(xy_a - xy_a[0], count=points)
     b = resample_by_arc(xy_b - xy_b[0], count=points)
-    if len(a) == 0 or len(b) == 0:
-        return math.nan
     norm = np.linalg.norm(a) * np.linalg.norm(b)
     return float(np.sum(a * b) / norm) if norm > 0 else math.nan
 
@@ -110,15 +113,17 @@ def describe(path: np.ndarray, sigma: float = SMOOTHING_SIGMA_STEPS) -> dict:
     xy = smoothed_xy(path, sigma)
     raw = path[:, :2] - path[0, :2]
     length = path_length(xy)
-    turn = total_turn(xy)
+    turn = total_turn(xy) if length >= MIN_SHAPE_M else 0.0  # jitter of a creature standing still is no turn
     half = len(xy) // 2
+    late = len(raw) - 1 - int(round((len(raw) - 1) * LATE_FRACTION))  # the sample that starts the last fifth
     return {
         "distance": float(np.linalg.norm(raw[-1])),  # [m] the paper's fitness, on the raw path
+        "late_distance": float(np.linalg.norm(raw[-1] - raw[late])),  # [m] still moving?
         "path_length": length,  # [m] of the smoothed path
         "straightness": straightness(xy),
         "turn_deg": math.degrees(turn),  # signed total turning, + left
         "turn": turn_direction(math.degrees(turn)),
-        "curvature": turn / length if length > 0 else 0.0,  # [1/m] mean signed curvature
+        "curvature": turn / length if length >= MIN_SHAPE_M else 0.0,  # [1/m] mean signed curvature
         "second_half_straightness": straightness(xy[half:]) if half > 0 else math.nan,
         "height_std": float(np.std(path[:, 2])),  # [m] vertical movement of the torso
     }

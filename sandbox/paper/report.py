@@ -28,9 +28,9 @@ def figure_names() -> list[str]:
             *(f"{GROUPS[g]}_{s}.png" for s in SUBJECTS for g in GROUPS)]
 
 
-def _member_title(member: dict, steps: int) -> str:
-    at_500 = f"{member['distance']:.2f} m in the run, " if member["distance"] is not None else ""
-    return f"{member['hidden_units']} hidden units: {at_500}{member['distance_long']:.2f} m in {steps} steps"
+def _member_title(member: dict, config) -> str:
+    in_run = f"{member['distance']:.2f} m in {config.steps} steps, " if member["distance"] is not None else ""
+    return f"{member['hidden_units']} hidden units\n{in_run}{member['distance_long']:.2f} m in {config.long_steps}"
 
 
 def write_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, sweep_source: dict, made: dict) -> dict:
@@ -54,16 +54,16 @@ def write_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, sweep_sour
         "champion": evidence.claims_of(champion, smaller, worlds["champion"]),
     }
     steps = config.long_steps
-    save_figure(figures.figure_3([(_member_title(m, steps), m) for m in members] +
-                                 [(f"champion, {_member_title(champion[0], steps)}", champion[0])]),
+    save_figure(figures.figure_3([(_member_title(m, config), m) for m in members] +
+                                 [(f"champion, {_member_title(champion[0], config)}", champion[0])]),
                 out_dir / "figure3.png")
-    save_figure(figures.figure_4([(_member_title(m, steps), m["torso_path"]) for m in members]),
+    save_figure(figures.figure_4([(_member_title(m, config), m["torso_path"]) for m in members]),
                 out_dir / "figure4.png")
     _sweep_figures(out_dir, sweep_df)
     for subject in SUBJECTS:
         for group, stem in GROUPS.items():
             names = [c.name for c in PAPER_CONDITIONS if c.group == group]
-            panels = [(f"{n}: {worlds[subject][n]['distance']:.2f} m, turned {worlds[subject][n]['turn_deg']:.0f} deg",
+            panels = [(f"{n}\n{worlds[subject][n]['distance']:.2f} m, turned {worlds[subject][n]['turn_deg']:.0f} deg",
                        paths[subject][n]) for n in names]
             save_figure(figures.paths_figure(panels, paths[subject]["unchanged"],
                                              f"{SUBJECTS[subject]}, {steps} steps: {GROUP_TITLES[group]}"),
