@@ -19,7 +19,9 @@ from sandbox.morphology import LEG_NAMES
 
 TORSO_HALF = 2.0  # [m] the torso is 4 x 4 from above
 LEG_ANCHOR = 1.5  # [m] hips sit at (+-1.5, +-1.5)
-LOWER_OUT = 1.6  # [m] the lower limb drawn this far outside its upper limb, so both can be seen
+# The lower limb is drawn outside its upper limb, sideways and fore or aft, so both can be seen and
+# no three limbs sit on one line (a line would then pass through a limb it does not join).
+LOWER_OUT = (1.5, 0.8)  # [m] sideways, fore-aft: not 45 degrees, or a diagonal would join four limbs
 
 
 def _grid(count: int, columns: int = 3, size: float = 3.6):
@@ -40,9 +42,8 @@ def limb_positions() -> dict[str, tuple[float, float]]:
     for leg in LEG_NAMES:
         x = LEG_ANCHOR if leg[0] == "F" else -LEG_ANCHOR  # forward
         y = LEG_ANCHOR if leg[1] == "L" else -LEG_ANCHOR  # left
-        out = 1.0 if y > 0 else -1.0
         places[f"U{leg}"] = (-y, x)
-        places[f"L{leg}"] = (-(y + out * LOWER_OUT), x)
+        places[f"L{leg}"] = (-(y + math.copysign(LOWER_OUT[0], y)), x + math.copysign(LOWER_OUT[1], x))
     return places
 
 
@@ -70,7 +71,7 @@ def _creature(ax, coordination: dict, title: str) -> None:
         ax.text(x, y + (0.8 if y > 0 else -0.8), f"{count} touches", fontsize=7, ha="center",
                 va="bottom" if y > 0 else "top", color="tab:green")
     ax.set_xlim(-4.6, 4.6)
-    ax.set_ylim(-3.4, 3.4)
+    ax.set_ylim(-4.4, 4.4)
     ax.set_aspect("equal")
     ax.set_xticks([])
     ax.set_yticks([])

@@ -48,8 +48,9 @@ def definitions() -> list[str]:
          f"straighter: higher by more than {claims.STRAIGHTER_BY}"),
         ("still moving", f"displacement over the run's last {measures.LATE_FRACTION:.0%} of steps", "reported only"),
         ("turn, turn direction", f"signed total heading change of the smoothed path resampled every "
-                                 f"{measures.RESAMPLE_M} m (+ is left, counter-clockwise from above); 0 for a path "
-                                 f"under {measures.MIN_SHAPE_M:g} m",
+                                 f"{measures.RESAMPLE_M} m (+ is left, counter-clockwise from above, in the "
+                                 "direction of travel: a creature walking backwards turns to its body's right when "
+                                 f"its path turns left); 0 for a path under {measures.MIN_SHAPE_M:g} m",
          f"left or right beyond {measures.TURN_MIN_DEG:g} deg, else straight"),
         ("curvature", "mean signed curvature: total turn over smoothed path length [1/m]",
          f"more: |curvature| above {claims.MORE:g} x the reference's"),
