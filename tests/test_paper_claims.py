@@ -10,9 +10,9 @@ from sandbox.paper import claims
 
 
 def world(distance=20.0, straightness=0.6, curvature=0.05, turn_deg=180.0, second_half=0.6, height_std=0.1,
-          similarity=1.0) -> dict:
+          similarity=1.0, farthest=None) -> dict:
     turn = "left" if turn_deg > 45 else "right" if turn_deg < -45 else "straight"
-    return {"distance": distance, "straightness": straightness, "curvature": curvature, "turn_deg": turn_deg,
+    return {"distance": distance, "farthest": distance if farthest is None else farthest, "straightness": straightness, "curvature": curvature, "turn_deg": turn_deg,
             "turn": turn, "second_half_straightness": second_half, "height_std": height_std, "similarity": similarity}
 
 
@@ -28,7 +28,7 @@ def paper_like_worlds() -> dict:
         "mars": world(distance=12.0, similarity=0.9),
         "jupiter": world(distance=1.0),
         "front legs mass x2": world(straightness=0.9),
-        "back legs mass x2": world(curvature=0.2, turn_deg=330.0),
+        "back legs mass x2": world(distance=3.0, farthest=12.0, curvature=0.2, turn_deg=330.0),
         "torso mass x2": world(second_half=0.9),
         "FL+BR legs mass x2": world(distance=12.0, similarity=0.95),
         "FR+BL legs mass x2": world(turn_deg=-120.0),
@@ -49,6 +49,7 @@ def test_worlds_as_the_paper_describes_them_make_each_robustness_claim_hold(numb
     (6, "jupiter", {"distance": 5.0}, "Jupiter: little motion"),
     (7, "FR+BL legs mass x2", {"turn_deg": 120.0}, "the turn direction flips"),
     (7, "back legs mass x2", {"turn_deg": 200.0}, "nearly a full circle"),
+    (7, "back legs mass x2", {"distance": 11.0}, "nearly a full circle"),  # loops that never come back
     (8, "BL leg disabled", {"similarity": 0.5}, "the pattern kept"),
 ])
 def test_breaking_one_part_makes_the_claim_partly_hold_and_names_that_part(number, condition, change, failing):

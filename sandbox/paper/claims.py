@@ -30,6 +30,9 @@ STRAIGHTER_BY = 0.05  # "straighter": straightness (displacement / path length) 
 NO_HORIZONTAL_MOTION_M = 1.0  # [m] "no horizontal motion": displaced under one limb length in 5000 steps
 LITTLE_MOTION = 0.1  # "little motion": under 10 % of the unchanged world's distance
 NEARLY_FULL_CIRCLE_DEG = 270.0  # "almost completed a full circle": turned through three quarters or more
+# "... back to its original starting position": ends at most half as far out as it got. Added after the
+# first full-size look, because small loops alone add up to 270 degrees on a path that never comes back.
+BACK_TOWARDS_START = 0.5
 PATTERN_KEPT = 0.8  # "the pattern kept": pattern similarity (measures.pattern_similarity) at least 0.8
 
 
@@ -173,8 +176,9 @@ def claim_7(worlds: dict) -> dict:
              f"{_m(ref['straightness'])}", front["straightness"] > ref["straightness"] + STRAIGHTER_BY),
         Part("back legs: more curved", f"|curvature| {abs(back['curvature']):.4f} against "
              f"{abs(ref['curvature']):.4f} 1/m", abs(back["curvature"]) > MORE * abs(ref["curvature"])),
-        Part("back legs: nearly a full circle", f"turned {back['turn_deg']:.0f} deg",
-             abs(back["turn_deg"]) >= NEARLY_FULL_CIRCLE_DEG),
+        Part("back legs: nearly a full circle back to the start", f"turned {back['turn_deg']:.0f} deg, ends "
+             f"{back['distance']:.2f} m out of {back['farthest']:.2f} m", abs(back["turn_deg"]) >= NEARLY_FULL_CIRCLE_DEG
+             and back["distance"] <= BACK_TOWARDS_START * back["farthest"]),
         Part("torso: more directly along one axis after the first turn", "second-half straightness "
              f"{_m(torso['second_half_straightness'])} against {_m(ref['second_half_straightness'])}",
              torso["second_half_straightness"] > ref["second_half_straightness"] + STRAIGHTER_BY),

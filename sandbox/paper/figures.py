@@ -113,13 +113,25 @@ def figure_4(panels: list[tuple[str, np.ndarray]]):
     return fig
 
 
+def _zoom(ax, path: np.ndarray, min_span: float = 1.0) -> None:
+    """Limits that fit `path` (the changed world's), so a short path is not a dot beside a long reference."""
+    xy = np.asarray(path)[:, :2] - np.asarray(path)[0, :2]
+    low, high = xy.min(axis=0), xy.max(axis=0)
+    centre, span = (low + high) / 2, max(min_span, float(np.max(high - low))) * 1.15
+    ax.set_xlim(centre[0] - span / 2, centre[0] + span / 2)
+    ax.set_ylim(centre[1] - span / 2, centre[1] + span / 2)
+
+
 def paths_figure(panels: list[tuple[str, np.ndarray]], reference: np.ndarray, suptitle: str):
-    """`panels`: (title, torso path) per condition; `reference`: the unchanged world's path."""
+    """`panels`: (title, torso path) per condition, each panel fitted to its path; `reference`: the
+    unchanged world's path, dashed (it may run off the panel)."""
     fig, axes = _grid(len(panels))
     for ax, (title, path) in zip(axes, panels):
         _path(ax, reference, "unchanged", reference=True)
         _path(ax, path, "changed")
         _frame(ax, title)
+        ax.set_aspect("equal", adjustable="box")
+        _zoom(ax, path)
         ax.legend(fontsize=7, loc="best")
     fig.suptitle(suptitle, fontsize=10)
     return fig

@@ -54,7 +54,10 @@ def definitions() -> list[str]:
          f"left or right beyond {measures.TURN_MIN_DEG:g} deg, else straight"),
         ("curvature", "mean signed curvature: total turn over smoothed path length [1/m]",
          f"more: |curvature| above {claims.MORE:g} x the reference's"),
-        ("nearly a full circle", "total turn", f"at least {claims.NEARLY_FULL_CIRCLE_DEG:g} deg"),
+        ("nearly a full circle back to the start", "total turn; the final distance against the farthest the "
+         "path got", f"at least {claims.NEARLY_FULL_CIRCLE_DEG:g} deg, and ending at most "
+         f"{claims.BACK_TOWARDS_START:g} x as far out as the farthest (this second part added after a first look "
+         "at full-size numbers: small loops alone reach 270 deg)"),
         ("heads more directly after the first turn", "straightness of the smoothed path's second half",
          f"higher by more than {claims.STRAIGHTER_BY}"),
         ("more vertical movement", "standard deviation of the torso height over the run",

@@ -118,6 +118,7 @@ def describe(path: np.ndarray, sigma: float = SMOOTHING_SIGMA_STEPS) -> dict:
     late = len(raw) - 1 - int(round((len(raw) - 1) * LATE_FRACTION))  # the sample that starts the last fifth
     return {
         "distance": float(np.linalg.norm(raw[-1])),  # [m] the paper's fitness, on the raw path
+        "farthest": float(np.max(np.linalg.norm(raw, axis=1))),  # [m] the farthest from the start it got
         "late_distance": float(np.linalg.norm(raw[-1] - raw[late])),  # [m] still moving?
         "path_length": length,  # [m] of the smoothed path
         "straightness": straightness(xy),
