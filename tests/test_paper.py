@@ -107,3 +107,18 @@ def test_a_directory_of_other_settings_or_a_non_sweep_is_refused(quick, tmp_path
     assert "not a paper report directory" in capsys.readouterr().err
     assert main(["paper", "--out", str(tmp_path / "new"), "--quick", "--sweep", str(stranger)]) == 2
     assert "not a sweep directory" in capsys.readouterr().err
+
+
+def test_the_runs_are_checked_against_the_sweeps_cells_of_the_same_settings_and_seed():
+    import pandas as pd
+
+    from sandbox.paper import PaperConfig
+    from sandbox.paper.report import same_runs_in_sweep
+
+    config = PaperConfig(seeds=3)
+    runs = {s: {"history": [{"best_distance": 1.0 + s}]} for s in range(3)}
+    paper = {"population": 30, "generations": 20, "crossover": 0.2, "mutation": 0.1, "hidden_max": 15, "steps": 500}
+    df = pd.DataFrame([{**paper, "seed": 0, "best_distance": 1.0}, {**paper, "seed": 1, "best_distance": 2.5},
+                       {**paper, "mutation": 0.5, "seed": 2, "best_distance": 3.0},  # other settings: not the run
+                       {**paper, "seed": 7, "best_distance": 8.0}])  # a seed the runs lack
+    assert same_runs_in_sweep(config, runs, df) == {"found": 2, "identical": 1}

@@ -163,6 +163,13 @@ def _sweep_lines(n: int, result: dict, sweep: dict) -> list[str]:
     return lines + [""]
 
 
+def _same_runs(same: dict) -> str:
+    if not same["found"]:
+        return "The sweep holds none of these runs (its settings differ), so they cannot be checked against it."
+    return (f"The sweep holds {same['found']} of these runs (the same settings and seed): {same['identical']} of them "
+            f"gave the same best distance to the last bit.")
+
+
 def report_markdown(data: dict, results: dict, runs: dict, subjects: dict) -> str:
     made, config = data["made"], data["config"]
     typical = data["typical"]
@@ -189,7 +196,8 @@ def report_markdown(data: dict, results: dict, runs: dict, subjects: dict) -> st
              "the unchanged world (friction 20, Earth).", "", *definitions(), "",
              "## The typical run", "",
              f"Rule: {typical['rule']}. Seed {typical['seed']}'s run directory: `{typical['run']}`.", "",
-             *seeds_table(runs, typical["seed"]), ""]
+             *seeds_table(runs, typical["seed"]), "",
+             _same_runs(data["sweep"]["same_runs"]), ""]
     for n in range(1, 9):
         lines += [f"## Claim {n}: {TITLES[n]}", "", f"The paper: {PAPER[n]}", ""]
         if n in (2, 3):

@@ -70,6 +70,7 @@ def write_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, sweep_sour
                         out_dir / f"{stem}_{subject}.png")
     made = {**made, "wall_seconds": time.perf_counter() - made["start"]}  # the figures included
     del made["start"]
+    sweep_source = {**sweep_source, "same_runs": same_runs_in_sweep(config, runs, sweep_df)}
     data = {"made": made, "config": config.to_dict(), "sweep": sweep_source, "typical": typical_info,
             "members": [_strip(m) for m in members], "champion": _strip(champion[0]),
             "worlds": worlds, "claims": {s: {str(k): v for k, v in r.items()} for s, r in results.items()},
@@ -77,6 +78,18 @@ def write_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, sweep_sour
     write_json(out_dir / "paper.json", _jsonable(data))
     write_text(out_dir / "REPORT.md", report_markdown(data, results, runs, SUBJECTS))
     return data
+
+
+def same_runs_in_sweep(config, runs: dict, df) -> dict:
+    """The sweep's cells with the runs' settings and seeds, and whether each gave the same best distance
+    (one seed, one run: a check that the two stages agree bit for bit)."""
+    pde = config.pde
+    match = df[(df["population"] == pde.population) & (df["generations"] == pde.generations) &
+               (df["crossover"] == pde.crossover) & (df["mutation"] == pde.mutation) &
+               (df["hidden_max"] == pde.hidden_max) & (df["steps"] == config.steps)]
+    found = {int(seed): float(best) for seed, best in zip(match["seed"], match["best_distance"]) if int(seed) in runs}
+    same = [s for s, best in found.items() if best == runs[s]["history"][-1]["best_distance"]]
+    return {"found": len(found), "identical": len(same)}
 
 
 def _sweep_figures(out_dir: pathlib.Path, df) -> None:
