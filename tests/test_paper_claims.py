@@ -12,7 +12,8 @@ from sandbox.paper import claims
 def world(distance=20.0, straightness=0.6, curvature=0.05, turn_deg=180.0, second_half=0.6, height_std=0.1,
           similarity=1.0, farthest=None) -> dict:
     turn = "left" if turn_deg > 45 else "right" if turn_deg < -45 else "straight"
-    return {"distance": distance, "farthest": distance if farthest is None else farthest, "straightness": straightness, "curvature": curvature, "turn_deg": turn_deg,
+    return {"distance": distance, "farthest": distance if farthest is None else farthest,
+            "straightness": straightness, "curvature": curvature, "turn_deg": turn_deg,
             "turn": turn, "second_half_straightness": second_half, "height_std": height_std, "similarity": similarity}
 
 
