@@ -156,10 +156,12 @@ def _sweep_lines(n: int, result: dict, sweep: dict) -> list[str]:
                 f"effect size {_f(t['effect_size'])}, mean quality {_f(test['mean_quality']['20'])} m (population "
                 f"20) and {_f(test['mean_quality']['30'])} m (30).", ""]
     lines = [source]
-    for value in ("quality", "spread"):
+    low, high = "mutation 0.1-0.2 with crossover 0.1-0.5", "mutation 1"
+    for value, first, second in (("quality", low, high), ("spread", high, low)):
         t = test[value]
-        lines.append(f"- {value}: one-sided Mann-Whitney U, n = {t['n'][0]} and {t['n'][1]}: p = {_f(t['p'], 3)}, "
-                     f"effect size {_f(t['effect_size'])}, medians {_f(t['medians'][0])} and {_f(t['medians'][1])}.")
+        lines.append(f"- {value}, is it larger with {first} than with {second}? One-sided Mann-Whitney U, n = "
+                     f"{t['n'][0]} and {t['n'][1]}: p = {_f(t['p'], 3)}, effect size {_f(t['effect_size'])}, medians "
+                     f"{_f(t['medians'][0])} ({first}) and {_f(t['medians'][1])} ({second}).")
     return lines + [""]
 
 
