@@ -6,7 +6,7 @@ runs of PDE at the paper's settings (population 30, 20 generations, CR 0.2, MR 0
 give the median (IQR) of the best front distance and the median distance of the front's
 0-hidden-unit member, over the seeds whose front has one (claim 1: almost 10 m and about 0.5 m).
 Then the robustness study (`sandbox.robustness`, 5000 steps) of the median seed's farthest member
-tests claims 5 and 7 (`sandbox.path_claims`) for the defaults, the box friction and the readings
+tests claims 5 and 7 (as `sandbox paper` does: `sandbox.paper.claims`) for the defaults, the box friction and the readings
 closest to the paper's distances.
 
     python -m sandbox.sensitivity --out runs/sensitivity --threads 2     # the study, ~20 min
@@ -178,14 +178,16 @@ def closest(rows: list[dict]) -> dict:
 
 
 def claims(genome, sim: SimConfig, steps: int = 5000, threads: int = 2):
-    """The robustness study of one genome in the world `sim` and what it says of claims 5 and 7:
-    (RobustnessResult, {measures, claim5, claim7})."""
-    from sandbox.path_claims import claim5, claim7, describe
+    """The robustness study of one genome in the world `sim` and what it says of claims 5 and 7,
+    judged exactly as `sandbox paper` judges them (`sandbox.paper.claims`, its measures and
+    thresholds): (RobustnessResult, {measures, claim5, claim7})."""
+    from sandbox.paper.claims import claim_5, claim_7
+    from sandbox.paper.evidence import world_measures
     from sandbox.robustness import robustness
 
     result = robustness(genome, steps=steps, base=sim, threads=threads)
-    measures = describe(result.rows, result.torso_path, sim.control_dt)
-    return result, {"measures": measures, "claim5": claim5(measures), "claim7": claim7(measures)}
+    measures = world_measures({c.name: result.torso_path[k] for k, c in enumerate(result.conditions)})
+    return result, {"measures": measures, "claim5": claim_5(measures), "claim7": claim_7(measures)}
 
 
 def watch(out: pathlib.Path, study: StudyConfig, name: str, cell: dict, threads: int) -> dict:
@@ -250,13 +252,13 @@ def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), thread
         watches = {}
         for name in dict.fromkeys(watched):
             watches[name] = watch(out, study, name, median_seed(cells[name]), threads)
-            log(f"watched {name}: claim 5 {'holds' if watches[name]['claim5']['holds'] else 'fails'}, "
-                f"claim 7 {'holds' if watches[name]['claim7']['holds'] else 'fails'}")
+            log(f"watched {name}: claim 5 {watches[name]['claim5']['verdict']}, "
+                f"claim 7 {watches[name]['claim7']['verdict']}")
         champion = {}  # a controller that walks (docs/champion.md), for paths worth measuring
         for name in (n for n in CHAMPION_WORLDS if n in study.readings):
             champion[name] = claims(load_genome(CHAMPION), reading(name).sim(), study.watch_steps, threads)[1]
-            log(f"champion in {name}: claim 5 {'holds' if champion[name]['claim5']['holds'] else 'fails'}, "
-                f"claim 7 {'holds' if champion[name]['claim7']['holds'] else 'fails'}")
+            log(f"champion in {name}: claim 5 {champion[name]['claim5']['verdict']}, "
+                f"claim 7 {champion[name]['claim7']['verdict']}")
         summary = {"study": _study_record(study), "rows": rows, "closest": near, "watches": watches,
                    "champion": champion,
                    "cells": cells, "commit": commit, "threads": threads,

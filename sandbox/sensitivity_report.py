@@ -1,5 +1,5 @@
 """The sensitivity study's summary (`sandbox.sensitivity`) as Markdown: the readings' table, the
-claims' checks per watched controller, and the path measures behind them."""
+claims' parts per watched controller (judged by `sandbox.paper.claims`), and the path measures behind them."""
 
 from __future__ import annotations
 
@@ -31,11 +31,10 @@ def claims_table(watches: dict) -> list[str]:
     names = list(watches)
     lines = ["| check | " + " | ".join(names) + " |", "|---|" + "---|" * len(names)]
     for claim in ("claim5", "claim7"):
-        for check in watches[names[0]][claim]["checks"]:
-            cells = ["yes" if watches[n][claim]["checks"][check] else "no" for n in names]
-            lines.append(f"| {claim[-1]}: {check} | " + " | ".join(cells) + " |")
-        lines.append(f"| **claim {claim[-1]} holds** | " +
-                     " | ".join("**yes**" if watches[n][claim]["holds"] else "**no**" for n in names) + " |")
+        for k, part in enumerate(watches[names[0]][claim]["parts"]):
+            cells = ["yes" if watches[n][claim]["parts"][k]["holds"] else "no" for n in names]
+            lines.append(f"| {claim[-1]}: {part['words']} | " + " | ".join(cells) + " |")
+        lines.append(f"| **claim {claim[-1]}** | " + " | ".join(f"**{watches[n][claim]['verdict']}**" for n in names) + " |")
     if "seed" in watches[names[0]]:
         lines.append("| controller: seed, 500-step distance [m] | " +
                      " | ".join(f"{watches[n]['seed']}, {watches[n]['distance_500']:.2f}" for n in names) + " |")
@@ -45,12 +44,11 @@ def claims_table(watches: dict) -> list[str]:
 def measures_table(name: str, watch: dict) -> list[str]:
     who = f"seed {watch['seed']}'s farthest member" if "seed" in watch else "the shipped champion"
     lines = [f"**{name}** ({who}):", "",
-             "| condition | distance [m] | straightness | turning [deg] | curvature [rad/m] | 2nd half: straightness, off-axis [deg] |",
-             "|---|---|---|---|---|---|"]
+             "| condition | distance [m] | straightness | turning [deg] | curvature [1/m] | 2nd half straightness | "
+             "pattern similarity |", "|---|---|---|---|---|---|---|"]
     for condition, m in watch["measures"].items():
-        half = m["second_half"]
-        lines.append(f"| {condition} | {m['distance']:.2f} | {m['straightness']:.2f} | {m['turning_deg']:.0f} | "
-                     f"{m['curvature']:.3f} | {half['straightness']:.2f}, {half['off_axis_deg']:.0f} |")
+        lines.append(f"| {condition} | {m['distance']:.2f} | {_number(m['straightness'])} | {m['turn_deg']:.0f} | "
+                     f"{m['curvature']:.3f} | {_number(m['second_half_straightness'])} | {_number(m['similarity'])} |")
     return lines
 
 
@@ -71,3 +69,7 @@ def report(summary: dict) -> str:
               f"load average (1, 5, 15 min) {', '.join(f'{x:.1f}' for x in load[0])} at the start, "
               f"{', '.join(f'{x:.1f}' for x in load[1])} at the end."]
     return "\n".join(lines) + "\n"
+
+
+def _number(value) -> str:
+    return "n/a" if value is None or value != value else f"{value:.2f}"  # a path too short has no shape

@@ -4,7 +4,6 @@ measures behind claims 5 and 7."""
 
 import dataclasses
 import json
-import math
 
 import numpy as np
 import pytest
@@ -12,7 +11,6 @@ import pytest
 from sandbox import sensitivity
 from sandbox.config import SimConfig
 from sandbox.errors import UsageError
-from sandbox.path_claims import SEGMENT_METRES, SMOOTH_SECONDS, claim7, shape
 from sandbox.robustness import PAPER_CONDITIONS
 from sandbox.sim.model import build_model
 from sandbox.sim.simulator import Controller, Simulator
@@ -60,11 +58,12 @@ def test_the_box_and_the_defaults_are_watched_under_the_papers_conditions(tiny):
     out, summary = tiny
     assert {"defaults", "box_scaled"} <= set(summary["watches"])
     assert list(summary["champion"]) == list(sensitivity.CHAMPION_WORLDS)
-    assert all(isinstance(w["claim5"]["holds"], bool) for w in summary["champion"].values())
+    verdicts = ("holds", "partly", "does not hold")
+    assert all(w["claim5"]["verdict"] in verdicts for w in summary["champion"].values())
     for name, watch in summary["watches"].items():
         cells = summary["cells"][name]
         assert watch["seed"] == sensitivity.median_seed(cells)["seed"]
-        assert set(watch["claim5"]["checks"]) and isinstance(watch["claim7"]["holds"], bool)
+        assert watch["claim5"]["parts"] and watch["claim7"]["verdict"] in verdicts  # judged as `sandbox paper` judges
         record = json.loads((out / "watch" / name.replace("/", "_") / "robustness.json").read_text())
         assert record["sim"] == sensitivity.reading(name).sim().to_dict()
         assert [r["condition"] for r in record["rows"]] == [c.name for c in PAPER_CONDITIONS]
@@ -113,34 +112,3 @@ def test_motor_scales_multiply_the_mjcfs_speed_and_torque_limits():
         rates[key] = np.diff(angle) / cfg.control_dt
     assert abs(rates["slow"][-10:]).max() == pytest.approx(1.5, rel=0.05)
     assert rates["strong"][0] / rates["base"][0] == pytest.approx(2.0, rel=0.05)
-
-
-def circle(radius, turns, clockwise=False, points=6001, dt=1 / 60):
-    angle = np.linspace(0, 2 * math.pi * turns, points) * (-1 if clockwise else 1)
-    return np.stack([radius * np.sin(angle), radius * (1 - np.cos(angle)), np.zeros(points)], 1)
-
-
-def test_path_shape_of_a_line_and_of_left_and_right_circles():
-    line = np.stack([np.linspace(0, 10, 3001), np.zeros(3001), np.zeros(3001)], 1)
-    assert shape(line, 1 / 60)["straightness"] == pytest.approx(1.0) and shape(line, 1 / 60)["turning_deg"] == 0
-    left, right = shape(circle(5.0, 0.75), 1 / 60), shape(circle(5.0, 0.75, clockwise=True), 1 / 60)
-    kept = 1 - SMOOTH_SECONDS * 60 / 6000  # the moving average drops one window of the 6000 steps
-    ends = math.degrees(1.5 * SEGMENT_METRES / 5.0)  # headings start and end within 1.5 segments of the ends
-    assert left["turning_deg"] == pytest.approx(270 * kept, abs=ends)
-    assert right["turning_deg"] == pytest.approx(-270 * kept, abs=ends)
-    assert left["curvature"] == pytest.approx(1 / 5.0, rel=0.02)  # the mean signed curvature is 1/R
-    chord = 2 * math.sin(math.radians(270 * kept) / 2) / math.radians(270 * kept)  # chord / arc
-    assert left["straightness"] == pytest.approx(chord, rel=0.02)
-
-
-def test_claim7_reads_a_flipped_turn_and_nearly_a_circle():
-    def m(distance, straightness, turning, half_straightness=0.5, off_axis=30.0):
-        return {"distance": distance, "straightness": straightness, "turning_deg": turning,
-                "second_half": {"straightness": half_straightness, "off_axis_deg": off_axis}}
-    measures = {"unchanged": m(10, 0.5, 180), "front legs mass x2": m(8, 0.8, 90), "back legs mass x2": m(5, 0.1, 330),
-                "torso mass x2": m(9, 0.6, 120, 0.9, 5.0), "FL+BR legs mass x2": m(7, 0.5, 120),
-                "FR+BL legs mass x2": m(6, 0.4, -150)}
-    assert claim7(measures)["holds"]
-    measures["FR+BL legs mass x2"] = m(6, 0.4, 150)
-    result = claim7(measures)
-    assert not result["holds"] and [k for k, ok in result["checks"].items() if not ok] == ["FR+BL: turn flips"]

@@ -47,13 +47,18 @@ def worlds(stage: pathlib.Path) -> tuple[dict, dict]:
     """(condition -> measures with "similarity", condition -> torso path) of a robustness stage."""
     with np.load(stage / "paths.npz") as data:
         paths = {str(name): data["torso_path"][k] for k, name in enumerate(data["conditions"])}
+    return world_measures(paths), paths
+
+
+def world_measures(paths: dict) -> dict:
+    """condition -> the measures of its torso path, with "similarity" to the unchanged world's."""
     reference = measures.smoothed_xy(paths["unchanged"])
     out = {}
     for name, path in paths.items():
         described = measures.describe(path)
         described["similarity"] = measures.pattern_similarity(measures.smoothed_xy(path), reference)
         out[name] = described
-    return out, paths
+    return out
 
 
 def claims_of(subject_members: list[dict], smaller: list[dict], world_measures: dict) -> dict[int, dict]:
