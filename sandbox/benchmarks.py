@@ -113,22 +113,6 @@ def one_seed(config, seed: int, out_dir: pathlib.Path, random_count: int) -> dic
     }
 
 
-def source_state() -> dict:
-    """The git commit and whether the working tree differs, so the figures trace back to code."""
-    import subprocess
-
-    root = pathlib.Path(__file__).resolve().parent.parent
-
-    def git(*args):
-        try:
-            return subprocess.run(["git", *args], cwd=root, capture_output=True, text=True, check=True).stdout.strip()
-        except (OSError, subprocess.CalledProcessError):
-            return None
-
-    status = git("status", "--porcelain", "--", "sandbox")
-    return {"commit": git("rev-parse", "HEAD"), "dirty": None if status is None else sorted(status.splitlines())}
-
-
 def spread(values) -> dict:
     """Median, quartiles (numpy's linear interpolation), IQR, min and max."""
     q25, median, q75 = np.percentile(np.asarray(values, np.float64), [25, 50, 75])
@@ -141,7 +125,7 @@ def evolve_vs_random(config, seeds: list[int], out_dir: pathlib.Path, random_cou
     from sandbox.genome import Genomes
     from sandbox.rollout import evaluate_genomes
 
-    source = source_state()  # before the runs: the code they ran
+    source = io.source_state()  # before the runs: the code they ran
     start = time.perf_counter()  # the warm-up: kernels loaded or compiled once, outside every run
     evaluate_genomes(Genomes.random(np.random.default_rng(0), config.pde.population), steps=config.steps,
                      sim=config.sim, threads=config.threads)
@@ -164,7 +148,7 @@ def evolve_vs_random(config, seeds: list[int], out_dir: pathlib.Path, random_cou
         "warmup_seconds": warmup,
         "load_average": list(os.getloadavg()) if hasattr(os, "getloadavg") else None,  # others' CPU use
         "source": source,
-        "source_changed_during_run": source_state() != source,  # someone edited the code meanwhile
+        "source_changed_during_run": io.source_state() != source,  # someone edited the code meanwhile
         "versions": io.versions(),
     }
 

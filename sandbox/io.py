@@ -11,7 +11,7 @@ Everything the sandbox writes goes through here, so that
   so a long run never ends in a lost result;
 - two commands never write one directory at once (`DirectoryLock`);
 - JSON is strict: non-finite floats become null (`to_json`), since strict parsers reject NaN;
-- every result records the same `versions()`.
+- every result records the same `versions()`, and studies the code's commit (`source_state()`).
 """
 
 from __future__ import annotations
@@ -236,3 +236,19 @@ def versions() -> dict:
 
     return {"package": sandbox.__version__, "warp": _distribution_version("warp-lang"), "numpy": np.__version__,
             "python": platform.python_version()}
+
+
+def source_state() -> dict:
+    """The git commit and whether the working tree differs, so the figures trace back to code."""
+    import subprocess
+
+    root = pathlib.Path(__file__).resolve().parent.parent  # a checkout; in a wheel git finds none: None
+
+    def git(*args):
+        try:
+            return subprocess.run(["git", *args], cwd=root, capture_output=True, text=True, check=True).stdout.strip()
+        except (OSError, subprocess.CalledProcessError):
+            return None
+
+    status = git("status", "--porcelain", "--", "sandbox")
+    return {"commit": git("rev-parse", "HEAD"), "dirty": None if status is None else sorted(status.splitlines())}

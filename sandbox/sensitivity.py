@@ -28,7 +28,6 @@ import json
 import math
 import os
 import pathlib
-import subprocess
 import sys
 import time
 
@@ -271,15 +270,11 @@ def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), thread
 
 
 def _commit() -> str | None:
-    try:
-        root = pathlib.Path(__file__).resolve().parent.parent
-        head = subprocess.run(["git", "-C", str(root), "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
-                              timeout=10)
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
-                               capture_output=True, text=True, timeout=10)
-        return head.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "") if head.returncode == 0 else None
-    except (OSError, subprocess.SubprocessError):
+    """The short commit, "+dirty" when the package's sources differ from it (`io.source_state`)."""
+    state = io.source_state()
+    if state["commit"] is None:
         return None
+    return state["commit"][:7] + ("+dirty" if state["dirty"] else "")
 
 
 def markdown(summary: dict) -> str:

@@ -40,7 +40,7 @@ def check_paper_dir(out_dir: pathlib.Path, config: PaperConfig) -> None:
 def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int = 1, progress: bool = True,
               command: str = "") -> dict:
     """Run every stage not yet in DIR, then write DIR/REPORT.md; return paper.json's content."""
-    from sandbox.benchmarks import source_state
+    from sandbox.io import source_state
     from sandbox.io import DirectoryLock, write_json
     from sandbox.paper import stages
     from sandbox.paper.report import write_report
