@@ -40,10 +40,6 @@ class Termination:
         """How far the run is towards this termination, in [0, 1]."""
         raise NotImplementedError
 
-    def total(self) -> float | None:
-        """The count a progress bar runs to (generations or creature-steps)."""
-        return None
-
 
 @dataclasses.dataclass(frozen=True)
 class MaxGenerations(Termination):
@@ -58,9 +54,6 @@ class MaxGenerations(Termination):
 
     def fraction(self, progress: Progress) -> float:
         return min(1.0, progress.generation / self.generations)
-
-    def total(self) -> int:
-        return self.generations
 
 
 @dataclasses.dataclass(frozen=True)
@@ -91,9 +84,6 @@ class CreatureStepBudget(Termination):
 
     def fraction(self, progress: Progress) -> float:
         return min(1.0, self.spent(progress) / self.budget)
-
-    def total(self) -> float:
-        return self.budget
 
 
 @dataclasses.dataclass(frozen=True)
