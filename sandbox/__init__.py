@@ -1,8 +1,8 @@
 """sandbox: brain-behaviour evolution of the Teo & Abbass (2002) quadruped.
 
 A batched, differentiable Warp simulator of the creature (`sandbox.sim`), Pareto-frontier
-Differential Evolution of its neural controller (`sandbox.pde`), gradient fine-tuning hybrids
-(`sandbox.methods`) and meshcat gait viewing (`sandbox.viewer`).
+Differential Evolution of its neural controller (`sandbox.evolution.pde`), gradient fine-tuning hybrids
+(`sandbox.evolution.methods`) and meshcat gait viewing (`sandbox.viewer`).
 """
 
 __version__ = "0.1.0"

@@ -125,7 +125,7 @@ def acting_weights(genomes: Genomes) -> tuple[np.ndarray, np.ndarray]:
 
 def save_genome(path: str | os.PathLike, genomes: Genomes, index: int = 0) -> None:
     """Write genome `index` of the batch to `path` atomically (temporary file, then rename)."""
-    from sandbox.io import atomic_file
+    from sandbox.files import atomic_file
 
     with atomic_file(path, "wb") as handle:
         np.savez(handle, w_ih=genomes.w_ih[index], w_ho=genomes.w_ho[index], rho=genomes.rho[index])

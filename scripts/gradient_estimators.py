@@ -19,7 +19,8 @@ from sandbox.errors import UsageError
 
 
 def main(argv=None) -> int:
-    from sandbox import estimator_study, io
+    from sandbox.studies import estimator_study
+    from sandbox import files
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", choices=("full", "tiny"), default="full")
@@ -27,17 +28,17 @@ def main(argv=None) -> int:
     parser.add_argument("--out", required=True, metavar="DIR")
     args = parser.parse_args(argv)
     try:
-        io.check_output_dir(args.out)
+        files.check_output_dir(args.out)
         base = estimator_study.StudyConfig() if args.size == "full" else estimator_study.StudyConfig.tiny()
         config = dataclasses.replace(base, threads=args.threads)
         start = time.perf_counter()
         rows = estimator_study.study(config)
         wall = time.perf_counter() - start
-        with io.atomic_dir(args.out) as tmp:
-            io.write_json(tmp / "study.json", {"config": dataclasses.asdict(config), "rows": rows,
-                                               "wall_seconds": wall, "versions": io.versions()})
-            io.write_text(tmp / "study.md", estimator_study.markdown(rows, config))
-            io.save_figure(estimator_study.figure(rows), tmp / "study.png", dpi=90)
+        with files.atomic_dir(args.out) as tmp:
+            files.write_json(tmp / "study.json", {"config": dataclasses.asdict(config), "rows": rows,
+                                               "wall_seconds": wall, "versions": files.versions()})
+            files.write_text(tmp / "study.md", estimator_study.estimator_markdown(rows, config))
+            files.save_figure(estimator_study.figure(rows), tmp / "study.png", dpi=90)
     except UsageError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

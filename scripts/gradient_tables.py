@@ -15,9 +15,9 @@ import time
 
 import numpy as np
 
-from sandbox import gradients
-from sandbox.config import SimConfig
-from sandbox.finetune import FinetuneConfig, finetune
+from sandbox.grad import tape
+from sandbox.sim.config import SimConfig
+from sandbox.grad.finetune import FinetuneConfig, finetune
 from sandbox.genome import Genomes
 
 HORIZONS = (10, 25, 50, 100, 200, 500)
@@ -31,7 +31,7 @@ def norm_table(sets: dict[str, Genomes]) -> list[str]:
     lines = ["| horizon [steps] | " + " | ".join(str(h) for h in HORIZONS) + " |",
              "|---|" + "---|" * len(HORIZONS)]
     for label, genomes in sets.items():
-        rows = gradients.norm_vs_horizon(genomes, HORIZONS, SimConfig())
+        rows = tape.norm_vs_horizon(genomes, HORIZONS, SimConfig())
         lines.append(f"| median norm (max), {label} | " + " | ".join(
             f"{fmt(r['median_norm'])} ({fmt(r['max_norm'])})" for r in rows) + " |")
         lines.append(f"| share non-finite, {label} | " + " | ".join(f"{r['non_finite_share']:.0%}" for r in rows) + " |")
@@ -39,11 +39,11 @@ def norm_table(sets: dict[str, Genomes]) -> list[str]:
 
 
 def agreement_table(sets: dict[str, Genomes]) -> list[str]:
-    cases = gradients.smooth_cases()
+    cases = tape.smooth_cases()
     columns = [(label, steps) for label in sets for steps in (20, 60)]
     lines = ["| case | " + " | ".join(f"{label}, {steps} steps" for label, steps in columns) + " |",
              "|---|" + "---|" * len(columns)]
-    results = {(label, steps): {r["case"]: r for r in gradients.fd_agreement(sets[label], steps, cases)}
+    results = {(label, steps): {r["case"]: r for r in tape.fd_agreement(sets[label], steps, cases)}
                for label, steps in columns}
     for case in cases:
         lines.append(f"| {case} | " + " | ".join(
@@ -67,7 +67,7 @@ def finetune_lines(genomes: Genomes) -> list[str]:
 
 def main() -> None:
     genomes = Genomes.random(np.random.default_rng(0), 6)
-    sets = {"N(0,1)": genomes, "x0.1": gradients.small_weights(genomes, 0.1)}
+    sets = {"N(0,1)": genomes, "x0.1": tape.small_weights(genomes, 0.1)}
     print("\n".join(norm_table(sets)), end="\n\n")
     print("\n".join(agreement_table(sets)), end="\n\n")
     print("\n".join(finetune_lines(genomes[:3])))

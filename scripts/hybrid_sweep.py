@@ -18,8 +18,8 @@ import pathlib
 
 import numpy as np
 
-from sandbox.compare import CompareConfig, compare
-from sandbox.statistics import mann_whitney
+from sandbox.studies.compare import CompareConfig, compare
+from sandbox.studies.statistics import mann_whitney
 
 VARIANTS = {
     "default": {},

@@ -51,8 +51,8 @@ def run_seed(seed: int, args, work: pathlib.Path) -> tuple[list[str], dict, path
         if same:
             return command, run, out
         raise SystemExit(f"{out} holds a run with other settings; choose another --work")
-    from sandbox.evolve import EvolveConfig, evolve
-    from sandbox.pde import PDEConfig
+    from sandbox.evolution.evolve import EvolveConfig, evolve
+    from sandbox.evolution.pde import PDEConfig
 
     config = EvolveConfig(pde=PDEConfig(population=args.population, generations=args.generations,
                                         crossover=args.crossover, mutation=args.mutation, seed=seed),
@@ -64,7 +64,7 @@ def watch(genome_path: pathlib.Path, args) -> dict:
     """Re-simulate one genome alone for --watch-steps: distances at 500 and at the end, and how far
     the torso moved over the last --moving-window steps."""
     from sandbox.genome import load_genome
-    from sandbox.rollout import rollout
+    from sandbox.sim.rollout import rollout
 
     torso = rollout(load_genome(genome_path), steps=args.watch_steps).trajectory.torso_pos[:, :2]
     return {"distance_500": float(np.linalg.norm(torso[500] - torso[0])),
@@ -92,7 +92,7 @@ def selection_key(member: dict) -> tuple:
 def recheck(genome: pathlib.Path, steps: int) -> dict:
     """What `sandbox rollout --genome G --json` prints: the champion re-simulated alone."""
     from sandbox.genome import load_genome
-    from sandbox.rollout import rollout
+    from sandbox.sim.rollout import rollout
 
     return rollout(load_genome(genome), steps=steps, record=False).summary()
 

@@ -8,7 +8,7 @@ hypervolume and best distance, per-seed values, generations, differentiated step
 
 The settings JSON fills `GuidedConfig` for guided, `NSGA2Config` for nsga2, and `CompareConfig`
 otherwise; the rest are `sandbox compare`'s defaults. A differentiated step costs 5.5 forward
-steps (fixed, so budgets do not depend on the machine). Cells run in-process (`run_cell`); nothing
+steps (fixed, so budgets do not depend on the machine). Cells run in-process (`run_compare_cell`); nothing
 is written.
 """
 
@@ -21,9 +21,9 @@ import time
 
 import numpy as np
 
-from sandbox.compare import CompareConfig, run_cell
-from sandbox.methods.guided import GuidedConfig
-from sandbox.methods.nsga2 import NSGA2Config
+from sandbox.studies.compare import CompareConfig, run_compare_cell
+from sandbox.evolution.methods.guided import GuidedConfig
+from sandbox.evolution.methods.nsga2 import NSGA2Config
 
 GRAD_COST = 5.5
 
@@ -42,7 +42,7 @@ def main(argv: list[str]) -> None:
     overrides = json.loads(argv[2]) if len(argv) > 2 else {}
     config = config_for(method, overrides)
     start = time.perf_counter()
-    cells = [run_cell(config, method, seed, GRAD_COST, threads=2) for seed in range(seeds)]
+    cells = [run_compare_cell(config, method, seed, GRAD_COST, threads=2) for seed in range(seeds)]
     print(json.dumps({
         "method": method, "overrides": overrides,
         "hv_median": float(np.median([c["hypervolume"] for c in cells])), "hv": [c["hypervolume"] for c in cells],

@@ -7,7 +7,7 @@ import pathlib
 import numpy as np
 import pandas as pd
 
-from sandbox.sweep.cells import PLACEMENT, run_cell
+from sandbox.studies.sweep.cells import PLACEMENT, run_sweep_cell
 
 TINY_TOML = """\
 seeds = 2
@@ -52,7 +52,7 @@ def die_on_three(x):
 def cell_failing_for_seed_1(cell, threads):
     if cell.seed == 1:
         raise RuntimeError(f"planted failure in {cell.name}")
-    return run_cell(cell, threads)
+    return run_sweep_cell(cell, threads)
 
 
 RATES = (0.0, 0.1, 0.2, 0.5, 1.0)  # the paper's crossover and mutation rates

@@ -2,9 +2,9 @@
 
 import numpy as np
 
-from sandbox.analysis import LIMB_NAMES, coordination, limb_correlations, strong_pairs, touchdowns
-from sandbox.rollout import rollout
-from sandbox.trajectory import Trajectory
+from sandbox.studies.analysis import LIMB_NAMES, coordination, limb_correlations, strong_pairs, touchdowns
+from sandbox.sim.rollout import rollout
+from sandbox.sim.trajectory import Trajectory
 
 
 def synthetic(joint_angle: np.ndarray, touch: np.ndarray) -> Trajectory:

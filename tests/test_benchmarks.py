@@ -2,7 +2,7 @@
 
 import json
 
-from sandbox import benchmarks
+from sandbox.studies import benchmarks
 
 
 def test_evolve_vs_random_gives_random_search_the_runs_own_budget(tmp_path, capsys):

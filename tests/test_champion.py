@@ -8,10 +8,10 @@ import pathlib
 import numpy as np
 import pytest
 
-from sandbox.config import SimConfig
+from sandbox.sim.config import SimConfig
 from sandbox.genome import load_genome
-from sandbox.morphology import DEFAULT_MJCF
-from sandbox.rollout import rollout
+from sandbox.sim.morphology import DEFAULT_MJCF
+from sandbox.sim.rollout import rollout
 
 ASSETS = pathlib.Path(__file__).resolve().parent.parent / "assets"
 

@@ -9,7 +9,7 @@ import pytest
 
 from sandbox import cli
 from sandbox.genome import Genomes, save_genome
-from sandbox.trajectory import Trajectory
+from sandbox.sim.trajectory import Trajectory
 
 
 def run_cli(*argv):
@@ -31,7 +31,7 @@ def test_rollout_json_and_trajectory_file(tmp_path, capsys):
 
 
 def test_rollout_of_a_genome_file_matches_the_library(tmp_path, capsys):
-    from sandbox.rollout import evaluate_genomes
+    from sandbox.sim.rollout import evaluate_genomes
 
     genomes = Genomes.random(np.random.default_rng(11), 1)
     path = tmp_path / "g.npz"
@@ -42,8 +42,8 @@ def test_rollout_of_a_genome_file_matches_the_library(tmp_path, capsys):
 
 
 def test_disabled_leg_reads_zero_and_goes_passive(tmp_path):
-    from sandbox.config import SimConfig
-    from sandbox.rollout import rollout
+    from sandbox.sim.config import SimConfig
+    from sandbox.sim.rollout import rollout
 
     result = rollout("sine", steps=120, sim=SimConfig(disabled_legs=("FR",)))
     q = result.trajectory.joint_angle

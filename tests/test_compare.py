@@ -5,8 +5,8 @@ import json
 import pytest
 
 from sandbox import cli
-from sandbox.compare import CompareConfig, compare
-from sandbox.finetune import FinetuneConfig
+from sandbox.studies.compare import CompareConfig, compare
+from sandbox.grad.finetune import FinetuneConfig
 
 TINY = CompareConfig(methods=("pde", "lamarckian", "baldwinian"), seeds=2, budget=2400, population=4, steps=20,
                      tune_count=1, every=1, finetune=FinetuneConfig(iterations=1, horizon=10, lr=0.02), grad_cost=4.0)
@@ -54,9 +54,9 @@ def test_bad_input_exits_non_zero_with_one_line(tmp_path, capsys):
 
 def test_a_new_method_is_one_class_and_one_registry_line(tmp_path, monkeypatch):
     """The proof that adding a method to `compare` needs nothing else: a toy 'mutate only' PDE."""
-    from sandbox import pde
-    from sandbox.methods import METHODS
-    from sandbox.methods.pde import PDE
+    from sandbox.evolution import pde
+    from sandbox.evolution.methods import METHODS
+    from sandbox.evolution.methods.pde import PDE
 
     class MutateOnly(PDE):  # crossover off: variation by mutation alone
         name = "mutate_only"

@@ -6,7 +6,7 @@ import math
 import subprocess
 import sys
 
-from sandbox import estimator_study
+from sandbox.studies import estimator_study
 
 
 def test_tiny_study_has_every_row_with_counted_costs_and_repeats_bit_for_bit():
@@ -20,7 +20,7 @@ def test_tiny_study_has_every_row_with_counted_costs_and_repeats_bit_for_bit():
         assert math.isclose(r["cost"], per_step * r["steps"])
         assert (r["alpha_median"] is not None) == (r["estimator"] == "alpha")
     assert estimator_study.study(config) == rows
-    table = estimator_study.markdown(rows, config)
+    table = estimator_study.estimator_markdown(rows, config)
     assert table.count("\n") == 2 + 2 * len(config.horizons)
 
 

@@ -5,10 +5,11 @@ simulator (free flight, where the tape is exact) they agree with it; costs are c
 import numpy as np
 import pytest
 
-from sandbox import estimators, gradients
-from sandbox.config import SimConfig
+from sandbox.grad import estimators
+from sandbox.grad import tape
+from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
-from sandbox.estimators import EstimatorConfig, estimate
+from sandbox.grad.estimators import EstimatorConfig, estimate
 from sandbox.genome import Genomes
 
 FREE = SimConfig(ground=False)
@@ -115,9 +116,9 @@ def test_costs_are_counted_in_creature_steps():
 
 @pytest.fixture(scope="module")
 def free_flight():
-    genome = gradients.small_weights(Genomes.random(np.random.default_rng(7), 1, hidden_max=4), 0.3)
+    genome = tape.small_weights(Genomes.random(np.random.default_rng(7), 1, hidden_max=4), 0.3)
     genome.rho[0] = [1, 1, 0, 1]
-    exact = gradients.distance_grad(genome, 20, FREE)  # free flight: the tape is exact (test_gradients)
+    exact = tape.distance_grad(genome, 20, FREE)  # free flight: the tape is exact (test_gradients)
     return genome, np.concatenate([exact.d_w_ih.ravel(), exact.d_w_ho.ravel()])
 
 

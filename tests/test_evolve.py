@@ -7,11 +7,13 @@ import os
 import numpy as np
 import pytest
 
-from sandbox import cli, evolve as evolve_module, pde
+from sandbox import cli
+from sandbox.evolution import evolve as evolve_module
+from sandbox.evolution import pde
 from sandbox.errors import UsageError
-from sandbox.evolve import EvolveConfig, evolve
+from sandbox.evolution.evolve import EvolveConfig, evolve
 from sandbox.genome import load_genome
-from sandbox.pareto import dominates, non_dominated
+from sandbox.evolution.pareto import dominates, non_dominated
 
 TINY = pde.PDEConfig(population=8, generations=5, seed=1)
 
@@ -129,9 +131,9 @@ def test_a_resume_with_other_settings_is_refused(tmp_path):
 
 
 def test_a_second_run_into_the_same_directory_fails_at_once(tmp_path):
-    from sandbox import io
+    from sandbox import files
 
-    with io.DirectoryLock(evolve_module.partial_dir(tmp_path / "run")):
+    with files.DirectoryLock(evolve_module.partial_dir(tmp_path / "run")):
         evaluator = FakeEvaluator()
         with pytest.raises(UsageError, match=f"in use by process {os.getpid()}"):
             evolve(TINY, evaluator, out_dir=tmp_path / "run")

@@ -5,11 +5,12 @@ import json
 import numpy as np
 import pytest
 
-from sandbox import cli, pde
-from sandbox.config import SimConfig
-from sandbox.evolve import EvolveConfig, evolve
+from sandbox import cli
+from sandbox.evolution import pde
+from sandbox.sim.config import SimConfig
+from sandbox.evolution.evolve import EvolveConfig, evolve
 from sandbox.genome import Genomes, load_genome
-from sandbox.rollout import evaluate_genomes
+from sandbox.sim.rollout import evaluate_genomes
 
 STEPS = 60  # 1 s of simulated time: enough for gaits to differ, a fraction of a second per batch
 # at this size the front beat the initial best for each of seeds 0..9 (checked when written)

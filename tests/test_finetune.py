@@ -5,12 +5,13 @@ import json
 import numpy as np
 import torch
 
-from sandbox import cli, gradients
-from sandbox.config import SimConfig
-from sandbox.finetune import FinetuneConfig, finetune, planned_cost
+from sandbox import cli
+from sandbox.grad import tape
+from sandbox.sim.config import SimConfig
+from sandbox.grad.finetune import FinetuneConfig, finetune, planned_cost
 from sandbox.genome import Genomes, load_genome, save_genome
-from sandbox.rollout import evaluate_genomes
-from sandbox.torch_rollout import TorchRollout
+from sandbox.sim.rollout import evaluate_genomes
+from sandbox.grad.torch_bridge import TorchRollout
 
 
 def random_genome(seed=3):
@@ -18,7 +19,7 @@ def random_genome(seed=3):
 
 
 def test_a_small_learning_rate_improves_the_short_horizon_distance_of_a_random_genome():
-    g = gradients.small_weights(random_genome(), 0.3)
+    g = tape.small_weights(random_genome(), 0.3)
     config = FinetuneConfig(iterations=5, horizon=None, steps=30, lr=0.01, clip=None, keep_best=False)
     result = finetune(g, config, SimConfig(ground=False))
     assert result.after[0] > result.before[0]
@@ -36,12 +37,12 @@ def test_switched_off_units_keep_their_weights():
 
 
 def test_torch_rollout_backward_matches_the_tape_gradient_scaled_by_grad_output():
-    g = gradients.small_weights(random_genome(5), 0.3)
+    g = tape.small_weights(random_genome(5), 0.3)
     module = TorchRollout(g.rho, steps=20, sim=SimConfig(ground=False))
     w_ih = torch.tensor(g.w_ih, requires_grad=True)
     w_ho = torch.tensor(g.w_ho, requires_grad=True)
     (3.0 * module(w_ih, w_ho).sum()).backward()
-    reference = gradients.distance_grad(g, steps=20, sim=SimConfig(ground=False))
+    reference = tape.distance_grad(g, steps=20, sim=SimConfig(ground=False))
     np.testing.assert_allclose(w_ih.grad.numpy(), 3.0 * reference.d_w_ih, rtol=1e-5, atol=1e-7)
     np.testing.assert_allclose(w_ho.grad.numpy(), 3.0 * reference.d_w_ho, rtol=1e-5, atol=1e-7)
 
@@ -74,8 +75,8 @@ def strict_json(text: str):
 
 def exploding_genomes():
     """Random genomes x 0.1 over 200 steps: #0 has a gradient norm of 1e20 (its float32 square
-    overflows), #1 a non-finite gradient (docs/gradients.md)."""
-    return gradients.small_weights(Genomes.random(np.random.default_rng(0), 6), 0.1)[[1, 4]]
+    overflows), #1 a non-finite gradient (docs/tape.md)."""
+    return tape.small_weights(Genomes.random(np.random.default_rng(0), 6), 0.1)[[1, 4]]
 
 
 def test_a_non_finite_gradient_stops_that_genomes_tuning_and_a_huge_finite_one_still_steps():
@@ -90,9 +91,9 @@ def test_a_non_finite_gradient_stops_that_genomes_tuning_and_a_huge_finite_one_s
 
 
 def test_finetune_takes_an_estimator_setting():
-    from sandbox.estimators import EstimatorConfig
+    from sandbox.grad.estimators import EstimatorConfig
 
-    g = gradients.small_weights(random_genome(), 0.3)
+    g = tape.small_weights(random_genome(), 0.3)
     config = FinetuneConfig(iterations=5, horizon=None, steps=30, lr=0.01, clip=None, keep_best=False,
                             estimator=EstimatorConfig("zeroth", samples=64, sigma=0.01), seed=1)
     result = finetune(g, config, SimConfig(ground=False))

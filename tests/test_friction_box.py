@@ -11,11 +11,11 @@ import math
 import numpy as np
 import pytest
 
-from sandbox import gradients
-from sandbox.config import SimConfig, add_sim_arguments, sim_config_from_args
+from sandbox.grad import tape
+from sandbox.sim.config import SimConfig, add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 from sandbox.genome import Genomes
-from sandbox.morphology import load_morphology
+from sandbox.sim.morphology import load_morphology
 from sandbox.sim.simulator import Controller, Simulator
 
 G = 9.81
@@ -127,9 +127,9 @@ def test_the_per_world_friction_scales_the_constant_limit():
 def test_box_gradients_agree_with_central_differences_on_smoothed_contact(mu):
     """The box's clamps keep the tape finite and, with softened contact, it agrees with central
     differences as well as the cone does (a cone at the same settings: relative error 0.11-0.14)."""
-    genome = gradients.small_weights(Genomes.random(np.random.default_rng(1), 1, 15), 0.1)
+    genome = tape.small_weights(Genomes.random(np.random.default_rng(1), 1, 15), 0.1)
     cfg = SimConfig(friction_model="box", friction=mu, contact_smoothing=0.01)
-    check = gradients.check_grad(genome, steps=30, sim=cfg, entries=8)
+    check = tape.check_grad(genome, steps=30, sim=cfg, entries=8)
     assert np.isfinite(check["relative_error"]) and check["relative_error"] < 0.2 and check["cosine"] > 0.99
 
 

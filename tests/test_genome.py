@@ -5,7 +5,7 @@ import pytest
 
 from sandbox.errors import UsageError
 from sandbox.genome import Genomes, acting_weights, load_genome, save_genome
-from sandbox.rollout import evaluate_genomes, rollout
+from sandbox.sim.rollout import evaluate_genomes, rollout
 
 STEPS = 120
 

@@ -5,9 +5,10 @@ import numpy as np
 import pytest
 import warp as wp
 
-from sandbox import gradients, pde
-from sandbox.config import SimConfig
-from sandbox.evolve import EvolveConfig, evolve
+from sandbox.grad import tape
+from sandbox.evolution import pde
+from sandbox.sim.config import SimConfig
+from sandbox.evolution.evolve import EvolveConfig, evolve
 from sandbox.genome import load_genome
 from sandbox.sim.control import logistic
 
@@ -52,7 +53,7 @@ def test_logistic_adjoint_is_finite_where_exp_overflows_and_bitwise_warps_elsewh
 def test_champion_gradient_is_finite_over_every_horizon_and_window():
     champion = load_genome("assets/champion.npz")
     for steps, horizon in CASES:
-        result = gradients.distance_grad(champion, steps, SimConfig(), horizon)
+        result = tape.distance_grad(champion, steps, SimConfig(), horizon)
         assert result.finite.all(), (steps, horizon)
 
 
@@ -70,17 +71,17 @@ def test_front_gradients_are_finite_or_overflow_never_undefined(paper_fronts):
     causes = []
     for front in paper_fronts:
         for steps, horizon in CASES:
-            result = gradients.distance_grad(front, steps, SimConfig(), horizon)
+            result = tape.distance_grad(front, steps, SimConfig(), horizon)
             if steps <= 100:
                 assert result.finite.all(), (steps, horizon)
             for k in np.flatnonzero(~result.finite):
-                causes += [row["cause"] for row in gradients.non_finite_origin(front[k], steps, SimConfig(), horizon)]
-    assert causes and set(causes) == {"overflow"}  # seed 0's one-unit member explodes (docs/gradients.md)
+                causes += [row["cause"] for row in tape.non_finite_origin(front[k], steps, SimConfig(), horizon)]
+    assert causes and set(causes) == {"overflow"}  # seed 0's one-unit member explodes (docs/tape.md)
 
 
 def test_forward_objective_is_bitwise_the_taped_distance():
     champion = load_genome("assets/champion.npz")
     for steps, horizon in [(120, None), (500, 50)]:
-        value, cost = gradients.objective(champion, steps, SimConfig(), horizon)
-        assert np.array_equal(value, gradients.distance_grad(champion, steps, SimConfig(), horizon).distance)
+        value, cost = tape.objective(champion, steps, SimConfig(), horizon)
+        assert np.array_equal(value, tape.distance_grad(champion, steps, SimConfig(), horizon).distance)
         assert cost == steps

@@ -79,7 +79,7 @@ def test_the_wheel_holds_every_module_and_every_asset(wheel):
 
 def test_a_plain_install_runs_rollout_and_evolve_from_an_empty_directory(venv, tmp_path):
     source = run_in_empty_dir(venv, tmp_path, venv / "bin" / "python", "-c",
-                              "from sandbox.morphology import load_morphology; print(load_morphology().source)")
+                              "from sandbox.sim.morphology import load_morphology; print(load_morphology().source)")
     assert source.returncode == 0, source.stderr
     mjcf = pathlib.Path(source.stdout.strip())
     assert mjcf.is_relative_to(venv) and "site-packages" in mjcf.parts and not mjcf.is_relative_to(ROOT)
@@ -148,7 +148,7 @@ def test_the_cuda_filter_drops_only_the_missing_driver_line(capfd):
 def test_the_kernel_cache_is_cold_when_empty_and_warm_after_a_rollout(tmp_path):
     import warp as wp
 
-    from sandbox.rollout import rollout
+    from sandbox.sim.rollout import rollout
 
     module = wp.get_module("sandbox.sim.kernel")
     rollout("zero", steps=2)
@@ -167,7 +167,7 @@ def test_a_cold_cache_announces_the_compile_once_and_nothing_about_cuda(tmp_path
 
 
 def test_a_command_on_a_warm_cache_prints_nothing_on_stderr():
-    from sandbox.rollout import rollout
+    from sandbox.sim.rollout import rollout
 
     rollout("zero", steps=2)  # warms the cache in this process's cache directory
     warm = subprocess.run([sys.executable, "-m", "sandbox.cli", "rollout", "--steps", "5", "--json"], cwd=ROOT,

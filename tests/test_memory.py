@@ -2,9 +2,9 @@
 
 import pytest
 
-from sandbox.config import SimConfig
+from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
-from sandbox.memory import GIB, _array_bytes, check_fits, simulator_bytes
+from sandbox.sim.memory import GIB, _array_bytes, check_fits, simulator_bytes
 
 
 @pytest.mark.parametrize("differentiable, record", [(True, False), (False, True), (False, False)])

@@ -6,15 +6,15 @@ import types
 import numpy as np
 import pytest
 
-from sandbox import pde
-from sandbox.driver import Evaluator, run
+from sandbox.evolution import pde
+from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
-from sandbox.estimators import EstimatorConfig
-from sandbox.finetune import FinetuneConfig, planned_cost
-from sandbox.methods import METHODS, Baldwinian, Lamarckian, RandomSearch
-from sandbox.methods.pde import PDE
-from sandbox.methods.tuning import TuningConfig
-from sandbox.termination import AnyOf, CreatureStepBudget, MaxGenerations
+from sandbox.grad.estimators import EstimatorConfig
+from sandbox.grad.finetune import FinetuneConfig, planned_cost
+from sandbox.evolution.methods import METHODS, Baldwinian, Lamarckian, RandomSearch
+from sandbox.evolution.methods.pde import PDE
+from sandbox.evolution.methods.tuning import TuningConfig
+from sandbox.evolution.termination import AnyOf, CreatureStepBudget, MaxGenerations
 
 STEPS = 30
 TUNE = FinetuneConfig(iterations=2, horizon=15, lr=0.05, keep_best=False)
@@ -135,7 +135,7 @@ def test_a_run_resumed_from_any_checkpoint_ends_bitwise_the_same():
 
 
 def test_estimator_variants_tune_with_their_estimator_and_pay_its_cost():
-    from sandbox.methods import METHODS
+    from sandbox.evolution.methods import METHODS
 
     settings = types.SimpleNamespace(population=4, crossover=0.2, mutation=0.1, tune_count=1, every=1,
                                      finetune=dataclasses.replace(TUNE, iterations=1))

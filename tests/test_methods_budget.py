@@ -5,13 +5,13 @@ import json
 
 import pytest
 
-from sandbox.compare import CompareConfig, compare
-from sandbox.driver import Evaluator, run
-from sandbox.finetune import FinetuneConfig
-from sandbox.methods import method_class
-from sandbox.methods.guided import GuidedConfig
+from sandbox.studies.compare import CompareConfig, compare
+from sandbox.evolution.driver import Evaluator, run
+from sandbox.grad.finetune import FinetuneConfig
+from sandbox.evolution.methods import method_class
+from sandbox.evolution.methods.guided import GuidedConfig
 from sandbox.sim.simulator import Simulator
-from sandbox.termination import CreatureStepBudget
+from sandbox.evolution.termination import CreatureStepBudget
 
 NEW = ("guided", "gradients_early", "nsga2")
 GRAD_COST = 4.0

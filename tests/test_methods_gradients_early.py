@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from sandbox import pde
-from sandbox.compare import CompareConfig
-from sandbox.driver import Evaluator, run
+from sandbox.evolution import pde
+from sandbox.studies.compare import CompareConfig
+from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
-from sandbox.finetune import FinetuneConfig
-from sandbox.methods import GradientsEarly, Lamarckian
-from sandbox.methods.pde import PDE
-from sandbox.methods.tuning import TuningConfig
-from sandbox.termination import MaxGenerations
+from sandbox.grad.finetune import FinetuneConfig
+from sandbox.evolution.methods import GradientsEarly, Lamarckian
+from sandbox.evolution.methods.pde import PDE
+from sandbox.evolution.methods.tuning import TuningConfig
+from sandbox.evolution.termination import MaxGenerations
 
 TUNING = TuningConfig(tune_count=1, every=1, finetune=FinetuneConfig(iterations=1, horizon=10, lr=0.05))
 EVALUATOR = Evaluator(steps=20)

@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-from sandbox import pde
-from sandbox.driver import Evaluator, run
+from sandbox.evolution import pde
+from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
-from sandbox.methods.guided import (Guided, GuidedConfig, GuidedState, active_mask, flat_weights, guided_noise,
+from sandbox.evolution.methods.guided import (Guided, GuidedConfig, GuidedState, active_mask, flat_weights, guided_noise,
                                     orthonormal_basis)
-from sandbox.termination import MaxGenerations
+from sandbox.evolution.termination import MaxGenerations
 
 N = 13 * 15 + 16 * 8  # weights of a 15-unit genome
 

@@ -5,13 +5,13 @@ import pickle
 import numpy as np
 import pytest
 
-from sandbox import pde
-from sandbox.driver import Evaluator, run
+from sandbox.evolution import pde
+from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
 from sandbox.genome import Genomes
-from sandbox.methods.nsga2 import NSGA2, NSGA2Config, decode, encode, initial_variables
-from sandbox.pareto import non_dominated
-from sandbox.termination import MaxGenerations
+from sandbox.evolution.methods.nsga2 import NSGA2, NSGA2Config, decode, encode, initial_variables
+from sandbox.evolution.pareto import non_dominated
+from sandbox.evolution.termination import MaxGenerations
 
 
 def walk(X):

@@ -4,7 +4,7 @@ file promises its MuJoCo users."""
 import mujoco
 import numpy as np
 
-from sandbox.morphology import ASSETS_DIR, BODY_NAMES, LEG_NAMES, load_morphology
+from sandbox.sim.morphology import ASSETS_DIR, BODY_NAMES, LEG_NAMES, load_morphology
 
 
 def test_mujoco_loads_the_same_creature_our_reader_does():

@@ -10,8 +10,8 @@ import shutil
 import pytest
 
 from sandbox.cli import main
-from sandbox.paper import QUICK, claims, markdown
-from sandbox.paper.report import figure_names
+from sandbox.studies.paper import QUICK, claims, markdown
+from sandbox.studies.paper.report import figure_names
 
 STAGES = ("seeds", "typical", "champion", "robustness/typical", "robustness/champion")
 
@@ -112,8 +112,8 @@ def test_a_directory_of_other_settings_or_a_non_sweep_is_refused(quick, tmp_path
 def test_the_runs_are_checked_against_the_sweeps_cells_of_the_same_settings_and_seed():
     import pandas as pd
 
-    from sandbox.paper import PaperConfig
-    from sandbox.paper.report import same_runs_in_sweep
+    from sandbox.studies.paper import PaperConfig
+    from sandbox.studies.paper.report import same_runs_in_sweep
 
     config = PaperConfig(seeds=3)
     runs = {s: {"history": [{"best_distance": 1.0 + s}]} for s in range(3)}

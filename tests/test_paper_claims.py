@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from sandbox.paper import claims
+from sandbox.studies.paper import claims
 
 
 def world(distance=20.0, straightness=0.6, curvature=0.05, turn_deg=180.0, second_half=0.6, height_std=0.1,

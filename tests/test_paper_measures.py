@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from sandbox.paper import measures
+from sandbox.studies.paper import measures
 
 
 def path_from_xy(xy, z=None) -> np.ndarray:

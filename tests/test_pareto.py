@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sandbox.pareto import dominance_matrix, dominates, hypervolume_2d, non_dominated, pde_survivors
+from sandbox.evolution.pareto import dominance_matrix, dominates, hypervolume_2d, non_dominated, pde_survivors
 
 
 def brute_non_dominated(F):

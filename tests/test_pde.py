@@ -5,7 +5,7 @@ import itertools
 import numpy as np
 import pytest
 
-from sandbox import pde
+from sandbox.evolution import pde
 from sandbox.errors import UsageError
 
 NAMES = ("w_ih", "w_ho", "rho")

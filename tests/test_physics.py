@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from sandbox.config import SimConfig
-from sandbox.morphology import load_morphology
-from sandbox.rollout import rollout
+from sandbox.sim.config import SimConfig
+from sandbox.sim.morphology import load_morphology
+from sandbox.sim.rollout import rollout
 from sandbox.sim.reference import quat_to_matrix, spatial_momentum
 from sandbox.sim.simulator import Controller, Simulator
 

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from sandbox import cli
-from sandbox.config import SimConfig
+from sandbox.sim.config import SimConfig
 from sandbox.genome import load_genome
-from sandbox.robustness import PAPER_CONDITIONS, Condition, path_measures, robustness
-from sandbox.rollout import rollout
+from sandbox.studies.robustness import PAPER_CONDITIONS, Condition, path_measures, robustness
+from sandbox.sim.rollout import rollout
 from sandbox.sim.model import mass_scale_factors
 
 CHAMPION = "assets/champion.npz"

@@ -8,10 +8,10 @@ import json
 import numpy as np
 import pytest
 
-from sandbox import sensitivity
-from sandbox.config import SimConfig
+from sandbox.studies import sensitivity
+from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
-from sandbox.robustness import PAPER_CONDITIONS
+from sandbox.studies.robustness import PAPER_CONDITIONS
 from sandbox.sim.model import build_model
 from sandbox.sim.simulator import Controller, Simulator
 
@@ -75,7 +75,7 @@ def test_a_second_run_resumes_from_the_cells_and_other_settings_are_refused(tiny
     def no_simulation(*args):
         raise AssertionError("a written cell was run again")
 
-    monkeypatch.setattr(sensitivity, "run_cell", no_simulation)
+    monkeypatch.setattr(sensitivity, "run_sensitivity_cell", no_simulation)
     again = sensitivity.run_study(out, sensitivity.TINY, threads=1)
     assert again["rows"] == summary["rows"]
     with pytest.raises(UsageError, match="other settings"):

@@ -10,9 +10,9 @@ reads contact and to -v_max otherwise.
 import numpy as np
 import pytest
 
-from sandbox.config import SimConfig
+from sandbox.sim.config import SimConfig
 from sandbox.genome import INPUT_COUNT, OUTPUT_COUNT, Genomes
-from sandbox.morphology import BODY_NAMES, LEG_NAMES
+from sandbox.sim.morphology import BODY_NAMES, LEG_NAMES
 
 HEIGHTS = np.linspace(-1.0, 1.5, 26)  # [m] added to the standing torso height
 TILT = 0.35  # [rad] about a horizontal diagonal, lowering one foot

@@ -3,7 +3,7 @@
 import numpy as np
 import warp as wp
 
-from sandbox.config import SimConfig
+from sandbox.sim.config import SimConfig
 from sandbox.genome import Genomes
 from sandbox.sim.simulator import Controller, Simulator
 

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import warp as wp
 
-from sandbox.config import SimConfig
+from sandbox.sim.config import SimConfig
 from sandbox.genome import Genomes
 from sandbox.sim.simulator import Controller, RolloutCancelled, Simulator, _run_in_threads
 
@@ -113,7 +113,7 @@ def test_a_failing_thread_stops_the_others_and_its_error_reaches_the_caller():
 INTERRUPTIBLE = """
 import sys
 from sandbox.cli import main
-from sandbox.rollout import rollout
+from sandbox.sim.rollout import rollout
 rollout("sine", steps=2, record=False)
 print("ready", flush=True)
 sys.exit(main(sys.argv[1:]))

@@ -2,7 +2,7 @@
 
 import pytest
 
-from sandbox.statistics import holm, mann_whitney, spread
+from sandbox.studies.statistics import holm, mann_whitney, quartiles
 
 
 def test_holm_multiplies_the_kth_smallest_by_m_minus_k_and_keeps_order():
@@ -19,5 +19,5 @@ def test_rank_biserial_effect_is_plus_one_when_every_a_beats_every_b():
 
 
 def test_spread_gives_numpy_quartiles():
-    s = spread([1, 2, 3, 4])
+    s = quartiles([1, 2, 3, 4])
     assert (s["q1"], s["median"], s["q3"]) == (1.75, 2.5, 3.25) and s["values"] == [1.0, 2.0, 3.0, 4.0]

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from sandbox.sweep import claims
+from sandbox.studies.sweep import claims
 
 from sweep_helpers import paper_like_quality, paper_like_spread, synthetic_table
 

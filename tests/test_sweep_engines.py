@@ -6,8 +6,8 @@ import os
 import pytest
 
 from sandbox.errors import UsageError
-from sandbox.sweep.engines import Task, execute, make_engine
-from sandbox.sweep.engines.local import LocalEngine
+from sandbox.studies.sweep.engines import Task, execute, make_engine
+from sandbox.studies.sweep.engines.local import LocalEngine
 
 import sweep_helpers
 

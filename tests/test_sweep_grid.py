@@ -7,7 +7,7 @@ import pytest
 
 from sandbox import cli
 from sandbox.errors import UsageError
-from sandbox.sweep.grid import evolve_config, grid_from_canonical, load_grid, parse_grid
+from sandbox.studies.sweep.grid import evolve_config, grid_from_canonical, load_grid, parse_grid
 
 from sweep_helpers import TINY_TOML, write_grid
 

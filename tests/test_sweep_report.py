@@ -3,7 +3,7 @@
 import numpy as np
 import pandas as pd
 
-from sandbox.sweep import cells, report
+from sandbox.studies.sweep import cells, report
 
 from sweep_helpers import paper_like_quality, paper_like_spread, synthetic_table
 

@@ -13,8 +13,8 @@ import pandas as pd
 import pytest
 
 from sandbox import cli
-from sandbox.sweep import load_grid, make_engine, run_sweep
-from sandbox.sweep.report import FIGURES
+from sandbox.studies.sweep import load_grid, make_engine, run_sweep
+from sandbox.studies.sweep.report import FIGURES
 
 from sweep_helpers import cell_failing_for_seed_1, results_table, write_grid
 

@@ -3,8 +3,8 @@
 import pytest
 
 from sandbox.errors import UsageError
-from sandbox.methods import Cost
-from sandbox.termination import AnyOf, CreatureStepBudget, MaxGenerations, Progress
+from sandbox.evolution.methods import Cost
+from sandbox.evolution.termination import AnyOf, CreatureStepBudget, MaxGenerations, Progress
 
 
 def progress(generation, forward=0, differentiated=0, next_forward=100, next_differentiated=0):

@@ -14,8 +14,8 @@ import pytest
 
 from sandbox import cli
 from sandbox.genome import Genomes, save_genome
-from sandbox.morphology import BODY_NAMES, LEG_NAMES
-from sandbox.trajectory import Trajectory
+from sandbox.sim.morphology import BODY_NAMES, LEG_NAMES
+from sandbox.sim.trajectory import Trajectory
 from sandbox.viewer import html
 
 STEPS = 40

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from sandbox.morphology import BODY_NAMES, LEG_NAMES, load_morphology
+from sandbox.sim.morphology import BODY_NAMES, LEG_NAMES, load_morphology
 from sandbox.viewer import animation, html, meshes, scene
 from sandbox.viewer.synthetic import scripted_trot
 

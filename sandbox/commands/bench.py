@@ -2,16 +2,16 @@
 
 Throughput is reported as creature-seconds per wall second (simulated seconds of one creature per
 second of wall time) and creature control steps per second, for a population of random genomes
-(seed 0); `sandbox.timing` measures, this command prints.
+(seed 0); `sandbox.grad.timing` measures, this command prints.
 """
 
 from __future__ import annotations
 
 import resource
 
-from sandbox.config import add_sim_arguments, sim_config_from_args
+from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
-from sandbox.timing import bench_forward, bench_gradient
+from sandbox.grad.timing import bench_forward, bench_gradient
 
 
 def add_arguments(parser) -> None:
@@ -35,11 +35,11 @@ def run(args) -> int:
     if args.grad:
         report["grad"] = bench_gradient(sim_cfg, args.steps, args.repeats)
     report["peak_rss_megabytes"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    from sandbox import io
+    from sandbox import files
 
-    report["versions"] = io.versions()
+    report["versions"] = files.versions()
     if args.json:
-        print(io.to_json(report))
+        print(files.to_json(report))
     else:
         print(f"population {args.population}, {args.steps} steps, {args.threads} thread(s): "
               f"{report['creature_seconds_per_second']:.0f} creature-s/s, "

@@ -12,8 +12,8 @@ from sandbox.errors import UsageError
 
 
 def add_arguments(parser) -> None:
-    from sandbox.compare import CompareConfig
-    from sandbox.methods import METHODS
+    from sandbox.studies.compare import CompareConfig
+    from sandbox.evolution.methods import METHODS
 
     d = CompareConfig()
     ft = d.finetune
@@ -61,7 +61,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--grad-cost", type=float, default=d.grad_cost,
                         help="cost of a differentiated step in forward steps (default: measure once per DIR)")
     parser.add_argument("--threads", type=int, default=1, help="simulator threads per cell (default 1)")
-    where = parser.add_argument_group("where the cells run (sandbox.sweep.engines, as for sandbox sweep)")
+    where = parser.add_argument_group("where the cells run (sandbox.studies.sweep.engines, as for sandbox sweep)")
     where.add_argument("--engine", choices=("serial", "local", "ray"), default="serial",
                        help="serial: one cell after another in this process (default); local: a process per "
                             "core; ray: a Ray cluster (see docs/sweep.md)")
@@ -74,7 +74,7 @@ def add_arguments(parser) -> None:
 def config_from_args(args):
     import dataclasses
 
-    from sandbox.compare import CompareConfig
+    from sandbox.studies.compare import CompareConfig
 
     methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
     if args.threads < 1 or args.horizon < 0 or args.clip < 0:
@@ -93,14 +93,14 @@ def config_from_args(args):
 
 
 def run(args) -> int:
-    from sandbox import io
+    from sandbox import files
     from sandbox.commands.progress import Progress
-    from sandbox.compare import CellsFailed, compare, markdown
+    from sandbox.studies.compare import CellsFailed, compare, compare_markdown
 
     config = config_from_args(args)
     engine = None
     if args.engine != "serial":
-        from sandbox.sweep.engines import make_engine
+        from sandbox.studies.sweep.engines import make_engine
 
         engine = make_engine(args.engine, args.workers, args.threads, args.address)
     elif args.workers is not None or args.address is not None:
@@ -119,7 +119,7 @@ def run(args) -> int:
         except CellsFailed as exc:
             print(f"sandbox: {exc}", file=sys.stderr)
             return 1
-    print(io.to_json(summary) if args.json else markdown(summary), end="\n" if args.json else "")
+    print(files.to_json(summary) if args.json else compare_markdown(summary), end="\n" if args.json else "")
     print(f"wrote {args.out}: compare.md, compare.json, cells/, hypervolume_vs_budget.png, final_metrics.png",
           file=sys.stderr)
     return 0

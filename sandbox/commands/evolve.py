@@ -2,7 +2,7 @@
 
 Progress on stderr (generation, simulations done, best distance, front size); stdout gets a short
 table of the final front, or with `--json` the run's summary. Run again after an interruption to
-continue it (`sandbox.evolve`). Defaults come from `PDEConfig` and `EvolveConfig`.
+continue it (`sandbox.evolution.evolve`). Defaults come from `PDEConfig` and `EvolveConfig`.
 """
 
 from __future__ import annotations
@@ -10,15 +10,15 @@ from __future__ import annotations
 import argparse
 import sys
 
-from sandbox import pde
-from sandbox.config import add_sim_arguments, sim_config_from_args
-from sandbox.pareto import DUPLICATES, FILLS
+from sandbox.evolution import pde
+from sandbox.sim.config import add_sim_arguments, sim_config_from_args
+from sandbox.evolution.pareto import DUPLICATES, FILLS
 
 PDE = pde.PDEConfig()  # the defaults
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from sandbox.evolve import EvolveConfig
+    from sandbox.evolution.evolve import EvolveConfig
 
     run = EvolveConfig()
     paper = parser.add_argument_group("the paper's settings")
@@ -38,7 +38,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                        help=f"control steps per rollout (default {run.steps})")
     paper.add_argument("--seed", metavar="N", type=int, default=PDE.seed,
                        help=f"seed of every random draw (default {PDE.seed})")
-    choices = parser.add_argument_group("choices where the paper is ambiguous (see sandbox/pde.py)")
+    choices = parser.add_argument_group("choices where the paper is ambiguous (see sandbox/evolution/pde.py)")
     choices.add_argument("--step", choices=pde.STEPS, default=PDE.step,
                          help=f"draw the N(0,1) crossover ratio per unit, child or weight (default {PDE.step})")
     choices.add_argument("--force", choices=pde.FORCES, default=PDE.force,
@@ -60,7 +60,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def config_from_args(args: argparse.Namespace):
-    from sandbox.evolve import EvolveConfig
+    from sandbox.evolution.evolve import EvolveConfig
 
     return EvolveConfig(
         pde=pde.PDEConfig(population=args.population, generations=args.generations, crossover=args.crossover,
@@ -72,9 +72,9 @@ def config_from_args(args: argparse.Namespace):
 
 
 def run(args: argparse.Namespace) -> int:
-    from sandbox import io
+    from sandbox import files
     from sandbox.commands.progress import Progress
-    from sandbox.evolve import evolve, summary
+    from sandbox.evolution.evolve import evolve, summary
 
     config = config_from_args(args)
     with Progress(config.pde.generations, "evolve", unit="gen") as bar:
@@ -86,7 +86,7 @@ def run(args: argparse.Namespace) -> int:
         result = evolve(config, progress=progress, out_dir=args.out)
     run = result.run
     if args.json:
-        print(io.to_json({**summary(run), "out": str(result.out_dir)}))
+        print(files.to_json({**summary(run), "out": str(result.out_dir)}))
     else:
         print("hidden_units  distance [m]  genome")
         for member in run["front"]:

@@ -14,7 +14,7 @@ import pathlib
 import numpy as np
 
 from sandbox.commands.grad import NULL_MEANS, add_estimator_arguments, estimator_from_args
-from sandbox.config import add_sim_arguments, sim_config_from_args
+from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 
 
@@ -39,9 +39,9 @@ def add_arguments(parser) -> None:
 
 def tape_bytes(sim, steps: int, horizon: int | None) -> int:
     """Memory of one genome's fine-tuning simulators: the forward run to the last window start and
-    the tape of every window (see `sandbox.gradients.GradientSimulator`)."""
-    from sandbox.gradients import window_starts
-    from sandbox.memory import simulator_bytes
+    the tape of every window (see `sandbox.grad.tape.GradientSimulator`)."""
+    from sandbox.grad.tape import window_starts
+    from sandbox.sim.memory import simulator_bytes
 
     starts = window_starts(steps, horizon)
     window = steps if len(starts) == 1 else horizon
@@ -51,11 +51,11 @@ def tape_bytes(sim, steps: int, horizon: int | None) -> int:
 
 def run(args) -> int:
     from sandbox.commands.output import make_place, output_file
-    from sandbox.finetune import FinetuneConfig, finetune
+    from sandbox.grad.finetune import FinetuneConfig, finetune
     from sandbox.genome import load_genome, save_genome
-    from sandbox.io import to_json, versions
-    from sandbox.memory import check_fits
-    from sandbox.rollout import check_steps
+    from sandbox.files import to_json, versions
+    from sandbox.sim.memory import check_fits
+    from sandbox.sim.rollout import check_steps
 
     out = output_file(args.out, "--out", ".npz")
     if args.horizon < 0 or args.clip < 0:

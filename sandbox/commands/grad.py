@@ -3,7 +3,7 @@
 The distance is exactly what `sandbox rollout --genome G --steps N` reports with the same options
 (smoothed contact included, if --contact-smoothing is set; the JSON says so). With --check, the
 tape gradient is compared with central finite differences of ordinary rollouts on a few weights.
-With --estimator other than pathwise, the gradient is that estimator's (`sandbox.estimators`) and
+With --estimator other than pathwise, the gradient is that estimator's (`sandbox.grad.estimators`) and
 the JSON adds its cost and diagnostics.
 """
 
@@ -13,7 +13,7 @@ import dataclasses
 
 import numpy as np
 
-from sandbox.config import add_sim_arguments, sim_config_from_args
+from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 
 EPS_RANGE = (1e-6, 1.0)  # finite-difference steps on O(1) float32 weights
@@ -24,7 +24,7 @@ GRAD_COST = 5.49  # (forward + backward) / forward of a creature-step, as `sandb
 
 
 def add_estimator_arguments(parser) -> None:
-    from sandbox.estimators import KINDS, EstimatorConfig
+    from sandbox.grad.estimators import KINDS, EstimatorConfig
 
     default = EstimatorConfig()
     parser.add_argument("--estimator", choices=KINDS, default=default.kind,
@@ -39,7 +39,7 @@ def add_estimator_arguments(parser) -> None:
 
 
 def estimator_from_args(args):
-    from sandbox.estimators import EstimatorConfig
+    from sandbox.grad.estimators import EstimatorConfig
 
     return EstimatorConfig(args.estimator, args.samples, args.sigma, args.bias_tolerance)
 
@@ -59,11 +59,12 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from sandbox import estimators, gradients
+    from sandbox.grad import estimators
+    from sandbox.grad import tape
     from sandbox.genome import load_genome
-    from sandbox.io import to_json, versions
-    from sandbox.memory import check_fits, simulator_bytes
-    from sandbox.rollout import check_steps, evaluate_genomes
+    from sandbox.files import to_json, versions
+    from sandbox.sim.memory import check_fits, simulator_bytes
+    from sandbox.sim.rollout import check_steps, evaluate_genomes
 
     steps = check_steps(args.steps)
     if args.check < 0:
@@ -91,7 +92,7 @@ def run(args) -> int:
         "versions": versions(),
     }
     if args.check:
-        report["check"] = gradients.check_grad(genome, steps, sim, entries=args.check, eps=args.eps)
+        report["check"] = tape.check_grad(genome, steps, sim, entries=args.check, eps=args.eps)
     if args.json:
         print(to_json(report))
         return 0

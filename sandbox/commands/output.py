@@ -8,7 +8,7 @@ import pathlib
 import sys
 
 from sandbox.errors import UsageError
-from sandbox.io import check_output_file
+from sandbox.files import check_output_file
 
 
 def output_file(path: str, option: str, suffix: str) -> pathlib.Path:

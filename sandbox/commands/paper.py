@@ -40,8 +40,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     import dataclasses
 
-    from sandbox.paper import QUICK, PaperConfig, run_paper
-    from sandbox.sweep import make_engine
+    from sandbox.studies.paper import QUICK, PaperConfig, run_paper
+    from sandbox.studies.sweep import make_engine
 
     config = QUICK if args.quick else PaperConfig()
     if args.seeds is not None:

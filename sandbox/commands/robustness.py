@@ -7,7 +7,7 @@ import hashlib
 import json
 import pathlib
 
-from sandbox.config import add_sim_arguments, sim_config_from_args
+from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 
 RECORD_COPIES = 4  # the device records, their float64 host copies and the torso paths
@@ -26,11 +26,11 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     from sandbox.commands.output import wrote
     from sandbox.genome import load_genome
-    from sandbox.io import check_output_dir
-    from sandbox.memory import check_fits, simulator_bytes
-    from sandbox.robustness import PAPER_CONDITIONS, markdown, robustness, write_results
-    from sandbox.io import versions
-    from sandbox.rollout import check_steps
+    from sandbox.files import check_output_dir
+    from sandbox.sim.memory import check_fits, simulator_bytes
+    from sandbox.studies.robustness import PAPER_CONDITIONS, robustness, robustness_markdown, write_results
+    from sandbox.files import versions
+    from sandbox.sim.rollout import check_steps
 
     if args.threads < 1:
         raise UsageError(f"--threads must be at least 1, got {args.threads}")
@@ -53,7 +53,7 @@ def run(args) -> int:
     if args.json:
         print(json.dumps({**record, "rows": result.rows}, indent=2, sort_keys=True))
     else:
-        print(markdown(result), end="")
+        print(robustness_markdown(result), end="")
     if args.out is not None:
         wrote(f"wrote {args.out}/ (robustness.json, robustness.md, paths.npz, paths.png); "
               f"the table: {pathlib.Path(args.out) / 'robustness.md'}", args.json)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import json
 
-from sandbox.config import add_sim_arguments, sim_config_from_args
-from sandbox.rollout import GAITS
+from sandbox.sim.config import add_sim_arguments, sim_config_from_args
+from sandbox.sim.rollout import GAITS
 
 RECORD_COPIES = 4  # the device records, their float64 host copies and the trajectory's slices
 
@@ -24,8 +24,8 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     from sandbox.commands.output import make_place, output_file, wrote
     from sandbox.genome import load_genome
-    from sandbox.memory import check_fits, simulator_bytes
-    from sandbox.rollout import check_steps, rollout
+    from sandbox.sim.memory import check_fits, simulator_bytes
+    from sandbox.sim.rollout import check_steps, rollout
 
     out = output_file(args.out, "--out", ".npz") if args.out is not None else None
     steps = check_steps(args.steps)

@@ -35,7 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sandbox.sweep import load_grid, make_engine, run_sweep
+    from sandbox.studies.sweep import load_grid, make_engine, run_sweep
 
     if args.report is not None:
         return _report(pathlib.Path(args.report), args)
@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _report(out_dir: pathlib.Path, args) -> int:
-    from sandbox.sweep.driver import report_sweep
+    from sandbox.studies.sweep.driver import report_sweep
 
     if args.out is not None:
         raise UsageError("--report DIR takes no --out")

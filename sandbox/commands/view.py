@@ -20,7 +20,7 @@ import pathlib
 import numpy as np
 
 from sandbox.errors import UsageError
-from sandbox.trajectory import FIELDS, Trajectory
+from sandbox.sim.trajectory import FIELDS, Trajectory
 
 DEFAULT_STEPS = 500
 # Peak memory of building a one-creature page, measured with tracemalloc at 500 and 2000 steps:
@@ -31,7 +31,7 @@ PAGE_BUILD_BYTES_PER_SAMPLE = 2_000
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    from sandbox.config import add_sim_arguments
+    from sandbox.sim.config import add_sim_arguments
 
     parser.add_argument("source", metavar="GENOME.npz|RUN_DIR|TRAJ.npz", help="what to replay")
     parser.add_argument("--member", type=int, default=None, metavar="K",
@@ -76,7 +76,7 @@ def front_member(run_dir: pathlib.Path, member: int) -> tuple[pathlib.Path, dict
 
 def _run_sim_base(config: dict):
     """The run's own simulator settings, if `run.json` records them under config["sim"]."""
-    from sandbox.config import SimConfig
+    from sandbox.sim.config import SimConfig
 
     sim = config.get("sim") if isinstance(config, dict) else None
     return SimConfig.from_dict(sim) if isinstance(sim, dict) else None
@@ -88,12 +88,12 @@ class Replay:
 
     genome: object  # sandbox.genome.Genomes, a batch of one
     steps: int
-    sim: object  # sandbox.config.SimConfig
+    sim: object  # sandbox.sim.config.SimConfig
 
 
 def load_source(args) -> Trajectory | Replay:
     """What to show, checked: a trajectory file read as recorded, or a genome to re-simulate."""
-    from sandbox.config import sim_config_from_args
+    from sandbox.sim.config import sim_config_from_args
 
     source = pathlib.Path(args.source)
     if args.member is not None and not source.is_dir():
@@ -108,7 +108,7 @@ def load_source(args) -> Trajectory | Replay:
         base = _run_sim_base(config)
         steps = steps if steps is not None else config.get("steps")
     from sandbox.genome import load_genome
-    from sandbox.rollout import check_steps
+    from sandbox.sim.rollout import check_steps
 
     steps = check_steps(DEFAULT_STEPS if steps is None else steps)
     return Replay(load_genome(source), steps, sim_config_from_args(args, base))
@@ -116,7 +116,7 @@ def load_source(args) -> Trajectory | Replay:
 
 def check_page_size(samples: int) -> None:
     """Refuse a replay whose page (or served scene) the machine could not build."""
-    from sandbox.memory import check_fits
+    from sandbox.sim.memory import check_fits
 
     check_fits(PAGE_BUILD_BYTES + samples * PAGE_BUILD_BYTES_PER_SAMPLE, f"a viewer page of {samples} samples")
 

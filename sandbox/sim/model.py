@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from sandbox.config import FRICTION_MODELS, MASS_GROUPS, SimConfig
-from sandbox.morphology import BODY_NAMES, LEG_COUNT, LEG_NAMES, Morphology, load_morphology
+from sandbox.sim.config import FRICTION_MODELS, MASS_GROUPS, SimConfig
+from sandbox.sim.morphology import BODY_NAMES, LEG_COUNT, LEG_NAMES, Morphology, load_morphology
 
 vec8 = wp.types.vector(length=8, dtype=wp.float32)
 
@@ -41,7 +41,7 @@ class Contact:
     friction_stiffness: float  # [N/m] tangential stick spring
     friction_damping: float  # [N s/m]
     contact_smoothing: float  # [m] 0: exact contact; > 0: softplus width for gradients
-    friction_model: int  # index into sandbox.config.FRICTION_MODELS: 0 cone, 1 box
+    friction_model: int  # index into sandbox.sim.config.FRICTION_MODELS: 0 cone, 1 box
     friction_reference_load: float  # [N] box only: > 0, limit mu * this (constant); 0: mu * normal force
 
 

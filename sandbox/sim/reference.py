@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sandbox.morphology import LEG_COUNT, Morphology
+from sandbox.sim.morphology import LEG_COUNT, Morphology
 
 
 def quat_to_matrix(r: np.ndarray) -> np.ndarray:

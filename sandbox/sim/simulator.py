@@ -20,9 +20,9 @@ import threading
 import numpy as np
 import warp as wp
 
-from sandbox.config import SimConfig
+from sandbox.sim.config import SimConfig
 from sandbox.genome import HIDDEN_MAX, acting_weights
-from sandbox.morphology import BODY_COUNT, load_morphology
+from sandbox.sim.morphology import BODY_COUNT, load_morphology
 from sandbox.sim.control import ControllerKind
 from sandbox.sim.kernel import horizontal_distance_kernel, rollout_kernel
 from sandbox.sim.model import build_model, vec8

@@ -19,7 +19,7 @@ from typing import Any, ClassVar
 import numpy as np
 import warp as wp
 
-from sandbox.morphology import CORNER_COUNT
+from sandbox.sim.morphology import CORNER_COUNT
 from sandbox.sim.kernel import CPU_COMPILER_FLAGS
 from sandbox.sim.model import vec8
 

@@ -15,8 +15,8 @@ import dataclasses
 
 import numpy as np
 
-from sandbox.morphology import BODY_NAMES, LEG_NAMES
-from sandbox.trajectory import Trajectory
+from sandbox.sim.morphology import BODY_NAMES, LEG_NAMES
+from sandbox.sim.trajectory import Trajectory
 from sandbox.viewer.scene import LABEL_HEIGHT, CreatureView, build_scene
 
 # meshcat passes `repetitions` to three.js's AnimationAction.setLoop; 0 plays once and meshcat

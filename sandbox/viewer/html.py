@@ -16,8 +16,8 @@ import os
 import pathlib
 import re
 
-from sandbox.morphology import Morphology, load_morphology
-from sandbox.trajectory import Trajectory
+from sandbox.sim.morphology import Morphology, load_morphology
+from sandbox.sim.trajectory import Trajectory
 from sandbox.viewer.scene import CreatureView, creature_views
 
 _TEMPLATE = """<!DOCTYPE html>
@@ -105,7 +105,7 @@ def trajectory_html(trajectories: Trajectory | list[Trajectory], labels: list[st
 
 def write_html(path: str | os.PathLike, html: str) -> pathlib.Path:
     """Write the page atomically (a temporary sibling, then rename; removed if the write fails)."""
-    from sandbox.io import write_text
+    from sandbox.files import write_text
 
     write_text(path, html)
     return pathlib.Path(path)

@@ -16,7 +16,7 @@ import sys
 import numpy as np
 import trimesh
 
-from sandbox.morphology import ASSETS_DIR, BODY_NAMES, Morphology, load_morphology
+from sandbox.sim.morphology import ASSETS_DIR, BODY_NAMES, Morphology, load_morphology
 
 MESH_DIR = ASSETS_DIR / "meshes"
 # trimesh's default OBJ header is its project URL; a neutral header keeps the files (and any HTML

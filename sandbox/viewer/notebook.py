@@ -16,7 +16,7 @@ from __future__ import annotations
 import os
 import pathlib
 
-from sandbox.trajectory import Trajectory
+from sandbox.sim.trajectory import Trajectory
 
 DEFAULT_STEPS = 500  # the paper's episode length
 
@@ -24,7 +24,7 @@ DEFAULT_STEPS = 500  # the paper's episode length
 def replay(controller, steps: int = DEFAULT_STEPS, sim=None) -> Trajectory:
     """Re-simulate `controller` deterministically and return its recorded trajectory."""
     from sandbox.genome import load_genome
-    from sandbox.rollout import rollout  # the simulator, imported only when needed
+    from sandbox.sim.rollout import rollout  # the simulator, imported only when needed
 
     if isinstance(controller, (str, os.PathLike)) and pathlib.Path(controller).suffix == ".npz":
         controller = load_genome(controller)

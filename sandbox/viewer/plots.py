@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sandbox.morphology import JOINT_NAMES, LEG_NAMES
-from sandbox.trajectory import Trajectory
+from sandbox.sim.morphology import JOINT_NAMES, LEG_NAMES
+from sandbox.sim.trajectory import Trajectory
 
 
 def _axes(ax, **subplot):

@@ -20,8 +20,8 @@ import io
 
 import numpy as np
 
-from sandbox.morphology import BODY_NAMES, LEG_NAMES, Morphology
-from sandbox.trajectory import Trajectory
+from sandbox.sim.morphology import BODY_NAMES, LEG_NAMES, Morphology
+from sandbox.sim.trajectory import Trajectory
 from sandbox.viewer.meshes import body_meshes, stl_bytes
 
 PATH_COLOURS = (0xFFD700, 0xFF40FF, 0x40FFFF, 0xFFFFFF)  # gold, magenta, cyan, white

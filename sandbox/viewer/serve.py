@@ -14,7 +14,7 @@ import subprocess
 import sys
 import time
 
-from sandbox.morphology import Morphology, load_morphology
+from sandbox.sim.morphology import Morphology, load_morphology
 from sandbox.viewer.scene import CreatureView
 
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from sandbox.morphology import BODY_COUNT, LEG_NAMES, Morphology, load_morphology
-from sandbox.trajectory import Trajectory
+from sandbox.sim.morphology import BODY_COUNT, LEG_NAMES, Morphology, load_morphology
+from sandbox.sim.trajectory import Trajectory
 
 STRIDE_HZ = 1.0  # [1/s] gait cycles per second
 SPEED = 1.0  # [m/s] forward speed of the torso

@@ -1,0 +1,112 @@
+"""The one evolution loop: ask, evaluate, tell, until a termination says stop.
+
+    result = run(PDE(PDEConfig(seed=0)), SimulatorEvaluator(steps=500), MaxGenerations(20), seed=0)
+
+Used by `sandbox evolve`, `sandbox compare`, the benchmarks and the notebooks; the methods
+(`sandbox.evolution.methods`) hold the algorithms, the terminations (`sandbox.evolution.termination`) say when to stop,
+and the evaluator says what a genome scores. After every generation the driver appends one
+history entry (generation, evaluations, creature-steps spent forward and differentiated, front
+size, best distance, hypervolume, wall seconds) and calls `progress(run_state)` and
+`checkpoint(run_state)`: a run can be pickled after any generation and resumed from it to the
+same result bit for bit (`resume=`), since the random generator's state is part of it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from sandbox.evolution import pde
+from sandbox.genome import Genomes
+from sandbox.evolution.methods.base import Cost, Method
+from sandbox.evolution.pareto import HV_REF, hypervolume_2d, non_dominated
+from sandbox.evolution.termination import Progress, Termination
+
+
+@dataclasses.dataclass
+class Evaluator:
+    """What a genome scores: `evaluate(X) -> Scores` (distance (n,) [m], valid (n,)), with the
+    episode length and world it simulates, which hybrids need for their own simulations."""
+
+    steps: int = 500  # control steps per rollout
+    sim: object = None  # sandbox.sim.config.SimConfig; None: the simulator's defaults
+    threads: int = 1  # simulator CPU threads; changes the speed, never the result
+    evaluate: Callable | None = None  # a fake for tests; None: the batched simulator
+
+    def __call__(self, X: Genomes):
+        if len(X) == 0:  # nothing bred: nothing to simulate
+            return pde.Scores(np.zeros(0), np.zeros(0, bool))
+        if self.evaluate is not None:
+            scores = self.evaluate(X)
+        else:
+            from sandbox.sim.config import SimConfig
+            from sandbox.sim.rollout import evaluate_genomes
+
+            scores = evaluate_genomes(X, steps=self.steps, sim=self.sim or SimConfig(), threads=self.threads)
+        if np.shape(scores.distance) != (len(X),) or np.shape(scores.valid) != (len(X),):
+            raise ValueError(f"the evaluator must return distance and valid of shape ({len(X)},)")
+        return scores
+
+
+@dataclasses.dataclass
+class RunState:
+    """Everything a run needs to continue: pickled by checkpoints."""
+
+    method_state: object
+    rng: np.random.Generator
+    history: list = dataclasses.field(default_factory=list)
+    spent: Cost = Cost()
+    evaluations: int = 0
+    wall_seconds: float = 0.0  # in earlier sessions of a resumed run
+
+    @property
+    def generation(self) -> int:
+        return len(self.history)
+
+
+def run(method: Method, evaluator: Evaluator, termination: Termination, seed: int,
+        progress: Callable[[RunState], None] | None = None, checkpoint: Callable[[RunState], None] | None = None,
+        resume: RunState | None = None) -> RunState:
+    """Generations until `termination` is done; the final RunState."""
+    if resume is None:
+        rng = method.make_rng(seed)
+        state = RunState(method.init(rng), rng)
+    else:
+        state = resume
+    start = time.perf_counter() - state.wall_seconds
+    while not termination.done(_progress(method, evaluator, state)):
+        X = method.ask(state.rng, state.method_state)
+        scores = evaluator(X)
+        state.method_state, spent = method.tell(state.rng, state.method_state, X, scores, evaluator)
+        state.spent = state.spent + Cost(forward_steps=len(X) * evaluator.steps) + spent
+        state.evaluations += len(X)
+        state.wall_seconds = time.perf_counter() - start
+        state.history.append(history_entry(method, state))
+        if progress is not None:
+            progress(state)
+        if checkpoint is not None:
+            checkpoint(state)
+    return state
+
+
+def _progress(method: Method, evaluator: Evaluator, state: RunState) -> Progress:
+    next_cost = method.next_cost(state.method_state, evaluator)
+    return Progress(generation=state.generation, evaluations=state.evaluations, forward_steps=state.spent.forward_steps,
+                    differentiated_steps=state.spent.differentiated_steps, next_cost=next_cost)
+
+
+def history_entry(method: Method, state: RunState) -> dict:
+    F = method.objectives(state.method_state)
+    return {
+        "generation": state.generation,  # counted from 0, as the generations evaluated
+        "evaluations": state.evaluations,
+        "forward_steps": state.spent.forward_steps,
+        "differentiated_steps": state.spent.differentiated_steps,
+        "front_size": int(non_dominated(F).sum()),
+        "best_distance": float(-F[:, 0].min()),
+        "hypervolume": hypervolume_2d(F, HV_REF),
+        "wall_seconds": state.wall_seconds,
+    }

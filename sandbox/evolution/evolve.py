@@ -1,0 +1,231 @@
+"""One PDE run: `sandbox.evolution.driver.run` with the PDE method for G generations, and its run directory.
+
+DIR/run.json        config (every setting, the simulator's included), front, history, evaluations,
+                    wall_seconds, versions; keys sorted, so one seed gives one file apart from
+                    `wall_seconds`
+DIR/genomes/        the final population, one `<id>.npz` genome file each
+DIR/evaluations.csv one row per simulated individual: generation, id, parent_ids (space-separated
+                    alpha_1 alpha_2 alpha_3), hidden_units, distance, valid, survived (into the
+                    next generation; for the last one: would survive)
+DIR/front.png       the final front and the best distance over generations
+
+Nothing is lost to an interruption. DIR is built in a hidden sibling, `.DIR.partial`, locked
+while a process works on it (a second command on the same DIR fails at once, naming the holder),
+with a checkpoint after every generation (the whole run state, random generator included). Run
+the same command again after Ctrl-C or kill -9 and it continues from the last checkpoint to the
+same files, byte for byte apart from `wall_seconds`; when complete, the sibling is renamed to DIR.
+The simulator is imported only when no evaluator is given, so tests can drive a fake one.
+
+Counting generations. `generations` G is the number of evaluated populations, the random initial
+one included: G asks and G tells, so the final population is the one bred in round G - 1 and
+evaluated in generation G - 1. The paper runs M = 30 for 20 generations and M = 20 for 30 and
+keeps "the total number of genotypes over the entire span of the evolutionary process ... constant
+at 600": M x G = 600 for both only if the initial population is one of the G (20 breeding rounds
+after it would make 21 populations, 630 genotypes). Survivors keep their scores, so a run
+simulates fewer than M x G creatures: the initial M plus M - survivors per later generation, about
+500 at the paper's settings (`run.json`'s `evaluations` is the exact count, and the benchmark
+gives random search that same count).
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import io as text_io
+import os
+import pathlib
+import pickle
+import shutil
+from collections.abc import Callable
+
+import numpy as np
+
+from sandbox import files
+from sandbox.evolution import pde
+from sandbox.evolution.driver import Evaluator, RunState, run as drive
+from sandbox.errors import UsageError
+from sandbox.genome import save_genome
+from sandbox.evolution.methods.pde import PDE
+from sandbox.evolution.termination import MaxGenerations
+
+CSV_FIELDS = ("generation", "id", "parent_ids", "hidden_units", "distance", "valid", "survived")
+HISTORY_FIELDS = ("generation", "front_size", "best_distance", "hypervolume", "evaluations")  # run.json's
+CHECKPOINT = "checkpoint.pkl"
+
+
+@dataclasses.dataclass(frozen=True)
+class EvolveConfig:
+    pde: pde.PDEConfig = pde.PDEConfig()
+    steps: int = 500  # control steps per rollout, >= 1 (paper: 500)
+    threads: int = 1  # simulator CPU threads, >= 1; changes the speed, never the result
+    sim: object = None  # sandbox.sim.config.SimConfig; None: the simulator's defaults
+
+    def __post_init__(self):
+        if self.steps < 1:
+            raise UsageError(f"steps must be >= 1, not {self.steps}")
+        if self.threads < 1:
+            raise UsageError(f"threads must be >= 1, not {self.threads}")
+
+
+@dataclasses.dataclass
+class RunResult:
+    state: pde.PDEState  # after the last generation: the final population and every record
+    run: dict  # the contents of run.json
+    out_dir: pathlib.Path | None  # where it was written, if anywhere
+
+
+def simulator_evaluator(config: EvolveConfig) -> tuple[Callable, dict]:
+    """The batched simulator as an evaluator, and its settings for run.json."""
+    from sandbox.sim.config import SimConfig
+
+    sim = config.sim if config.sim is not None else SimConfig()
+    return Evaluator(steps=config.steps, sim=sim, threads=config.threads), sim.to_dict()
+
+
+def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = None,
+           progress: Callable[[dict], None] | None = None, out_dir: str | os.PathLike | None = None,
+           method: PDE | None = None) -> RunResult:
+    """Run PDE; `progress(info)` is called after every generation; write (or resume) `out_dir` if given.
+    `method` replaces `PDE(config.pde)` by a variant with the same state (benchmarks time one)."""
+    if isinstance(config, pde.PDEConfig):
+        config = EvolveConfig(pde=config)
+    if evaluator is None:
+        evaluator, sim_dict = simulator_evaluator(config)
+    else:
+        sim_dict = config.sim.to_dict() if config.sim is not None else None
+    if not isinstance(evaluator, Evaluator):  # a bare callable (a fake, a timer): give it the episode's settings
+        evaluator = Evaluator(steps=config.steps, sim=config.sim, threads=config.threads, evaluate=evaluator)
+    run_config = {"pde": dataclasses.asdict(config.pde), "steps": config.steps, "threads": config.threads,
+                  "sim": sim_dict}
+    if out_dir is None:
+        return _evolve(config, method, evaluator, run_config, progress, None, None)
+    out_dir = pathlib.Path(out_dir)
+    files.check_output_dir(out_dir)  # before the run, not after minutes of simulation
+    partial = partial_dir(out_dir)
+    files.check_output_dir(partial, allow_existing=True)
+    with files.DirectoryLock(partial):
+        resume = _load_checkpoint(partial, run_config)
+        result = _evolve(config, method, evaluator, run_config, progress, partial, resume)
+        _write_files(partial, result.run, result.state, figure=True)
+        files.check_output_dir(out_dir)
+        (partial / CHECKPOINT).unlink(missing_ok=True)
+        os.rename(partial, out_dir)  # the lock file moves with it; removed below, released on exit
+        (out_dir / ".lock").unlink(missing_ok=True)
+    result.out_dir = out_dir
+    return result
+
+
+def partial_dir(out_dir: pathlib.Path) -> pathlib.Path:
+    return out_dir.parent / f".{out_dir.name}.partial"
+
+
+def _evolve(config, method, evaluator, run_config, progress, partial, resume) -> RunResult:
+    def report(state: RunState):
+        if progress is not None:
+            progress({**_run_history(state.history[-1]), "generations": config.pde.generations,
+                      "survivors": int(state.method_state.survived.sum())})
+
+    def checkpoint(state: RunState):
+        files.write_bytes(partial / CHECKPOINT, pickle.dumps({"config": run_config, "run": state}))
+
+    final = drive(method or PDE(config.pde), evaluator, MaxGenerations(config.pde.generations), config.pde.seed,
+                  progress=report, checkpoint=checkpoint if partial is not None else None, resume=resume)
+    state = final.method_state
+    run = {
+        "config": run_config,
+        "front": _front(state),
+        "history": [_run_history(h) for h in final.history],
+        "evaluations": final.evaluations,
+        "wall_seconds": final.wall_seconds,
+        "versions": files.versions(),
+    }
+    return RunResult(state=state, run=run, out_dir=None)
+
+
+def _run_history(entry: dict) -> dict:
+    return {k: entry[k] for k in HISTORY_FIELDS}
+
+
+def _load_checkpoint(partial: pathlib.Path, run_config: dict) -> RunState | None:
+    path = partial / CHECKPOINT
+    if not path.exists():
+        shutil.rmtree(partial / "genomes", ignore_errors=True)  # left by a kill during the final write
+        return None
+    try:
+        saved = pickle.loads(path.read_bytes())
+    except Exception as exc:  # a checkpoint is written atomically, so this is someone else's file
+        raise UsageError(f"cannot resume from {path}: {exc}; remove {partial} to start afresh") from None
+    if saved.get("config") != run_config:
+        raise UsageError(f"{partial} holds an interrupted run with other settings; run the same command to "
+                         f"resume it, or remove {partial}")
+    return saved["run"]
+
+
+def genome_path(genome_id: int) -> str:
+    return f"genomes/{genome_id:06d}.npz"
+
+
+def _front(state: pde.PDEState) -> list[dict]:
+    """The final non-dominated set, by hidden units, then farthest first, then id."""
+    hidden = state.X.hidden_units
+    rows = np.flatnonzero(pde.front_mask(state))
+    rows = rows[np.lexsort((state.ids[rows], -state.distance[rows], hidden[rows]))]
+    return [
+        {"id": int(state.ids[k]), "hidden_units": int(hidden[k]), "distance": float(state.distance[k]),
+         "genome": genome_path(int(state.ids[k]))}
+        for k in rows
+    ]
+
+
+def summary(run: dict) -> dict:
+    """What `sandbox evolve --json` prints: the front and the last generation's figures."""
+    last = run["history"][-1]
+    return {
+        "front": run["front"], "evaluations": run["evaluations"], "wall_seconds": run["wall_seconds"],
+        "generations": len(run["history"]), "best_distance": last["best_distance"],
+        "hypervolume": last["hypervolume"], "front_size": last["front_size"],
+    }
+
+
+def write_run(out_dir: str | os.PathLike, run: dict, state: pde.PDEState, figure: bool = False) -> None:
+    """Write DIR atomically: everything into a temporary sibling, then one rename. `figure` adds
+    front.png (about 0.2 s of matplotlib, which a sweep of hundreds of runs may not want)."""
+    with files.atomic_dir(out_dir) as tmp:
+        _write_files(tmp, run, state, figure)
+
+
+def _write_files(directory: pathlib.Path, run: dict, state: pde.PDEState, figure: bool) -> None:
+    for k, genome_id in enumerate(state.ids):
+        save_genome(directory / genome_path(int(genome_id)), state.X, k)
+    files.write_text(directory / "evaluations.csv", _csv_text(state.records))
+    if figure:
+        files.save_figure(evolution_figure(run), directory / "front.png")
+    files.write_json(directory / "run.json", run)
+
+
+def _csv_text(records) -> str:
+    handle = text_io.StringIO(newline="")
+    writer = csv.DictWriter(handle, fieldnames=CSV_FIELDS)
+    writer.writeheader()
+    for record in records:
+        writer.writerow({**record, "parent_ids": " ".join(str(p) for p in record["parent_ids"]),
+                         "valid": int(record["valid"]), "survived": int(record["survived"])})
+    return handle.getvalue()
+
+
+def evolution_figure(run: dict):
+    """The final front (distance against hidden units) and the best distance over generations."""
+    import matplotlib.figure
+    from matplotlib.ticker import MaxNLocator
+
+    fig = matplotlib.figure.Figure(figsize=(9, 3.5))  # no pyplot: leaves a notebook's backend alone
+    front, history = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
+    members = sorted(run["front"], key=lambda m: m["hidden_units"])
+    front.step([m["hidden_units"] for m in members], [m["distance"] for m in members], "o-", where="post")
+    front.set(xlabel="active hidden units", ylabel=f"distance in {run['config']['steps']} steps [m]",
+              title=f"final front ({len(members)} members)")
+    front.xaxis.set_major_locator(MaxNLocator(integer=True))  # hidden units are counts
+    history.plot([h["generation"] for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")
+    history.set(xlabel="generation", ylabel="best distance [m]", title="best distance")
+    fig.tight_layout()
+    return fig

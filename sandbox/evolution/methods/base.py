@@ -1,0 +1,75 @@
+"""What an evolution method is: ask / tell over a population of genomes, and what it spends.
+
+A method is a small class (one file each, listed in `sandbox.evolution.methods.METHODS`). Its public calls:
+
+    method = SomeMethod.build(settings, seed)  # from a comparison's settings (duck-typed, below)
+    state = method.init(rng)
+    X = method.ask(rng, state)                 # the genomes to simulate
+    state, spent = method.tell(rng, state, X, scores, evaluator)
+    method.next_cost(state, evaluator)         # worst-case Cost of the next generation
+    method.objectives(state), method.controllers(state), method.counters(state)
+
+`sandbox.evolution.driver.run` owns the loop; evaluation stays outside the method, so a notebook can drive
+one generation at a time or swap the evaluator. `tell` returns what the method spent beyond the
+driver's evaluation of X (a hybrid's fine-tuning), so each method owns its own costs.
+
+`build(settings, seed)` reads, from any object with these attributes (`sandbox.studies.compare
+.CompareConfig` is one): population, crossover, mutation, hidden_max, tune_count, every,
+finetune; a method takes what it needs and ignores the rest.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from sandbox.genome import Genomes
+
+
+@dataclasses.dataclass(frozen=True)
+class Cost:
+    """Creature-steps: forward ones cost 1, differentiated ones (tape forward + backward) more."""
+
+    forward_steps: int = 0
+    differentiated_steps: int = 0
+
+    def __add__(self, other: Cost) -> Cost:
+        return Cost(self.forward_steps + other.forward_steps, self.differentiated_steps + other.differentiated_steps)
+
+
+class Method:
+    name: str = ""  # the registry key, as `sandbox compare --methods` spells it
+    uses_gradients: bool = False  # simulates on a tape (so torch is loaded before timing starts)
+
+    @classmethod
+    def build(cls, settings, seed: int) -> Method:
+        raise NotImplementedError
+
+    def make_rng(self, seed: int) -> np.random.Generator:
+        """The stream every random draw of a run comes from."""
+        return np.random.default_rng(seed)
+
+    def init(self, rng: np.random.Generator):
+        raise NotImplementedError
+
+    def ask(self, rng: np.random.Generator, state) -> Genomes:
+        raise NotImplementedError
+
+    def tell(self, rng: np.random.Generator, state, X: Genomes, scores, evaluator) -> tuple[object, Cost]:
+        raise NotImplementedError
+
+    def next_cost(self, state, evaluator) -> Cost:
+        raise NotImplementedError
+
+    def objectives(self, state) -> np.ndarray:
+        """F (n, 2) of the current population, both minimised: (-distance [m], hidden units)."""
+        raise NotImplementedError
+
+    def controllers(self, state) -> Genomes:
+        """The creatures of the current population, in the order of `objectives`."""
+        raise NotImplementedError
+
+    def counters(self, state) -> dict:
+        """Method-specific counts for the run's record (generations, tunings, ...)."""
+        return {}

@@ -1,0 +1,194 @@
+"""Simulator settings: one dataclass, saved with every result, and the CLI options that fill it.
+
+Defaults are the paper's where it gives them (friction 20, Earth gravity, 500-step episodes) and
+documented choices where it does not: one paper "timestep" is one control step of 1/60 s, split
+into `substeps` physics steps. Contact and limit stiffnesses are chosen so that the standing
+creature sinks about 1 mm into the ground and the accuracy tests pass at the default step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+
+from sandbox.errors import UsageError
+from sandbox.sim.morphology import BODY_NAMES, DEFAULT_MJCF, LEG_NAMES
+
+FRICTION_MODELS = ("cone", "box")  # index = the kernel's Contact.friction_model
+GRAVITY_PRESETS = {"moon": 1.62, "mars": 3.71, "earth": 9.81, "jupiter": 24.79}
+
+# Named groups of bodies for mass scaling; every body and leg name is a part too.
+_LEG_BODIES = {leg: (f"{leg}_upper", f"{leg}_lower") for leg in LEG_NAMES}
+MASS_GROUPS = {
+    "torso": ("torso",),
+    "legs": sum(_LEG_BODIES.values(), ()),
+    "front_legs": _LEG_BODIES["FL"] + _LEG_BODIES["FR"],
+    "back_legs": _LEG_BODIES["BL"] + _LEG_BODIES["BR"],
+    "FL_BR": _LEG_BODIES["FL"] + _LEG_BODIES["BR"],
+    "FR_BL": _LEG_BODIES["FR"] + _LEG_BODIES["BL"],
+    "all": BODY_NAMES,
+    **_LEG_BODIES,
+    **{name: (name,) for name in BODY_NAMES},
+}
+
+
+@dataclasses.dataclass(frozen=True)
+class SimConfig:
+    """Everything that determines a simulation, apart from the controller."""
+
+    mjcf: str = DEFAULT_MJCF  # morphology file (relative: to the project directory)
+    control_dt: float = 1.0 / 60.0  # [s] one paper timestep; motor targets are held this long
+    substeps: int = 8  # physics steps per control step (sim_dt = control_dt / substeps)
+    gravity: float = 9.81  # [m/s^2] along -z; presets moon, mars, earth, jupiter
+    friction: float = 20.0  # Coulomb coefficient of the ground (the paper's 20)
+    # "cone": |f_t| <= mu f_n (isotropic); "box": |f_x|, |f_y| <= limit each, along the world axes
+    # (anisotropic, Vortex's box friction), the limit mu f_n or, with a reference load, a constant.
+    friction_model: str = "cone"
+    # [N] box only: > 0, the limit is the constant friction * this load (Vortex's "box", whose limit
+    # is set from the load at rest); 0, friction * the corner's normal force ("scaled box"). A load
+    # rather than a force, so that the per-world friction scales the constant limit too.
+    friction_reference_load: float = 0.0
+    mass_scale: tuple[tuple[str, float], ...] = ()  # (part, factor) pairs, applied in order
+    disabled_legs: tuple[str, ...] = ()  # legs whose sensors read 0 and whose motors give no torque
+    drop_height: float = 0.0  # [m] start this far above the standing pose
+    start_fold: float = 0.0  # [rad] start with hips at -fold, knees at +fold (feet stay flat)
+    motors: bool = True  # False: every joint is passive (the "off" gait)
+    ground: bool = True  # False: no ground plane (free flight)
+    fixed_base: bool = False  # True: the torso is pinned where it starts
+    # Factors on the MJCF's motor limits (ctrlrange: speed, forcerange: torque), for sensitivity studies.
+    motor_speed_scale: float = 1.0  # (0, inf)
+    motor_torque_scale: float = 1.0  # (0, inf)
+    # Compliant contact at the box corners, per corner.
+    contact_stiffness: float = 5000.0  # [N/m]
+    contact_damping: float = 20.0  # [N s/m] explicit: 50 chatters at the default step
+    friction_stiffness: float = 5000.0  # [N/m] tangential stick spring
+    friction_damping: float = 20.0  # [N s/m]
+    contact_smoothing: float = 0.0  # [m] 0: exact contact; > 0: softplus width for gradients
+    # Joint limits (implicit penalty in joint space).
+    limit_stiffness: float = 5000.0  # [N m/rad]
+    limit_damping: float = 50.0  # [N m s/rad]
+    joint_damping: float = 0.0  # [N m s/rad] passive damping of every joint
+    # A creature is invalid (scores nothing) once its state is non-finite or beyond these.
+    max_position: float = 1.0e4  # [m]
+    max_speed: float = 1.0e3  # [m/s] or [rad/s]
+
+    @property
+    def sim_dt(self) -> float:
+        return self.control_dt / self.substeps
+
+    def to_dict(self) -> dict:
+        data = dataclasses.asdict(self)
+        data["mass_scale"] = [list(p) for p in self.mass_scale]
+        data["disabled_legs"] = list(self.disabled_legs)
+        return data
+
+    @staticmethod
+    def from_dict(data: dict) -> "SimConfig":
+        known = {f.name for f in dataclasses.fields(SimConfig)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise UsageError(f"unknown simulator settings: {', '.join(unknown)}")
+        data = dict(data)
+        data["mass_scale"] = tuple((str(p), float(k)) for p, k in data.get("mass_scale", ()))
+        data["disabled_legs"] = tuple(data.get("disabled_legs", ()))
+        return validate(SimConfig(**data))
+
+    def replace(self, **changes) -> "SimConfig":
+        return validate(dataclasses.replace(self, **changes))
+
+
+def validate(cfg: SimConfig) -> SimConfig:
+    """Check every setting; raise `UsageError` naming the first bad one."""
+    for name in ("control_dt", "contact_stiffness", "friction_stiffness", "limit_stiffness", "max_position", "max_speed",
+                 "motor_speed_scale", "motor_torque_scale"):
+        value = getattr(cfg, name)
+        if not (math.isfinite(value) and value > 0):
+            raise UsageError(f"{name} must be a positive number, got {value}")
+    for name in ("gravity", "friction", "drop_height", "start_fold", "contact_damping", "friction_damping", "limit_damping", "joint_damping", "contact_smoothing",
+                 "friction_reference_load"):
+        value = getattr(cfg, name)
+        if not (math.isfinite(value) and value >= 0):
+            raise UsageError(f"{name} must be a non-negative number, got {value}")
+    if cfg.friction_model not in FRICTION_MODELS:
+        raise UsageError(f"friction model must be one of {', '.join(FRICTION_MODELS)}, got {cfg.friction_model!r}")
+    if cfg.friction_reference_load > 0 and cfg.friction_model != "box":
+        raise UsageError("friction_reference_load applies to the box friction model only")
+    if not (isinstance(cfg.substeps, int) and 1 <= cfg.substeps <= 1000):
+        raise UsageError(f"substeps must be an integer in [1, 1000], got {cfg.substeps}")
+    for part, factor in cfg.mass_scale:
+        if part not in MASS_GROUPS:
+            raise UsageError(f"unknown part {part!r} for mass scaling; choose from {', '.join(MASS_GROUPS)}")
+        if not (math.isfinite(factor) and factor > 0):
+            raise UsageError(f"mass scale of {part} must be a positive number, got {factor}")
+    for leg in cfg.disabled_legs:
+        if leg not in LEG_NAMES:
+            raise UsageError(f"unknown leg {leg!r}; choose from {', '.join(LEG_NAMES)}")
+    return cfg
+
+
+def parse_gravity(text: str) -> float:
+    """A number [m/s^2] or a preset name (moon, mars, earth, jupiter)."""
+    key = text.strip().lower()
+    if key in GRAVITY_PRESETS:
+        return GRAVITY_PRESETS[key]
+    try:
+        value = float(key)
+    except ValueError:
+        raise UsageError(f"gravity must be a number or one of {', '.join(GRAVITY_PRESETS)}, got {text!r}") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise UsageError(f"gravity must be a non-negative number, got {text!r}")
+    return value
+
+
+def parse_mass_scale(text: str) -> tuple[str, float]:
+    """PART=K, e.g. front_legs=2."""
+    part, sep, factor = text.partition("=")
+    if not sep:
+        raise UsageError(f"mass scale must look like PART=K, got {text!r}")
+    try:
+        value = float(factor)
+    except ValueError:
+        raise UsageError(f"mass scale factor of {part!r} is not a number: {factor!r}") from None
+    return part, value
+
+
+def add_sim_arguments(parser: argparse.ArgumentParser) -> None:
+    """The perturbation options shared by rollout, view, grad and finetune."""
+    group = parser.add_argument_group("world and creature")
+    group.add_argument("--friction", type=float, default=None, help="ground friction coefficient (default 20)")
+    group.add_argument("--friction-model", choices=FRICTION_MODELS, default=None,
+                       help="cone: Coulomb cone (default); box: each horizontal axis limited separately (Vortex's box)")
+    group.add_argument("--friction-reference-load", type=float, default=None, metavar="N",
+                       help="box only: the limit per corner and axis is friction x this load [N], a constant, "
+                            "instead of friction x the normal force")
+    group.add_argument("--gravity", default=None, help="m/s^2 or moon|mars|earth|jupiter (default earth)")
+    group.add_argument("--mass-scale", action="append", default=[], metavar="PART=K",
+                       help="scale the mass of a body or group: torso, front_legs, back_legs, FL_BR, FR_BL, legs, FL.. or a body name")
+    group.add_argument("--disable-leg", action="append", default=[], metavar="LEG", help="FL, FR, BL or BR: sensors read 0, motors off")
+    group.add_argument("--drop-height", type=float, default=None, help="start this many metres above the standing pose")
+    group.add_argument("--substeps", type=int, default=None, help="physics steps per 1/60 s control step (default 8)")
+    group.add_argument("--contact-smoothing", type=float, default=None, help="softplus width [m] of contact for gradients (default 0: exact)")
+
+
+def sim_config_from_args(args: argparse.Namespace, base: SimConfig | None = None) -> SimConfig:
+    """A validated SimConfig from the options of `add_sim_arguments`."""
+    changes = {}
+    if args.friction is not None:
+        changes["friction"] = args.friction
+    for name in ("friction_model", "friction_reference_load"):
+        if getattr(args, name, None) is not None:
+            changes[name] = getattr(args, name)
+    if args.gravity is not None:
+        changes["gravity"] = parse_gravity(args.gravity)
+    if args.mass_scale:
+        changes["mass_scale"] = tuple(parse_mass_scale(t) for t in args.mass_scale)
+    if args.disable_leg:
+        changes["disabled_legs"] = tuple(leg.upper() for leg in args.disable_leg)
+    if args.drop_height is not None:
+        changes["drop_height"] = args.drop_height
+    if args.substeps is not None:
+        changes["substeps"] = args.substeps
+    if getattr(args, "contact_smoothing", None) is not None:
+        changes["contact_smoothing"] = args.contact_smoothing
+    return (base or SimConfig()).replace(**changes)

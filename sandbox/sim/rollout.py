@@ -1,0 +1,122 @@
+"""The simulator's public face: simulate one controller, or score a batch of genomes.
+
+    result = rollout("sine", steps=500)            # a built-in gait: zero, off, sine
+    result = rollout(load_genome("g.npz"))         # a genome
+    scores = evaluate_genomes(genomes, threads=2)  # fitness of a population
+
+The fitness is the paper's: the horizontal (x-y) distance of the torso from its start after
+`steps` control steps; a creature whose state became non-finite or absurd scores 0.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from sandbox import files
+from sandbox.sim.config import SimConfig
+from sandbox.errors import UsageError
+from sandbox.genome import Genomes
+from sandbox.sim.trajectory import Trajectory
+
+GAITS = ("zero", "off", "sine")
+OFF_GAIT_FOLD = 0.01  # [rad]
+
+
+@dataclasses.dataclass
+class RolloutResult:
+    distance: float  # [m]
+    valid: bool
+    final_torso: np.ndarray  # [m] (3,)
+    steps: int
+    dt: float  # [s] control step
+    sim: SimConfig
+    trajectory: Trajectory | None
+    motor_u: np.ndarray | None  # [rad/s] (T, 8) targets applied
+
+    def summary(self) -> dict:
+        return {
+            "distance": self.distance,
+            "final_torso": [float(x) for x in self.final_torso],
+            "steps": self.steps,
+            "dt": self.dt,
+            "valid": self.valid,
+            "sim": self.sim.to_dict(),
+            "versions": files.versions(),
+        }
+
+
+@dataclasses.dataclass
+class Evaluation:
+    distance: np.ndarray  # [m] (n,) float64, 0 for invalid creatures
+    valid: np.ndarray  # (n,) bool
+
+
+def _controller_and_config(controller, sim: SimConfig):
+    from sandbox.sim.simulator import Controller
+
+    if isinstance(controller, Genomes):
+        return Controller.network(controller), sim
+    if isinstance(controller, str):
+        if controller not in GAITS:
+            raise UsageError(f"unknown gait {controller!r}; choose from {', '.join(GAITS)}")
+        if controller == "off":
+            # Standing with passive joints is an unstable equilibrium that a symmetric simulation
+            # keeps forever; a 0.01 rad fold (unless one is set) lets it collapse as it would.
+            return Controller.zero(), sim.replace(motors=False, start_fold=sim.start_fold or OFF_GAIT_FOLD)
+        return (Controller.sine() if controller == "sine" else Controller.zero()), sim
+    if isinstance(controller, Controller):
+        return controller, sim
+    raise TypeError(f"cannot simulate a {type(controller).__name__}")
+
+
+def check_steps(steps: int) -> int:
+    if not (isinstance(steps, (int, np.integer)) and 1 <= steps <= 1_000_000):
+        raise UsageError(f"steps must be an integer in [1, 1000000], got {steps}")
+    return int(steps)
+
+
+def rollout(controller, steps: int = 500, sim: SimConfig | None = None, record: bool = True) -> RolloutResult:
+    """Simulate one creature; `controller` is a gait name, a Genomes batch of one or a Controller."""
+    from sandbox.sim.simulator import Simulator
+
+    steps = check_steps(steps)
+    ctrl, cfg = _controller_and_config(controller, sim or SimConfig())
+    if isinstance(controller, Genomes) and len(controller) != 1:
+        raise UsageError("rollout simulates one genome; use evaluate_genomes for a batch")
+    simulator = Simulator(cfg, world_count=1, steps=steps, record=record)
+    batch = simulator.run(ctrl)
+    trajectory = None
+    motor_u = None
+    if record:
+        rec = batch.record
+        trajectory = Trajectory(t=rec["t"], torso_pos=rec["body_pos"][0, :, 0], body_pos=rec["body_pos"][0],
+                                body_quat=rec["body_quat"][0], joint_angle=rec["joint_angle"][0], touch=rec["touch"][0])
+        motor_u = rec["motor_u"][0]
+    return RolloutResult(float(batch.distance[0]), bool(batch.valid[0]), batch.final_torso[0], steps,
+                         cfg.control_dt, cfg, trajectory, motor_u)
+
+
+def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None = None, threads: int = 1) -> Evaluation:
+    """Distance and validity of every genome, each in its own world of one batched simulation."""
+    from sandbox.sim.simulator import Controller, Simulator
+
+    steps = check_steps(steps)
+    if not genomes.finite.all():
+        return _scored_where_finite(genomes, steps, sim, threads)
+    if len(genomes) == 0:
+        return Evaluation(np.zeros(0), np.zeros(0, dtype=bool))
+    simulator = Simulator(sim or SimConfig(), world_count=len(genomes), steps=steps)
+    batch = simulator.run(Controller.network(genomes), threads=threads)
+    return Evaluation(batch.distance, batch.valid)
+
+
+def _scored_where_finite(genomes: Genomes, steps: int, sim: SimConfig | None, threads: int) -> Evaluation:
+    """A genome with a non-finite weight is invalid (distance 0) and never simulated: its network's
+    outputs would be NaN, which the servos turn into a plausible-looking walk."""
+    finite = genomes.finite
+    distance, valid = np.zeros(len(genomes)), np.zeros(len(genomes), dtype=bool)
+    part = evaluate_genomes(genomes[np.flatnonzero(finite)], steps, sim, threads)
+    distance[finite], valid[finite] = part.distance, part.valid
+    return Evaluation(distance, valid)

@@ -1,0 +1,328 @@
+"""The honest comparison: evolution methods at the same budget, several seeds.
+
+    result = compare(CompareConfig(methods=("pde", "lamarckian"), seeds=3), out_dir="cmp")
+
+Every (method, seed) cell runs `sandbox.evolution.driver.run` with a method from the registry
+(`sandbox.evolution.methods.METHODS`: pure PDE, its Lamarckian and Baldwinian hybrids, random search, and
+whatever is added there) and the same budget of creature-steps (`CreatureStepBudget`: a forward
+step costs 1, a differentiated step `grad_cost`, the measured ratio of a taped forward+backward
+rollout to a plain forward one, `sandbox bench --grad`, measured once per DIR and recorded). Its
+final controllers are then re-scored in the same unsmoothed `steps`-step forward simulation (this
+scoring is not charged to the budget: every method gets it alike).
+
+DIR/settings.json           the CompareConfig, grad_cost and versions; a re-run must match it
+DIR/cells/METHOD-SEED.json  one finished cell: front, hypervolume, best distance, spread, cost,
+                            wall time, history; written atomically, so a re-run skips it
+DIR/compare.json            the summary: per method median and IQR, hypervolume-vs-budget curves,
+                            two-sided Mann-Whitney U of each method against pure PDE
+DIR/compare.md              the summary as a Markdown table
+DIR/hypervolume_vs_budget.png, DIR/final_metrics.png
+DIR is locked while a comparison runs in it (`sandbox.files.DirectoryLock`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import pathlib
+import time
+
+import numpy as np
+
+from sandbox import files
+from sandbox.evolution import pde
+from sandbox.sim.config import SimConfig
+from sandbox.evolution.driver import Evaluator, run as drive
+from sandbox.errors import UsageError
+from sandbox.grad.finetune import FinetuneConfig
+from sandbox.evolution.methods import METHODS, method_class
+from sandbox.evolution.methods.gradients_early import UNTIL
+from sandbox.evolution.methods.guided import GuidedConfig
+from sandbox.evolution.methods.nsga2 import NSGA2Config
+from sandbox.evolution.methods.tuning import TuningConfig
+from sandbox.evolution.pareto import HV_REF, hypervolume_2d, non_dominated
+from sandbox.studies.statistics import holm, mann_whitney, quartiles
+from sandbox.evolution.termination import CreatureStepBudget
+
+METRICS = ("hypervolume", "best_distance", "front_spread", "simulations", "wall_seconds")
+PAPER_BUDGET = 600 * 500  # the paper's 600 simulations of 500 steps, in creature-steps
+MAX_STEPS = 1_000_000  # an episode longer than this (4.6 simulated hours) is a typo, not a study
+HISTORY_FIELDS = ("generation", "spent", "hypervolume", "best_distance", "wall_seconds")
+TESTED = ("hypervolume", "best_distance", "wall_seconds")  # metrics tested against pde
+
+
+@dataclasses.dataclass(frozen=True)
+class CompareConfig:
+    methods: tuple[str, ...] = ("pde", "lamarckian", "baldwinian")  # keys of sandbox.evolution.methods.METHODS
+    seeds: int = 10  # seeds 0 .. seeds-1, >= 1
+    budget: float = PAPER_BUDGET  # [creature-steps] per run
+    population: int = 30  # M (paper: 30)
+    crossover: float = 0.2  # CR (paper's best setting)
+    mutation: float = 0.1  # MR
+    steps: int = 500  # control steps per simulation (paper: 500)
+    tune_count: int = 2  # hybrids: children tuned per tuning generation
+    every: int = 2  # hybrids: tune every this many generations
+    finetune: FinetuneConfig = FinetuneConfig(iterations=3, horizon=50, lr=0.02)
+    grad_cost: float | None = None  # differentiated step cost in forward steps; None: measure
+    sim: SimConfig = SimConfig()
+    guided: GuidedConfig = GuidedConfig()  # guided: the gradient-shaped noise (sandbox.evolution.methods.guided)
+    tune_until: int = UNTIL  # gradients_early: fine-tune only in generations < this, >= 1
+    nsga2: NSGA2Config = NSGA2Config()  # nsga2: weight bounds and pymoo's operator settings
+
+    def __post_init__(self):
+        if not self.methods:
+            raise UsageError(f"methods must be some of {', '.join(METHODS)}")
+        for name in self.methods:
+            method_class(name)
+        if self.seeds < 1:
+            raise UsageError(f"seeds must be >= 1, not {self.seeds}")
+        if not 1 <= self.steps <= MAX_STEPS:
+            raise UsageError(f"steps must be in [1, {MAX_STEPS}], not {self.steps}")
+        CreatureStepBudget(self.budget, 1.0 if self.grad_cost is None else self.grad_cost)  # checks both
+        TuningConfig(tune_count=self.tune_count, every=self.every, finetune=self.finetune)
+        if self.tune_until < 1:
+            raise UsageError(f"tune_until must be >= 1, not {self.tune_until}")
+        pde.PDEConfig(population=self.population, crossover=self.crossover, mutation=self.mutation)
+
+    def to_dict(self) -> dict:
+        data = dataclasses.asdict(self)
+        data["methods"] = list(self.methods)
+        data["sim"] = self.sim.to_dict()
+        return data
+
+    def result_settings(self) -> dict:
+        """The settings a cell's result depends on (not which methods or how many seeds)."""
+        data = self.to_dict()
+        for key in ("methods", "seeds", "grad_cost"):
+            data.pop(key)
+        return data
+
+
+def measure_grad_cost(sim: SimConfig, steps: int) -> dict:
+    """forward+backward / forward wall time of one genome's rollout (`sandbox bench --grad`)."""
+    from sandbox.grad.timing import bench_gradient
+
+    figures = bench_gradient(sim, steps, repeats=3)
+    return {"grad_cost": float(figures["forward_backward_over_forward"]), "bench": figures}
+
+
+def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_cost: float, threads: int = 1) -> dict:
+    """One method and seed: run under the budget, re-score the final controllers, summarize."""
+    from sandbox.sim.rollout import evaluate_genomes
+
+    start = time.perf_counter()
+    method = method_class(method_name).build(config, seed)
+    budget = CreatureStepBudget(config.budget, grad_cost)
+    final = drive(method, Evaluator(steps=config.steps, sim=config.sim, threads=threads), budget, seed)
+    wall = time.perf_counter() - start
+    X = method.controllers(final.method_state)
+    ordinary = config.sim.replace(contact_smoothing=0.0)
+    distance = evaluate_genomes(X, steps=config.steps, sim=ordinary, threads=threads).distance
+    F = pde.objectives(distance, X.hidden_units)
+    front = non_dominated(F)
+    order = np.flatnonzero(front)[np.argsort(F[front, 1], kind="stable")]
+    spent = budget.cost(final.spent.forward_steps, final.spent.differentiated_steps)
+    counters = {"tuned": 0, "improved": 0, "non_finite": 0, **method.counters(final.method_state)}
+    history = [{**{k: h[k] for k in HISTORY_FIELDS if k in h},
+                "spent": budget.cost(h["forward_steps"], h["differentiated_steps"])} for h in final.history]
+    return {
+        "method": method_name, "seed": seed,
+        "front": [{"hidden_units": int(X.hidden_units[k]), "distance": float(distance[k])} for k in order],
+        "hypervolume": hypervolume_2d(F, HV_REF),
+        "best_distance": float(distance.max()),
+        "front_spread": int(len(set(X.hidden_units[front].tolist()))),
+        "simulations": spent / config.steps,  # budget spent, in `steps`-step-simulation equivalents
+        "evaluations": counters["evaluations"],  # genomes evaluated by the ordinary simulation
+        "tuned": counters["tuned"],
+        "improved": counters["improved"],
+        "non_finite": counters["non_finite"],  # tunings stopped at a non-finite gradient
+        "generations": counters["generations"],
+        "spent": spent, "budget": config.budget, "grad_cost": grad_cost,
+        "forward_steps": final.spent.forward_steps, "differentiated_steps": final.spent.differentiated_steps,
+        "wall_seconds": wall,
+        "history": [{k: h[k] for k in HISTORY_FIELDS} for h in history],
+    }
+
+
+def _settings(config: CompareConfig, out: pathlib.Path) -> dict:
+    """Load DIR/settings.json (checking it matches) or measure grad_cost and write it."""
+    path = out / "settings.json"
+    if path.exists():
+        saved = files.read_json(path, "comparison settings")
+        if not isinstance(saved, dict) or not {"result_settings", "grad_cost"} <= set(saved):
+            raise UsageError(f"comparison settings {path} are incomplete; use a new --out")
+        if saved["result_settings"] != json.loads(files.to_json(config.result_settings())):
+            raise UsageError(f"{out} holds a comparison with other settings; use a new --out")
+        if config.grad_cost is not None and config.grad_cost != saved["grad_cost"]:
+            raise UsageError(f"{out} was run with grad_cost {saved['grad_cost']}, not {config.grad_cost}")
+        return saved
+    measured = {"grad_cost": config.grad_cost, "bench": None} if config.grad_cost else measure_grad_cost(config.sim, config.steps)
+    saved = {"config": config.to_dict(), "result_settings": config.result_settings(), **measured,
+             "grad_cost_source": "given" if config.grad_cost else "measured (sandbox bench --grad)",
+             "versions": files.versions()}
+    files.write_json(path, saved)
+    return saved
+
+
+def _load_cell(path: pathlib.Path, method: str, seed: int) -> dict:
+    cell = files.read_json(path, "comparison cell")
+    if not isinstance(cell, dict) or cell.get("method") != method or cell.get("seed") != seed:
+        raise UsageError(f"comparison cell {path} does not hold method {method} seed {seed}; remove it to rerun it")
+    return cell
+
+
+def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None, engine=None) -> dict:
+    """Run (or resume) every cell, then write the summary files; returns compare.json's content.
+
+    `engine` (`sandbox.studies.sweep.engines.make_engine`: "local" processes or "ray") runs the unfinished
+    cells in parallel, `threads` simulator threads each; None runs them here, one after another.
+    Either way this process alone writes the cell files, so remote workers need no shared disk.
+    """
+    out = pathlib.Path(out_dir)
+    files.check_output_dir(out, allow_existing=True)
+    if out.is_dir() and not (out / "settings.json").exists() and any(p.name != ".lock" for p in out.iterdir()):
+        raise UsageError(f"output {out} is not empty and holds no comparison (no settings.json)")
+    with files.DirectoryLock(out):
+        settings = _settings(config, out)
+        if engine is None and any(method_class(m).uses_gradients for m in config.methods):
+            import torch  # noqa: F401  (imported before the cells, so no cell's wall time includes it)
+        keys = [(method, seed) for seed in range(config.seeds) for method in config.methods]
+        paths = {key: out / "cells" / f"{key[0]}-{key[1]}.json" for key in keys}
+        done = {key: _load_cell(paths[key], *key) for key in keys if paths[key].exists()}
+        for key in done:
+            if progress is not None:
+                progress(done[key], True)
+
+        def finished(key, cell):
+            files.write_json(paths[key], cell)
+            done[key] = cell
+            if progress is not None:
+                progress(cell, False)
+
+        todo = [key for key in keys if key not in done]
+        if engine is None:
+            for key in todo:
+                finished(key, run_compare_cell(config, *key, settings["grad_cost"], threads))
+        else:
+            _run_on(engine, config, todo, settings["grad_cost"], threads, finished)
+        cells = [done[key] for key in keys]
+        summary = summarize_cells(cells, config, settings)
+        files.write_json(out / "compare.json", summary)
+        files.write_text(out / "compare.md", compare_markdown(summary))
+        plot(summary, cells, out)
+    return summary
+
+
+def _run_on(engine, config: CompareConfig, todo: list, grad_cost: float, threads: int, finished) -> None:
+    """The cells through a sweep engine; a failed cell is named, the others kept for a re-run."""
+    from sandbox.studies.sweep.engines import Task
+
+    tasks = [Task(f"{method}-{seed}", run_compare_cell, (config, method, seed, grad_cost, threads)) for method, seed in todo]
+    by_name = {f"{method}-{seed}": (method, seed) for method, seed in todo}
+    failed = []
+
+    def on_result(result):
+        if result.ok:
+            finished(by_name[result.key], {**result.value, "host": result.host})
+        else:
+            failed.append(f"{result.key} ({result.error})")
+
+    engine.run(tasks, on_result)
+    if failed:
+        raise CellsFailed(f"{len(failed)} of {len(todo)} cells failed: {'; '.join(failed)}; the finished ones "
+                          "are kept, run the same command again to retry the rest")
+
+
+class CellsFailed(RuntimeError):
+    """Some cells raised or lost their worker; the command reports it in one line (exit 1)."""
+
+
+def budget_curve(cells: list[dict], grid: np.ndarray) -> dict:
+    """Median and quartiles over seeds of the hypervolume reached by each budget in `grid`."""
+    curves = []
+    for cell in cells:
+        spent = np.array([h["spent"] for h in cell["history"]])
+        hv = np.array([h["hypervolume"] for h in cell["history"]])
+        index = np.searchsorted(spent, grid, side="right") - 1  # last generation finished by then
+        curves.append(np.where(index >= 0, hv[np.maximum(index, 0)], 0.0))
+    curves = np.array(curves)
+    q1, median, q3 = np.percentile(curves, [25, 50, 75], axis=0)
+    return {"budget": grid.tolist(), "median": median.tolist(), "q1": q1.tolist(), "q3": q3.tolist()}
+
+
+def summarize_cells(cells: list[dict], config: CompareConfig, settings: dict) -> dict:
+    methods = [m for m in config.methods if any(c["method"] == m for c in cells)]
+    by_method = {m: [c for c in cells if c["method"] == m] for m in methods}
+    table = {m: {metric: quartiles([c[metric] for c in group]) for metric in METRICS} for m, group in by_method.items()}
+    tests = {}
+    if "pde" in by_method:
+        for m in methods:
+            if m != "pde":
+                tests[m] = {metric: mann_whitney(table[m][metric]["values"], table["pde"][metric]["values"])
+                            for metric in TESTED}
+        for metric in TESTED:  # Holm over the methods compared with pde, one family per metric
+            adjusted = holm({m: t[metric]["p"] for m, t in tests.items()})
+            for m in tests:
+                tests[m][metric]["p_holm"] = adjusted[m]
+    grid = np.linspace(0, config.budget, 41)
+    return {
+        "settings": settings, "seeds": config.seeds, "methods": methods, "grad_cost": settings["grad_cost"],
+        "summary": table, "mann_whitney_vs_pde": tests,
+        "hypervolume_vs_budget": {m: budget_curve(g, grid) for m, g in by_method.items()},
+        "cells": [{k: c.get(k) for k in ("method", "seed", "hypervolume", "best_distance", "front_spread",
+                                         "simulations", "wall_seconds", "generations", "tuned", "improved", "non_finite", "front")}
+                  for c in cells],
+    }
+
+
+def compare_markdown(summary: dict) -> str:
+    lines = [f"Budget {summary['settings']['config']['budget']:.0f} creature-steps per run; a differentiated step "
+             f"costs {summary['grad_cost']:.2f} forward steps; {summary['seeds']} seeds; median [Q1, Q3].", "",
+             "| method | hypervolume | best distance [m] | front spread | simulations | wall [s] |",
+             "|---|---|---|---|---|---|"]
+    for m in summary["methods"]:
+        row = summary["summary"][m]
+        cells = [f"{row[k]['median']:.3g} [{row[k]['q1']:.3g}, {row[k]['q3']:.3g}]" for k in METRICS]
+        lines.append(f"| {m} | " + " | ".join(cells) + " |")
+    tuned = {m: [c for c in summary["cells"] if c["method"] == m and c["tuned"]] for m in summary["methods"]}
+    counts = [f"{m} {sum(c['improved'] for c in g)} of {sum(c['tuned'] for c in g)}"
+              for m, g in tuned.items() if g and all(c["improved"] is not None for c in g)]
+    stopped = [f"{m} {sum(c.get('non_finite') or 0 for c in g)} of {sum(c['tuned'] for c in g)}"
+               for m, g in tuned.items() if g]
+    if counts:
+        steps = summary["settings"]["config"]["steps"]
+        lines += ["", f"Fine-tunings that raised the {steps}-step distance: " + ", ".join(counts) + ".",
+                  "Fine-tunings stopped at a non-finite gradient: " + ", ".join(stopped) + "."]
+    if summary["mann_whitney_vs_pde"]:
+        lines += ["", "Two-sided Mann-Whitney U against pde: p, Holm-corrected p over the methods, and the "
+                  "rank-biserial effect r (+1: every run of the method beats every run of pde):", "",
+                  "| method | hypervolume | best distance | wall time |", "|---|---|---|---|"]
+        for m, t in summary["mann_whitney_vs_pde"].items():
+            fmt = [f"p={t[k]['p']:.3g}, Holm {t[k].get('p_holm', t[k]['p']):.3g}, r={t[k].get('effect', 0):+.2f}"
+                   if t[k]["p"] is not None else "n/a" for k in TESTED]
+            lines.append(f"| {m} | " + " | ".join(fmt) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(summary: dict, cells: list[dict], out: pathlib.Path) -> None:
+    from matplotlib.figure import Figure  # no pyplot: a notebook keeps its own backend
+
+    fig = Figure(figsize=(6, 4))
+    ax = fig.add_subplot()
+    for m, curve in summary["hypervolume_vs_budget"].items():
+        x = np.array(curve["budget"]) / summary["settings"]["config"]["steps"]
+        ax.plot(x, curve["median"], label=m)
+        ax.fill_between(x, curve["q1"], curve["q3"], alpha=0.2)
+    ax.set_xlabel(f"budget spent [{summary['settings']['config']['steps']}-step simulation equivalents]")
+    ax.set_ylabel("hypervolume (median, IQR)")
+    ax.legend()
+    fig.tight_layout()
+    files.save_figure(fig, out / "hypervolume_vs_budget.png")
+    fig = Figure(figsize=(10, 3.5))
+    for k, metric in enumerate(("hypervolume", "best_distance", "wall_seconds")):
+        ax = fig.add_subplot(1, 3, k + 1)
+        ax.boxplot([summary["summary"][m][metric]["values"] for m in summary["methods"]])
+        ax.set_xticks(range(1, len(summary["methods"]) + 1), summary["methods"])
+        ax.set_title(metric)
+    fig.tight_layout()
+    files.save_figure(fig, out / "final_metrics.png")

@@ -1,0 +1,80 @@
+"""The paper, claim by claim: every experiment of Teo & Abbass (2002) and one report with a verdict per claim.
+
+    from sandbox.studies.paper import QUICK, run_paper
+    from sandbox.studies.sweep import make_engine
+    run_paper(QUICK, "runs/paper-quick", make_engine("local"))      # DIR/REPORT.md
+
+`config` says what runs (`PaperConfig`, `QUICK`), `stages` simulates into DIR resumably (the sweep,
+the runs at the paper's settings, the typical run's members, the champion, the robustness study),
+`measures` gives the paper's qualitative words measured definitions, `claims` tests them, `evidence`
+turns the stages' output into the claims' numbers, `figures` redraws the paper's figures, `report`
+and `markdown` write DIR/REPORT.md and DIR/paper.json.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import time
+
+from sandbox.errors import UsageError
+from sandbox.studies.paper.config import QUICK, PaperConfig
+
+__all__ = ["PaperConfig", "QUICK", "run_paper"]
+
+
+def check_paper_dir(out_dir: pathlib.Path, config: PaperConfig) -> None:
+    """DIR is new, empty, or a report of the same settings (which then resumes)."""
+    from sandbox.files import check_output_dir, read_json
+
+    check_output_dir(out_dir, allow_existing=True)
+    stored = out_dir / "config.json"
+    if stored.is_file():
+        if read_json(stored, "paper settings") != json.loads(json.dumps(config.to_dict())):
+            raise UsageError(f"{out_dir} holds a paper report of other settings; use a new --out or the same settings")
+    elif out_dir.exists() and any(p.name != ".lock" for p in out_dir.iterdir()):
+        raise UsageError(f"output {out_dir} exists and is not a paper report directory (no config.json)")
+
+
+def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int = 1, progress: bool = True,
+              command: str = "") -> dict:
+    """Run every stage not yet in DIR, then write DIR/REPORT.md; return paper.json's content."""
+    from sandbox.files import source_state
+    from sandbox.files import DirectoryLock, write_json
+    from sandbox.studies.paper import stages
+    from sandbox.studies.paper.report import write_report
+
+    out_dir = pathlib.Path(out_dir)
+    start = time.perf_counter()
+    load = os.getloadavg()
+    check_paper_dir(out_dir, config)
+    if sweep_dir is not None:
+        stages.check_sweep(sweep_dir)  # before DIR is created: a bad --sweep writes nothing
+    with DirectoryLock(out_dir):
+        check_paper_dir(out_dir, config)  # again, now that no other command can write DIR
+        write_json(out_dir / "config.json", config.to_dict())
+        df, sweep_source = stages.sweep_table(config, out_dir, engine, sweep_dir, progress)
+        runs = stages.seed_runs(config, out_dir, engine, progress)
+        stages.typical_stage(config, out_dir, runs, threads)
+        typical = stages.typical_seed(runs)
+        best = max(runs[typical]["front"], key=lambda m: m["distance"])
+        stages.champion_stage(config, out_dir, threads)
+        stages.robustness_stage("typical", stages.run_dir(out_dir, typical) / best["genome"], config, out_dir, threads)
+        stages.robustness_stage("champion", config.champion, config, out_dir, threads)
+        made = {"command": command, "source": source_state(), "start": start,
+                "load_average": " ".join(f"{x:.2f}" for x in load), "stage_seconds": _stage_seconds(out_dir, df, runs)}
+        return write_report(out_dir, config, runs, df, sweep_source, made)
+
+
+def _stage_seconds(out_dir: pathlib.Path, df, runs: dict) -> dict:
+    """Each stage's own time when it was computed: for the runs, the sum of their wall times."""
+    from sandbox.files import read_json
+
+    seconds = {"sweep (sum of its runs)": float(df["wall_seconds"].sum()) if len(df) else 0.0,
+               "runs at the paper's settings (sum)": sum(r["wall_seconds"] for r in runs.values())}
+    for name, path in (("typical run's members", "typical/typical.json"), ("champion", "champion/champion.json"),
+                       ("robustness, typical", "robustness/typical/robustness.json"),
+                       ("robustness, champion", "robustness/champion/robustness.json")):
+        seconds[name] = read_json(out_dir / path, "stage file")["seconds"]
+    return seconds

@@ -1,0 +1,50 @@
+"""What `sandbox paper` runs: one dataclass of settings, saved in DIR/config.json.
+
+The paper's settings (Teo & Abbass 2002, "Experimental Setup" and "Operational Dynamics"):
+- the parameter study: the built-in `paper` sweep grid (480 runs) for claims 2 and 3;
+- the "typical run" for claims 1 and 4 to 8: `seeds` runs at population 30, 20 generations,
+  crossover 0.2, mutation 0.1, 15 hidden units at most, 500-step episodes (`sandbox evolve`'s
+  defaults, inside the paper's high-quality group of mutation 0.1-0.2 with crossover 0.1-0.5);
+- the analyses over `long_steps` = 5000 timesteps.
+`QUICK` is the same pipeline at a tiny size, for tests and a first look.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from sandbox.sim.morphology import ASSETS_DIR
+from sandbox.evolution.pde import PDEConfig
+from sandbox.studies.sweep.grid import PAPER_TOML
+
+CHAMPION = str(ASSETS_DIR / "champion.npz")
+
+# Populations 20 and 30 and both mutation groups, so that claims 2 and 3 are tested, at a toy size.
+QUICK_TOML = """\
+# sandbox paper --quick: the paper grid's shape at a toy size (claims 2 and 3 run, prove nothing).
+seeds = 2
+
+[grid]
+budget = [{population = 20, generations = 2}, {population = 30, generations = 2}]
+crossover = [0.2]
+mutation = [0.1, 1]
+steps = [40]
+hidden_max = [15]
+"""
+
+
+@dataclasses.dataclass(frozen=True)
+class PaperConfig:
+    seeds: int = 10  # runs at the paper's settings; the typical run is one of them
+    pde: PDEConfig = PDEConfig(population=30, generations=20, crossover=0.2, mutation=0.1, hidden_max=15)
+    steps: int = 500  # [control steps] of the runs' episodes (the paper's fitness window)
+    long_steps: int = 5000  # [control steps] of every analysis (paths, correlations, robustness)
+    sweep_grid: str = PAPER_TOML  # TOML of the parameter study, unless an existing sweep is given
+    champion: str = CHAMPION  # the shipped champion's genome, analysed beside the typical run
+
+    def to_dict(self) -> dict:
+        return {**dataclasses.asdict(self), "pde": dataclasses.asdict(self.pde)}
+
+
+QUICK = PaperConfig(seeds=3, pde=PDEConfig(population=8, generations=3, crossover=0.2, mutation=0.1, hidden_max=15),
+                    steps=60, long_steps=400, sweep_grid=QUICK_TOML)

@@ -1,0 +1,219 @@
+"""The text of DIR/REPORT.md: the paper's words beside this sandbox's numbers, claim by claim."""
+
+from __future__ import annotations
+
+import math
+
+from sandbox.studies.paper import claims, measures
+
+PAPER = {
+    1: "The best front member of a typical run walks almost 10 m in 500 steps with 4 hidden units; the "
+       "0-hidden-unit member moves about 0.5 m; the members between trade size for distance.",
+    2: "Population 20 and 30 give no significant difference in quality (30 slightly better on average).",
+    3: "Mutation 0.1-0.2 with crossover 0.1-0.5: high quality, low spread; mutation 1: lower quality, wider spread.",
+    4: "The best controller shows far more strongly correlated limb pairs (> 0.7; the paper's best has 6) than "
+       "the smaller front members (at most 3); touch counts per leg (Figure 3).",
+    5: "Friction 0: no horizontal motion (only vertical); friction 5: less distance but a straighter path; 10 and "
+       "15: more curvature and more distance as friction rises.",
+    6: "Moon: less distance, more vertical movement; Mars: less distance, the U-shaped path again; Jupiter: "
+       "little motion after standing up.",
+    7: "Mass doubled in the front legs: straighter heading; back legs: more curved, nearly a full circle; torso: "
+       "heads more directly along one axis after the first turn; front-left + back-right: path about the same, "
+       "smaller; front-right + back-left: the turn direction flips.",
+    8: "Front-right leg disabled: no horizontal motion; back-left disabled: less distance, the pattern kept on a "
+       "smaller scale.",
+}
+TITLES = {1: "the front of a typical run", 2: "population size", 3: "crossover and mutation rates",
+          4: "limb coordination", 5: "friction", 6: "gravity", 7: "mass doubled", 8: "sensory-motor failure"}
+CLAIM_FIGURES = {1: ["figure4.png"], 2: ["sweep_quality.png"], 3: ["sweep_spread.png", "sweep_quality_vs_spread.png"],
+                 4: ["figure3.png"], 5: "friction", 6: "gravity", 7: "figure5", 8: "failure"}
+
+
+def cell(text: str) -> str:
+    """Text safe inside a Markdown table cell (a bare | would end the cell)."""
+    return str(text).replace("|", "\\|")
+
+
+def _f(value, digits: int = 2) -> str:
+    return "n/a" if value is None or (isinstance(value, float) and not math.isfinite(value)) else f"{value:.{digits}f}"
+
+
+def definitions() -> list[str]:
+    rows = [
+        ("distance", "the paper's fitness: horizontal distance of the torso from its start at the end", "-"),
+        ("smoothed path", f"torso x-y path, Gaussian average of sigma {measures.SMOOTHING_SIGMA_STEPS:g} control "
+                          "steps (1 s; a stride is about 1.5 s), so the gait's sway is not counted as path", "-"),
+        ("straightness", "displacement over length of the smoothed path (1: a straight line); none (n/a) for "
+                         f"a path under {measures.MIN_SHAPE_M:g} m, which has only jitter",
+         f"straighter: higher by more than {claims.STRAIGHTER_BY}"),
+        ("still moving", f"displacement over the run's last {measures.LATE_FRACTION:.0%} of steps", "reported only"),
+        ("turn, turn direction", f"signed total heading change of the smoothed path resampled every "
+                                 f"{measures.RESAMPLE_M} m (+ is left, counter-clockwise from above, in the "
+                                 "direction of travel: a creature walking backwards turns to its body's right when "
+                                 f"its path turns left); 0 for a path under {measures.MIN_SHAPE_M:g} m",
+         f"left or right beyond {measures.TURN_MIN_DEG:g} deg, else straight"),
+        ("curvature", "mean signed curvature: total turn over smoothed path length [1/m]",
+         f"more: |curvature| above {claims.MORE:g} x the reference's"),
+        ("nearly a full circle back to the start", "total turn; the final distance against the farthest the "
+         "path got", f"at least {claims.NEARLY_FULL_CIRCLE_DEG:g} deg, and ending at most "
+         f"{claims.BACK_TOWARDS_START:g} x as far out as the farthest (this second part added after a first look "
+         "at full-size numbers: small loops alone reach 270 deg)"),
+        ("heads more directly after the first turn", "straightness of the smoothed path's second half",
+         f"higher by more than {claims.STRAIGHTER_BY}"),
+        ("more vertical movement", "standard deviation of the torso height over the run",
+         f"above {claims.MORE:g} x the reference's"),
+        ("no horizontal motion", "distance", f"under {claims.NO_HORIZONTAL_MOTION_M:g} m"),
+        ("little motion", "distance", f"under {claims.LITTLE_MOTION:g} x the unchanged world's"),
+        ("less / more distance", "distance", f"below {claims.LESS:g} x / above {claims.MORE:g} x the reference's"),
+        ("pattern kept, about the same path, the U-shaped path again", "pattern similarity with the unchanged "
+         f"world's path: both smoothed paths resampled at {measures.PATTERN_POINTS} equal steps of their own arc, "
+         "uncentred correlation of the points (1: same shape and orientation at any scale); n/a for a path under "
+         f"{measures.MIN_SHAPE_M:g} m",
+         f"at least {claims.PATTERN_KEPT:g}"),
+        ("almost 10 m", "the typical run's best distance in its 500-step episode", f"at least {claims.ALMOST_10_M:g} m"),
+        ("about 0.5 m", "the 0-hidden-unit member's distance", f"{claims.ABOUT_HALF_M[0]:g} to {claims.ABOUT_HALF_M[1]:g} m"),
+        ("members between", "distinct hidden-unit counts on the front", f"at least {claims.MEMBERS_BETWEEN}"),
+        ("far more strong pairs", "limb-angle correlations > 0.7 (`sandbox.studies.analysis`)",
+         f"at least {claims.FAR_MORE_BY} more than, and twice, the most of any smaller member"),
+        ("like the paper's 6", "the best member's strong positive pairs",
+         f"within {claims.STRONG_POSITIVE_NEAR} of {claims.PAPER_STRONG_POSITIVE}"),
+    ]
+    lines = ["| word | measured as | threshold |", "|---|---|---|"]
+    lines += [f"| {cell(w)} | {cell(m)} | {cell(t)} |" for w, m, t in rows]
+    return lines
+
+
+def _measured(result: dict) -> str:
+    if result["parts"]:
+        return "; ".join(p["measured"] for p in result["parts"])
+    return result["reason"]
+
+
+def verdict_table(results: dict) -> list[str]:
+    lines = ["| claim | the paper | measured: typical run | verdict | measured: champion | verdict |",
+             "|---|---|---|---|---|---|"]
+    for n in range(1, 9):
+        typical = results["typical"][n]
+        champion = results["champion"].get(n)
+        lines.append(f"| {n}. {TITLES[n]} | {cell(PAPER[n])} | {cell(_measured(typical))} | **{typical['verdict']}** | "
+                     + (f"{cell(_measured(champion))} | **{champion['verdict']}** |" if champion else "- | - |"))
+    return lines
+
+
+def parts_table(result: dict) -> list[str]:
+    lines = [f"Verdict: **{result['verdict']}**; {result['reason']}.", ""]
+    if result["parts"]:
+        lines += ["| the paper's words | measured | holds |", "|---|---|---|"]
+        lines += [f"| {cell(p['words'])} | {cell(p['measured'])} | {'yes' if p['holds'] else 'no'} |"
+                  for p in result["parts"]]
+    return lines
+
+
+def seeds_table(runs: dict, typical_seed: int) -> list[str]:
+    lines = ["| seed | best distance [m] | its hidden units | sizes on the front | 0-unit member [m] |",
+             "|---:|---:|---:|---|---:|"]
+    for seed in sorted(runs):
+        front = runs[seed]["front"]
+        best = max(front, key=lambda m: m["distance"])
+        zero = [m["distance"] for m in front if m["hidden_units"] == 0]
+        mark = " (typical)" if seed == typical_seed else ""
+        lines.append(f"| {seed}{mark} | {best['distance']:.2f} | {best['hidden_units']} | "
+                     f"{' '.join(str(s) for s in sorted({m['hidden_units'] for m in front}))} | "
+                     f"{_f(max(zero)) if zero else '-'} |")
+    return lines
+
+
+def members_table(members: list[dict], champion: dict) -> list[str]:
+    lines = ["| controller | distance in the run [m] | distance, long run [m] | over its last fifth [m] | strong + | "
+             "strong - | pairs | touch-downs FL, FR, BL, BR |", "|---|---:|---:|---:|---:|---:|---|---|"]
+    for name, m in [*((f"{m['hidden_units']} hidden units", m) for m in members), ("champion", champion)]:
+        pairs = ", ".join(f"{a}-{b} {r:.2f}" for (a, b), r in ((p["limbs"], p["r"]) for p in m["strong_pairs"]))
+        touches = ", ".join(str(m["touchdowns"][leg]) for leg in ("FL", "FR", "BL", "BR"))
+        lines.append(f"| {name} | {_f(m['distance'])} | {m['distance_long']:.2f} | "
+                     f"{m['measures']['late_distance']:.2f} | {m['strong_positive']} | "
+                     f"{m['strong_negative']} | {pairs or '-'} | {touches} |")
+    return lines
+
+
+def worlds_table(worlds: dict) -> list[str]:
+    lines = ["| condition | distance [m] | over the last fifth [m] | smoothed path [m] | straightness | turn [deg] | "
+             "curvature [1/m] | 2nd-half straightness | height std [m] | similarity |",
+             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for name, w in worlds.items():
+        lines.append(f"| {name} | {w['distance']:.2f} | {w['late_distance']:.2f} | {w['path_length']:.2f} | "
+                     f"{_f(w['straightness'])} | "
+                     f"{w['turn_deg']:.0f} ({w['turn']}) | {w['curvature']:.4f} | "
+                     f"{_f(w['second_half_straightness'])} | {w['height_std']:.3f} | {_f(w['similarity'])} |")
+    return lines
+
+
+def _sweep_lines(n: int, result: dict, sweep: dict) -> list[str]:
+    test = result["test"]
+    source = f"From the sweep `{sweep['dir']}` ({sweep['finished']} of {sweep['cells']} runs finished)."
+    if n == 2:
+        t = test["test"]
+        return [source, f"Two-sided Wilcoxon signed-rank on quality over {t['n']} pairs: p = {_f(t['p'], 3)}, "
+                f"effect size {_f(t['effect_size'])}, mean quality {_f(test['mean_quality']['20'])} m (population "
+                f"20) and {_f(test['mean_quality']['30'])} m (30).", ""]
+    lines = [source]
+    low, high = "mutation 0.1-0.2 with crossover 0.1-0.5", "mutation 1"
+    for value, first, second in (("quality", low, high), ("spread", high, low)):
+        t = test[value]
+        lines.append(f"- {value}, is it larger with {first} than with {second}? One-sided Mann-Whitney U, n = "
+                     f"{t['n'][0]} and {t['n'][1]}: p = {_f(t['p'], 3)}, effect size {_f(t['effect_size'])}, medians "
+                     f"{_f(t['medians'][0])} ({first}) and {_f(t['medians'][1])} ({second}).")
+    return lines + [""]
+
+
+def _same_runs(same: dict) -> str:
+    if not same["found"]:
+        return "The sweep holds none of these runs (its settings differ), so they cannot be checked against it."
+    return (f"The sweep holds {same['found']} of these runs (the same settings and seed): {same['identical']} of them "
+            f"gave the same best distance to the last bit.")
+
+
+def report_markdown(data: dict, results: dict, runs: dict, subjects: dict) -> str:
+    made, config = data["made"], data["config"]
+    typical = data["typical"]
+    stages = ", ".join(f"{k} {_f(v, 1)} s" for k, v in made["stage_seconds"].items())
+    lines = ["# The paper, claim by claim", "",
+             "Teo & Abbass (2002), *Multi-Objectivity for Brain-Behavior Evolution of a Physically-Embodied "
+             "Organism*, results section: every claim with the paper's words, this sandbox's measured numbers and "
+             "a verdict (holds / partly / does not hold; cannot be tested only when a sweep lacks the runs).", "",
+             f"- command: `{made['command']}`",
+             f"- commit: {made['source']['commit']}" + (f" (changed files: {', '.join(made['source']['dirty'])})"
+                                                      if made['source'].get('dirty') else ""),
+             f"- versions: " + ", ".join(f"{k} {v}" for k, v in data["versions"].items()),
+             f"- wall time: {made['wall_seconds']:.0f} s for this invocation (stages found complete are not redone); "
+             f"each stage when it was computed: {stages}; load average at the start {made['load_average']}",
+             f"- the typical run: seed {typical['seed']} of {config['seeds']} runs at population "
+             f"{config['pde']['population']}, {config['pde']['generations']} generations, crossover "
+             f"{config['pde']['crossover']}, mutation {config['pde']['mutation']}, {config['steps']}-step episodes; "
+             f"every analysis over {config['long_steps']} steps", "",
+             "## Verdicts", "", *verdict_table(results), "",
+             "## How the words are measured", "",
+             "Thresholds chosen before any typical-run number was seen (the champion's robustness table in "
+             "docs/analyses.md was known), as named constants in `sandbox/studies/paper/claims.py` and "
+             "`sandbox/studies/paper/measures.py`. The reference of every robustness comparison is the same controller in "
+             "the unchanged world (friction 20, Earth).", "", *definitions(), "",
+             "## The typical run", "",
+             f"Rule: {typical['rule']}. Seed {typical['seed']}'s run directory: `{typical['run']}`.", "",
+             *seeds_table(runs, typical["seed"]), "",
+             _same_runs(data["sweep"]["same_runs"]), ""]
+    for n in range(1, 9):
+        lines += [f"## Claim {n}: {TITLES[n]}", "", f"The paper: {PAPER[n]}", ""]
+        if n in (2, 3):
+            lines += _sweep_lines(n, results["typical"][n], data["sweep"])
+        for subject in ("typical", "champion"):
+            if n in results[subject]:
+                label = [f"**{subjects[subject].capitalize()}.**", ""] if n >= 4 else []
+                lines += [*label, *parts_table(results[subject][n]), ""]
+        if n == 4:
+            lines += members_table(data["members"], data["champion"]) + [""]
+        names = CLAIM_FIGURES[n]
+        names = names if isinstance(names, list) else [f"{names}_{s}.png" for s in subjects]
+        lines += [f"![claim {n}]({name})" for name in names] + [""]
+    lines += ["## The robustness study in numbers", ""]
+    for subject in subjects:
+        lines += [f"### {subjects[subject].capitalize()}", "", *worlds_table(data["worlds"][subject]), ""]
+    return "\n".join(lines)

@@ -1,0 +1,192 @@
+"""The simulations `sandbox paper` needs, each stage a directory under DIR, skipped when it exists.
+
+DIR/sweep/                 the parameter study (`sandbox.studies.sweep`, resumable cell by cell), unless
+                           an existing sweep directory is given
+DIR/seeds/                 `seeds` runs at the paper's settings, a sweep of one cell per seed
+DIR/typical/               the typical run's front members, one per size, simulated `long_steps`:
+                           typical.json (the rule, every seed's best distance, the members) and
+                           records.npz (torso paths, joint angles, touch sensors)
+DIR/champion/              the same for the shipped champion
+DIR/robustness/<subject>/  the robustness study of the typical run's best member and of the
+                           champion: robustness.json (rows, worlds) and paths.npz (torso paths)
+Every stage but the two sweeps (which resume by their cells) is built in a temporary sibling and
+renamed when complete (`sandbox.files.atomic_dir`), so a kill loses only the stage in flight. The
+stages store simulation output only; every measure and verdict is computed from them by the report.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import pathlib
+import time
+
+import numpy as np
+
+from sandbox.errors import UsageError
+from sandbox.files import atomic_dir, read_json, write_json
+
+
+def check_sweep(sweep_dir) -> dict:
+    """An existing sweep directory with a table; returns its sweep.json."""
+    from sandbox.studies.sweep.driver import check_sweep_dir
+
+    sweep_dir = pathlib.Path(sweep_dir)
+    if not sweep_dir.is_dir():
+        raise UsageError(f"sweep {sweep_dir} is not a directory")
+    stored = check_sweep_dir(sweep_dir, None)
+    if not (sweep_dir / "sweep.csv").is_file():
+        raise UsageError(f"sweep {sweep_dir} has no sweep.csv yet; run `sandbox sweep --report {sweep_dir}`")
+    from sandbox.studies.sweep.report import load_table
+
+    if len(load_table(sweep_dir)) == 0:
+        raise UsageError(f"sweep {sweep_dir} has no finished run yet")
+    return stored
+
+
+def sweep_table(config, out_dir: pathlib.Path, engine, sweep_dir, progress: bool):
+    """The parameter study's table (a DataFrame) and where it came from: an existing sweep (read,
+    never written) or DIR/sweep, run now (resuming the cells already there)."""
+    from sandbox.studies.sweep import parse_grid, run_sweep
+    from sandbox.studies.sweep.report import load_table
+
+    if sweep_dir is not None:
+        stored = check_sweep(sweep_dir)
+        df = load_table(sweep_dir)
+        return df, {"dir": str(sweep_dir), "reused": True, "cells": stored.get("cells"), "finished": len(df),
+                    "failed": 0}
+    summary = run_sweep(parse_grid(config.sweep_grid, "the paper's sweep grid"), out_dir / "sweep", engine,
+                        progress=progress)
+    return load_table(out_dir / "sweep"), {"dir": str(out_dir / "sweep"), "reused": False, "cells": summary["cells"],
+                                            "finished": summary["finished"], "failed": summary["failed"]}
+
+
+def seeds_grid(config):
+    """The runs at the paper's settings as a grid: one cell per seed, named seed=K."""
+    from sandbox.studies.sweep import grid_from_dict
+
+    settings = {k: [getattr(config.pde, k)] for k in ("population", "generations", "crossover", "mutation",
+                                                      "hidden_max")}
+    return grid_from_dict({"seeds": config.seeds, "grid": {**settings, "steps": [config.steps]}})
+
+
+def seed_runs(config, out_dir: pathlib.Path, engine, progress: bool) -> dict[int, dict]:
+    """seed -> run.json of that seed's run (DIR/seeds/runs/seed=K)."""
+    from sandbox.studies.sweep import run_sweep
+
+    summary = run_sweep(seeds_grid(config), out_dir / "seeds", engine, progress=progress, report=False)
+    if summary["failed"]:
+        raise UsageError(f"{summary['failed']} runs at the paper's settings failed (see {out_dir}/seeds/failures/); "
+                         f"run the command again to retry them")
+    return {seed: read_json(run_dir(out_dir, seed) / "run.json", "run file") for seed in range(config.seeds)}
+
+
+def run_dir(out_dir: pathlib.Path, seed: int) -> pathlib.Path:
+    return out_dir / "seeds" / "runs" / f"seed={seed}"
+
+
+def typical_seed(runs: dict[int, dict]) -> int:
+    """The rule: the seed whose best distance is the median of the seeds' (the lower middle one for
+    an even count, so that it is a run that happened), the smaller seed on a tie."""
+    ranked = sorted(runs, key=lambda s: (runs[s]["history"][-1]["best_distance"], s))
+    return ranked[(len(ranked) - 1) // 2]
+
+
+def one_per_size(front: list[dict]) -> list[dict]:
+    """The farthest member of each hidden-unit count (run.json's front is sorted that way)."""
+    seen, members = set(), []
+    for member in front:
+        if member["hidden_units"] not in seen:
+            seen.add(member["hidden_units"])
+            members.append(member)
+    return members
+
+
+def simulate(genomes, steps: int, threads: int) -> dict:
+    """Every genome alone in the paper's world for `steps`, as the worlds of one recorded batch
+    (bitwise each one's own rollout): distance and the records the analyses need."""
+    from sandbox.sim.config import SimConfig
+    from sandbox.sim.simulator import Controller, Simulator
+
+    simulator = Simulator(SimConfig(), world_count=len(genomes), steps=steps, record=True)
+    batch = simulator.run(Controller.network(genomes), threads=threads)
+    rec = batch.record
+    return {"distance": batch.distance, "valid": batch.valid, "torso_path": rec["body_pos"][:, :, 0],
+            "joint_angle": rec["joint_angle"], "touch": rec["touch"], "t": rec["t"]}
+
+
+def _save_records(path: pathlib.Path, records: dict) -> None:
+    np.savez(path, **{k: records[k] for k in ("torso_path", "joint_angle", "touch", "t")})
+
+
+def load_records(path: pathlib.Path) -> dict:
+    with np.load(path) as data:
+        return {k: data[k] for k in data.files}
+
+
+def typical_stage(config, out_dir: pathlib.Path, runs: dict[int, dict], threads: int) -> pathlib.Path:
+    """DIR/typical: the typical run's members (one per size) over `long_steps`."""
+    from sandbox.genome import Genomes, load_genome
+
+    stage = out_dir / "typical"
+    if stage.is_dir():
+        return stage
+    start = time.perf_counter()
+    seed = typical_seed(runs)
+    members = one_per_size(runs[seed]["front"])
+    genomes = Genomes.concatenate([load_genome(run_dir(out_dir, seed) / m["genome"]) for m in members])
+    records = simulate(genomes, config.long_steps, threads)
+    with atomic_dir(stage) as tmp:
+        _save_records(tmp / "records.npz", records)
+        write_json(tmp / "typical.json", {
+            "rule": "the seed whose best distance at the runs' episode length is the median over the seeds (the "
+                    "lower middle one for an even count), the smaller seed on a tie",
+            "seed": seed, "run": str(run_dir(out_dir, seed)),
+            "best_distances": {str(s): runs[s]["history"][-1]["best_distance"] for s in sorted(runs)},
+            "members": [{**m, f"distance_{config.long_steps}": float(d), "valid": bool(v)}
+                        for m, d, v in zip(members, records["distance"], records["valid"])],
+            "steps": config.long_steps, "seconds": time.perf_counter() - start})
+    return stage
+
+
+def champion_stage(config, out_dir: pathlib.Path, threads: int) -> pathlib.Path:
+    """DIR/champion: the shipped champion over `long_steps`."""
+    from sandbox.genome import load_genome
+
+    stage = out_dir / "champion"
+    if stage.is_dir():
+        return stage
+    start = time.perf_counter()
+    genome = load_genome(config.champion)
+    records = simulate(genome, config.long_steps, threads)
+    with atomic_dir(stage) as tmp:
+        _save_records(tmp / "records.npz", records)
+        write_json(tmp / "champion.json", {
+            "genome": config.champion, "genome_sha256": _sha256(config.champion),
+            "hidden_units": int(genome.hidden_units[0]), f"distance_{config.long_steps}": float(records["distance"][0]),
+            "steps": config.long_steps, "seconds": time.perf_counter() - start})
+    return stage
+
+
+def robustness_stage(subject: str, genome_path, config, out_dir: pathlib.Path, threads: int) -> pathlib.Path:
+    """DIR/robustness/<subject>: the paper's 15 conditions and the unchanged world, `long_steps` each."""
+    from sandbox.genome import load_genome
+    from sandbox.studies.robustness import PAPER_CONDITIONS, robustness
+
+    stage = out_dir / "robustness" / subject
+    if stage.is_dir():
+        return stage
+    start = time.perf_counter()
+    result = robustness(load_genome(genome_path), steps=config.long_steps, conditions=PAPER_CONDITIONS,
+                        threads=threads)
+    with atomic_dir(stage) as tmp:
+        np.savez(tmp / "paths.npz", torso_path=result.torso_path,
+                 conditions=np.array([c.name for c in result.conditions]))
+        write_json(tmp / "robustness.json", {
+            "genome": str(genome_path), "genome_sha256": _sha256(genome_path), "steps": result.steps,
+            "rows": result.rows, "worlds": {c.name: cfg.to_dict() for c, cfg in zip(result.conditions, result.configs)},
+            "seconds": time.perf_counter() - start})
+    return stage
+
+
+def _sha256(path) -> str:
+    return hashlib.sha256(pathlib.Path(path).read_bytes()).hexdigest()

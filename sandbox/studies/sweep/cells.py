@@ -1,0 +1,120 @@
+"""One cell of a sweep: run it (in a worker), write it (in the driver), read it back as a row.
+
+DIR/runs/<cell>/           an ordinary `sandbox evolve` run directory (run.json, genomes/,
+                           evaluations.csv) plus cell.json (the cell's name, grid settings, seed and
+                           where it ran); built in a temporary sibling and renamed when complete
+DIR/failures/<cell>.json   a cell that failed: its error and traceback; removed when it succeeds
+DIR/sweep.csv              one row per finished cell, in grid order, rebuilt from DIR/runs/
+
+The cells are the source of truth: sweep.csv is only ever derived from them, so a kill loses at
+most the cells in flight and a re-run rebuilds the table.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import os
+import pathlib
+import shutil
+import socket
+import time
+
+from sandbox.files import atomic_dir, atomic_file, read_json, write_json
+from sandbox.studies.sweep.grid import PDE_SETTINGS, SETTINGS, SIM_SETTINGS, Cell, evolve_config, jsonable
+
+RESULTS = ("front_size", "spread", "quality", "best_distance", "hypervolume", "simulations")
+PLACEMENT = ("wall_seconds", "host", "worker", "engine", "threads")  # differ between engines and runs
+COLUMNS = ("cell", *SETTINGS, "seed", *RESULTS, *PLACEMENT)
+
+
+def run_sweep_cell(cell: Cell, threads: int) -> dict:
+    """The worker's job: one `evolve` run, nothing written (the driver writes what comes back)."""
+    from sandbox.evolution.evolve import evolve
+
+    result = evolve(evolve_config(cell, threads))
+    return {"run": result.run, "state": result.state, "host": socket.gethostname(), "worker": os.getpid()}
+
+
+def runs_dir(out_dir: pathlib.Path) -> pathlib.Path:
+    return out_dir / "runs"
+
+
+def failure_path(out_dir: pathlib.Path, name: str) -> pathlib.Path:
+    return out_dir / "failures" / f"{name}.json"
+
+
+def write_cell(out_dir: pathlib.Path, cell: Cell, output: dict, engine: str) -> dict:
+    """Write the cell's run directory atomically; return its sweep.csv row."""
+    from sandbox.evolution.evolve import write_run
+
+    placement = {"cell": cell.name, "settings": jsonable(cell.settings), "seed": cell.seed, "engine": engine,
+                 "host": output["host"], "worker": output["worker"]}
+    with atomic_dir(runs_dir(out_dir) / cell.name) as tmp:
+        write_run(tmp, output["run"], output["state"])  # an empty directory: write_run renames onto it
+        write_json(tmp / "cell.json", placement)
+    failure_path(out_dir, cell.name).unlink(missing_ok=True)
+    return row(output["run"], placement)
+
+
+def write_failure(out_dir: pathlib.Path, cell: Cell, error: str, traceback: str, host: str, worker) -> None:
+    write_json(failure_path(out_dir, cell.name), {"cell": cell.name, "settings": jsonable(cell.settings),
+                                                  "seed": cell.seed, "error": error, "traceback": traceback,
+                                                  "host": host, "worker": worker, "time": time.time()})
+
+
+def remove_temporaries(out_dir: pathlib.Path) -> None:
+    """Delete half-built cells of a killed sweep (hidden entries of DIR/runs/); call under the lock."""
+    runs = runs_dir(out_dir)
+    if runs.is_dir():
+        for entry in runs.glob(".*"):
+            shutil.rmtree(entry, ignore_errors=True) if entry.is_dir() else entry.unlink(missing_ok=True)
+
+
+def finished_rows(out_dir: pathlib.Path) -> dict[str, dict]:
+    """cell name -> sweep.csv row, for every complete cell directory."""
+    runs = runs_dir(out_dir)
+    if not runs.is_dir():
+        return {}
+    rows = {}
+    for path in sorted(runs.iterdir()):
+        if path.name.startswith(".") or not (path / "cell.json").is_file():
+            continue
+        rows[path.name] = row(read_json(path / "run.json", "run file"), read_json(path / "cell.json", "cell file"))
+    return rows
+
+
+def row(run: dict, placement: dict) -> dict:
+    """Every setting (from run.json's config), the seed, the results and where it ran."""
+    config = run["config"]
+    front = run["front"]
+    last = run["history"][-1]
+    settings = {**{k: config["pde"][k] for k in PDE_SETTINGS}, "steps": config["steps"],
+                **{k: _cell_text(config["sim"][k]) for k in SIM_SETTINGS}}
+    results = {"front_size": len(front), "spread": len({m["hidden_units"] for m in front}),
+               "quality": sum(m["distance"] for m in front) / len(front), "best_distance": last["best_distance"],
+               "hypervolume": last["hypervolume"], "simulations": run["evaluations"]}
+    where = {"wall_seconds": run["wall_seconds"], "host": placement["host"], "worker": placement["worker"],
+             "engine": placement["engine"], "threads": config["threads"]}
+    return {"cell": placement["cell"], **settings, "seed": config["pde"]["seed"], **results, **where}
+
+
+def _cell_text(value):
+    """Lists (mass_scale pairs, disabled legs) as space-separated text; the rest unchanged."""
+    if isinstance(value, list):
+        return " ".join("=".join(str(x) for x in v) if isinstance(v, list) else str(v) for v in value)
+    return value
+
+
+def csv_text(rows: list[dict]) -> str:
+    handle = io.StringIO()
+    writer = csv.DictWriter(handle, fieldnames=COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for r in rows:
+        writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()})
+    return handle.getvalue()
+
+
+def write_csv(out_dir: pathlib.Path, rows: list[dict]) -> None:
+    with atomic_file(out_dir / "sweep.csv") as handle:
+        handle.write(csv_text(rows))

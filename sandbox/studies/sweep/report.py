@@ -1,0 +1,148 @@
+"""The paper's analysis of a sweep (finished or partial): DIR/report.md and its figures.
+
+heatmap_quality.png, heatmap_spread.png  per population size, the median over seeds of quality
+                                         (mean front distance, m) and of spread (distinct
+                                         hidden-unit counts on the final front) over
+                                         (crossover, mutation)
+quality_vs_spread.png                    every run, coloured by mutation rate
+report.md                                the same medians as tables, the claim-2 and claim-3 tests
+                                         (`sandbox.studies.sweep.claims`) and one verdict line per claim
+Everything is read from DIR/sweep.csv, so it can be redone at any time (`sandbox sweep --report DIR`).
+"""
+
+from __future__ import annotations
+
+import math
+import pathlib
+
+import numpy as np
+
+from sandbox.files import read_json, save_figure, write_text
+from sandbox.studies.sweep import claims
+
+FIGURES = ("heatmap_quality.png", "heatmap_spread.png", "quality_vs_spread.png")
+LABELS = {"quality": "median quality [m]", "spread": "median spread [hidden-unit counts]"}
+
+
+def load_table(out_dir):
+    """DIR/sweep.csv as a pandas DataFrame (empty text stays text, not NaN)."""
+    import pandas as pd
+
+    return pd.read_csv(pathlib.Path(out_dir) / "sweep.csv", keep_default_na=False)
+
+
+def populations(df) -> list[tuple[int, int]]:
+    """The (population, generations) pairs of the table, in increasing population."""
+    return sorted({(int(p), int(g)) for p, g in zip(df["population"], df["generations"])})
+
+
+def median_grid(df, value: str, population: int, generations: int):
+    """Median of `value` over seeds: a DataFrame indexed by crossover, columns mutation (NaN: no run)."""
+    part = df[(df["population"] == population) & (df["generations"] == generations)]
+    return part.pivot_table(index="crossover", columns="mutation", values=value, aggfunc="median")
+
+
+def heatmap_figure(df, value: str):
+    import matplotlib.figure
+
+    pops = populations(df)
+    grids = [median_grid(df, value, p, g) for p, g in pops]
+    low = min(np.nanmin(g.to_numpy(np.float64)) for g in grids)  # one colour scale: panels compare
+    high = max(np.nanmax(g.to_numpy(np.float64)) for g in grids)
+    fig = matplotlib.figure.Figure(figsize=(4.6 * len(pops), 4.0), layout="constrained")
+    axes = fig.subplots(1, len(pops), squeeze=False)[0]
+    for ax, (population, generations), grid in zip(axes, pops, grids):
+        image = ax.imshow(grid.to_numpy(np.float64), origin="lower", cmap="viridis", aspect="auto", vmin=low, vmax=high)
+        for (i, j), v in np.ndenumerate(grid.to_numpy(np.float64)):
+            if math.isfinite(v):
+                light = high > low and (v - low) / (high - low) > 0.6  # viridis is light at the top
+                ax.text(j, i, f"{v:.2f}" if value == "quality" else f"{v:g}", ha="center", va="center",
+                        color="black" if light else "white", fontsize=8)
+        ax.set_xticks(range(grid.shape[1]), [f"{m:g}" for m in grid.columns])
+        ax.set_yticks(range(grid.shape[0]), [f"{c:g}" for c in grid.index])
+        ax.set_xlabel("mutation rate")
+        ax.set_ylabel("crossover rate")
+        ax.set_title(f"population {population}, {generations} generations")
+        fig.colorbar(image, ax=ax, label=LABELS[value])
+    return fig
+
+
+def scatter_figure(df):
+    """Quality against spread, one point per run; spreads are jittered (seeded) so points separate."""
+    import matplotlib.figure
+
+    fig = matplotlib.figure.Figure(figsize=(6.4, 4.4), layout="constrained")
+    ax = fig.subplots()
+    jitter = np.random.default_rng(0).uniform(-0.2, 0.2, len(df))
+    rates = sorted(df["mutation"].unique())
+    colours = matplotlib.colormaps["plasma"](np.linspace(0.0, 0.85, max(1, len(rates))))
+    for rate, colour in zip(rates, colours):
+        mask = (df["mutation"] == rate).to_numpy()
+        ax.scatter(df["spread"].to_numpy()[mask] + jitter[mask], df["quality"].to_numpy()[mask], s=12,
+                   color=colour, alpha=0.8, label=f"mutation {rate:g}")
+    ax.set_xlabel("spread: distinct hidden-unit counts on the final front")
+    ax.set_ylabel("quality: mean distance of the final front [m]")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def markdown_grid(grid, digits: int) -> str:
+    header = "| crossover \\ mutation | " + " | ".join(f"{m:g}" for m in grid.columns) + " |"
+    lines = [header, "|---:|" + "---:|" * grid.shape[1]]
+    for cr, values in grid.iterrows():
+        cells = ["" if not math.isfinite(v) else f"{v:.{digits}f}" for v in values]
+        lines.append(f"| {cr:g} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def _p(value: float) -> str:
+    return "n/a" if not math.isfinite(value) else f"{value:.3g}"
+
+
+def report_markdown(df, total_cells: int | None, failures: int) -> str:
+    c2, c3 = claims.claim_2(df), claims.claim_3(df)
+    t2 = c2["test"]
+    lines = ["# Sweep report", "",
+             f"{len(df)} runs finished" + (f" of {total_cells}" if total_cells else "") +
+             (f"; {failures} failed (DIR/failures/, retried on a re-run)" if failures else "") + ".",
+             "Quality: mean distance of the final front [m]; spread: distinct hidden-unit counts on it.", ""]
+    for population, generations in populations(df):
+        for value, digits in (("quality", 3), ("spread", 1)):
+            lines += [f"## Median {value}, population {population}, {generations} generations", "",
+                      markdown_grid(median_grid(df, value, population, generations), digits), ""]
+    lines += ["![median quality](heatmap_quality.png)", "![median spread](heatmap_spread.png)",
+              "![quality against spread](quality_vs_spread.png)", "",
+              "## Claim 2: population 20 against 30", "",
+              f"Two-sided Wilcoxon signed-rank on quality, {t2['n']} pairs (same other settings and seed): "
+              f"p = {_p(t2['p'])}, effect size (matched-pairs rank-biserial, positive: 30 better) "
+              f"{_p(t2['effect_size'])}, mean quality {_p(c2['mean_quality']['20'])} m (20) and "
+              f"{_p(c2['mean_quality']['30'])} m (30), mean difference {_p(t2['mean_difference'])} m.", "",
+              "## Claim 3: mutation 0.1-0.2 with crossover 0.1-0.5 against mutation 1", ""]
+    for value, test, direction in (("quality", c3["quality"], "first group higher"),
+                                   ("spread", c3["spread"], "mutation 1 wider")):
+        lines.append(f"- {value}: one-sided Mann-Whitney U ({direction}), n = {test['n'][0]} and {test['n'][1]}: "
+                     f"p = {_p(test['p'])}, effect size (rank-biserial) {_p(test['effect_size'])}, medians "
+                     f"{_p(test['medians'][0])} and {_p(test['medians'][1])}.")
+    lines += ["", "## Verdicts", "",
+              f"- Claim 2 (population 20 and 30 give no significant difference, 30 slightly better): {c2['verdict']}.",
+              f"- Claim 3 (mutation 0.1-0.2 with crossover 0.1-0.5: high quality, low spread; mutation 1: lower "
+              f"quality, much wider spread): {c3['verdict']}.", ""]
+    return "\n".join(lines)
+
+
+def write_report(out_dir) -> pathlib.Path:
+    """report.md and the figures from DIR/sweep.csv; returns the report's path."""
+    out_dir = pathlib.Path(out_dir)
+    df = load_table(out_dir)
+    manifest = out_dir / "sweep.json"
+    total = read_json(manifest, "sweep file").get("cells") if manifest.is_file() else None
+    failures = len(list((out_dir / "failures").glob("*.json"))) if (out_dir / "failures").is_dir() else 0
+    if len(df):
+        for value, name in (("quality", FIGURES[0]), ("spread", FIGURES[1])):
+            save_figure(heatmap_figure(df, value), out_dir / name)
+        save_figure(scatter_figure(df), out_dir / FIGURES[2])
+        text = report_markdown(df, total, failures)
+    else:
+        text = f"# Sweep report\n\nNo run has finished yet ({failures} failed).\n"
+    write_text(out_dir / "report.md", text)
+    return out_dir / "report.md"
