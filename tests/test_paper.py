@@ -4,6 +4,8 @@ stage by stage to the same numbers, reuses an existing sweep, and refuses bad in
 from __future__ import annotations
 
 import json
+import os
+import pathlib
 import re
 import shutil
 
@@ -38,6 +40,19 @@ def test_the_report_has_every_claims_section_and_figure(quick):
         assert f"]({name})" in report
     for header in ("- command: `sandbox paper", "- commit: ", "- versions: ", "- wall time: "):
         assert header in report
+
+
+def test_the_report_directory_names_no_directory_of_the_machine(quick):
+    """Every path written into DIR is relative (to DIR, or for the command to DIR's parent), so a
+    report made anywhere names neither its own directory nor the checkout's."""
+    checkout = str(pathlib.Path(__file__).resolve().parents[1])
+    for path in quick.rglob("*"):
+        if path.suffix in (".md", ".json", ".csv", ".toml"):
+            text = path.read_text()
+            assert str(quick.parent) not in text and checkout not in text, path
+    report = (quick / "REPORT.md").read_text()
+    assert "- command: `sandbox paper --out quick --workers 2 --quick`" in report
+    assert "run directory: `seeds/runs/seed=" in report and "From the sweep `sweep` (" in report
 
 
 def test_the_verdict_table_has_eight_rows_with_allowed_verdicts(quick):
@@ -76,7 +91,7 @@ def test_a_rerun_skips_finished_stages_redoes_a_lost_one_to_the_same_numbers_and
     before, after = (json.loads((d / "paper.json").read_text()) for d in (quick, out))
     assert after["worlds"] == before["worlds"]  # the same genome, the same simulation, bit for bit
     assert after["claims"] == before["claims"]  # claims 2 and 3 included: the same sweep's table
-    assert after["sweep"]["reused"] and after["sweep"]["dir"] == str(quick / "sweep")
+    assert after["sweep"]["reused"] and after["sweep"]["dir"] == os.path.relpath(quick / "sweep", out)
     assert not before["sweep"]["reused"]
 
 

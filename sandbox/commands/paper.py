@@ -67,9 +67,16 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _command(args: argparse.Namespace) -> str:
-    """The command as a user would type it again, from the parsed options (for the report's header)."""
-    words = ["sandbox", "paper", "--out", args.out]
-    for option in ("sweep", "seeds", "workers", "address"):
+    """The command as a user would type it again in the directory holding DIR, from the parsed
+    options (for the report's header): DIR by its name, --sweep relative to that directory, so that
+    the report names no directory of the machine it was made on."""
+    import os
+
+    home = pathlib.Path(args.out).resolve().parent
+    words = ["sandbox", "paper", "--out", pathlib.Path(args.out).resolve().name]
+    if args.sweep is not None:
+        words += ["--sweep", os.path.relpath(pathlib.Path(args.sweep).resolve(), home)]
+    for option in ("seeds", "workers", "address"):
         if getattr(args, option) is not None:
             words += [f"--{option}", str(getattr(args, option))]
     if args.engine != "local":

@@ -61,7 +61,7 @@ def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int
         best = max(runs[typical]["front"], key=lambda m: m["distance"])
         stages.champion_stage(config, out_dir, threads)
         stages.robustness_stage("typical", stages.run_dir(out_dir, typical) / best["genome"], config, out_dir, threads)
-        stages.robustness_stage("champion", config.champion, config, out_dir, threads)
+        stages.robustness_stage("champion", config.champion_path(), config, out_dir, threads, name=config.champion)
         made = {"command": command, "source": source_state(), "start": start,
                 "load_average": " ".join(f"{x:.2f}" for x in load), "stage_seconds": _stage_seconds(out_dir, df, runs)}
         return write_report(out_dir, config, runs, df, sweep_source, made)

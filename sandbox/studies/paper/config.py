@@ -12,12 +12,15 @@ The paper's settings (Teo & Abbass 2002, "Experimental Setup" and "Operational D
 from __future__ import annotations
 
 import dataclasses
+import pathlib
 
-from sandbox.sim.morphology import ASSETS_DIR
+from sandbox.sim.morphology import BASE_DIR
 from sandbox.evolution.pde import PDEConfig
 from sandbox.studies.sweep.grid import PAPER_TOML
 
-CHAMPION = str(ASSETS_DIR / "champion.npz")
+# Relative, as the MJCF default is, so that config.json names no directory of the machine: a relative
+# path that does not exist from the working directory is read from the directory holding assets/.
+CHAMPION = "assets/champion.npz"
 
 # Populations 20 and 30 and both mutation groups, so that claims 2 and 3 are tested, at a toy size.
 QUICK_TOML = """\
@@ -41,6 +44,11 @@ class PaperConfig:
     long_steps: int = 5000  # [control steps] of every analysis (paths, correlations, robustness)
     sweep_grid: str = PAPER_TOML  # TOML of the parameter study, unless an existing sweep is given
     champion: str = CHAMPION  # the shipped champion's genome, analysed beside the typical run
+
+    def champion_path(self) -> pathlib.Path:
+        """The champion's genome file (see CHAMPION)."""
+        path = pathlib.Path(self.champion)
+        return path if path.is_absolute() or path.exists() else BASE_DIR / path
 
     def to_dict(self) -> dict:
         return {**dataclasses.asdict(self), "pde": dataclasses.asdict(self.pde)}

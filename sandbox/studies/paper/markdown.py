@@ -180,7 +180,8 @@ def report_markdown(data: dict, results: dict, runs: dict, subjects: dict) -> st
              "Teo & Abbass (2002), *Multi-Objectivity for Brain-Behavior Evolution of a Physically-Embodied "
              "Organism*, results section: every claim with the paper's words, this sandbox's measured numbers and "
              "a verdict (holds / partly / does not hold; cannot be tested only when a sweep lacks the runs).", "",
-             f"- command: `{made['command']}`",
+             f"- command: `{made['command']}`, run in the directory holding this report's directory (every "
+             f"other path below is relative to this report's directory)",
              f"- commit: {made['source']['commit']}" + (f" (changed files: {', '.join(made['source']['dirty'])})"
                                                       if made['source'].get('dirty') else ""),
              f"- versions: " + ", ".join(f"{k} {v}" for k, v in data["versions"].items()),

@@ -17,6 +17,7 @@ stages store simulation output only; every measure and verdict is computed from 
 from __future__ import annotations
 
 import hashlib
+import os
 import pathlib
 import time
 
@@ -24,6 +25,12 @@ import numpy as np
 
 from sandbox.errors import UsageError
 from sandbox.files import atomic_dir, read_json, write_json
+
+
+def relative(path, out_dir) -> str:
+    """`path` as the report writes it: relative to DIR, so that a report names no directory of the
+    machine it was made on and still points at its files when DIR and its neighbours move."""
+    return os.path.relpath(pathlib.Path(path).resolve(), pathlib.Path(out_dir).resolve())
 
 
 def check_sweep(sweep_dir) -> dict:
@@ -52,11 +59,11 @@ def sweep_table(config, out_dir: pathlib.Path, engine, sweep_dir, progress: bool
     if sweep_dir is not None:
         stored = check_sweep(sweep_dir)
         df = load_table(sweep_dir)
-        return df, {"dir": str(sweep_dir), "reused": True, "cells": stored.get("cells"), "finished": len(df),
+        return df, {"dir": relative(sweep_dir, out_dir), "reused": True, "cells": stored.get("cells"), "finished": len(df),
                     "failed": 0}
     summary = run_sweep(parse_grid(config.sweep_grid, "the paper's sweep grid"), out_dir / "sweep", engine,
                         progress=progress)
-    return load_table(out_dir / "sweep"), {"dir": str(out_dir / "sweep"), "reused": False, "cells": summary["cells"],
+    return load_table(out_dir / "sweep"), {"dir": "sweep", "reused": False, "cells": summary["cells"],
                                             "finished": summary["finished"], "failed": summary["failed"]}
 
 
@@ -140,7 +147,7 @@ def typical_stage(config, out_dir: pathlib.Path, runs: dict[int, dict], threads:
         write_json(tmp / "typical.json", {
             "rule": "the seed whose best distance at the runs' episode length is the median over the seeds (the "
                     "lower middle one for an even count), the smaller seed on a tie",
-            "seed": seed, "run": str(run_dir(out_dir, seed)),
+            "seed": seed, "run": relative(run_dir(out_dir, seed), out_dir),
             "best_distances": {str(s): runs[s]["history"][-1]["best_distance"] for s in sorted(runs)},
             "members": [{**m, f"distance_{config.long_steps}": float(d), "valid": bool(v)}
                         for m, d, v in zip(members, records["distance"], records["valid"])],
@@ -156,19 +163,21 @@ def champion_stage(config, out_dir: pathlib.Path, threads: int) -> pathlib.Path:
     if stage.is_dir():
         return stage
     start = time.perf_counter()
-    genome = load_genome(config.champion)
+    genome = load_genome(config.champion_path())
     records = simulate(genome, config.long_steps, threads)
     with atomic_dir(stage) as tmp:
         _save_records(tmp / "records.npz", records)
         write_json(tmp / "champion.json", {
-            "genome": config.champion, "genome_sha256": _sha256(config.champion),
+            "genome": config.champion, "genome_sha256": _sha256(config.champion_path()),
             "hidden_units": int(genome.hidden_units[0]), f"distance_{config.long_steps}": float(records["distance"][0]),
             "steps": config.long_steps, "seconds": time.perf_counter() - start})
     return stage
 
 
-def robustness_stage(subject: str, genome_path, config, out_dir: pathlib.Path, threads: int) -> pathlib.Path:
-    """DIR/robustness/<subject>: the paper's 15 conditions and the unchanged world, `long_steps` each."""
+def robustness_stage(subject: str, genome_path, config, out_dir: pathlib.Path, threads: int,
+                     name: str | None = None) -> pathlib.Path:
+    """DIR/robustness/<subject>: the paper's 15 conditions and the unchanged world, `long_steps` each.
+    The genome is recorded as `name` (the champion as configured) or else relative to DIR."""
     from sandbox.genome import load_genome
     from sandbox.studies.robustness import PAPER_CONDITIONS, robustness
 
@@ -182,7 +191,7 @@ def robustness_stage(subject: str, genome_path, config, out_dir: pathlib.Path, t
         np.savez(tmp / "paths.npz", torso_path=result.torso_path,
                  conditions=np.array([c.name for c in result.conditions]))
         write_json(tmp / "robustness.json", {
-            "genome": str(genome_path), "genome_sha256": _sha256(genome_path), "steps": result.steps,
+            "genome": name or relative(genome_path, out_dir), "genome_sha256": _sha256(genome_path), "steps": result.steps,
             "rows": result.rows, "worlds": {c.name: cfg.to_dict() for c, cfg in zip(result.conditions, result.configs)},
             "seconds": time.perf_counter() - start})
     return stage
