@@ -1,8 +1,8 @@
 """The gradient-estimator diagnostics of docs/gradients.md: cosine to a 2000-pair zeroth-order
 reference against cost, at random, evolved and champion genomes, horizons 20 to 500 steps.
 
-    .venv/bin/python scripts/gradient_estimators.py --out /tmp/estimators            # a few minutes
-    .venv/bin/python scripts/gradient_estimators.py --size tiny --out /tmp/est_tiny  # seconds
+    .venv/bin/python scripts/gradient_estimators.py --out runs/estimators            # a few minutes
+    .venv/bin/python scripts/gradient_estimators.py --size tiny --out runs/est-tiny  # seconds
 
 DIR (new or empty; built in a temporary sibling and renamed when complete): study.json (the
 settings, every row, the versions), study.md (the table), study.png (the plot).

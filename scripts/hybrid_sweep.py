@@ -3,7 +3,7 @@ table of docs/gradients-and-hybrids.md. Each variant changes one setting of `san
 default and is compared with pure PDE on the same 10 seeds (pure PDE's cells are computed once,
 in the first directory).
 
-    .venv/bin/python scripts/hybrid_sweep.py --work /tmp/sweep --threads 2
+    .venv/bin/python scripts/hybrid_sweep.py --work runs/hybrid-sweep --threads 2
 
 The cost of a differentiated step is fixed (--grad-cost, default 5.49, the value measured on this
 project's machine for the comparison in docs/gradients-and-hybrids.md), so budgets do not depend

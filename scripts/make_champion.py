@@ -3,7 +3,7 @@ fronts for the paper's 5000 timesteps, keep the farthest one that is still movin
 it to assets/champion.npz and record how it was made in assets/champion.json.
 
     .venv/bin/python scripts/make_champion.py                      # the settings assets/champion.json records
-    .venv/bin/python scripts/make_champion.py --seeds 0 1 --steps 2500 --crossover 0.5 --mutation 0.2 --work /tmp/champ
+    .venv/bin/python scripts/make_champion.py --seeds 0 1 --steps 2500 --crossover 0.5 --mutation 0.2 --work runs/champion
 
 Selection: each distinct front genome is re-simulated alone for --watch-steps (5000) steps; a
 member is "still moving" when its torso travels more than --moving-min (1 m) horizontally over
@@ -161,7 +161,10 @@ def main() -> int:
         "seeds_tried": {str(t["seed"]): {k: t["member"][k] for k in (
             "hidden_units", "distance", "distance_500", "distance_watch", "moved_last_window", "still_moving")}
             for t in tried},
-        "made_with": "scripts/make_champion.py " + " ".join(sys.argv[1:]),
+        # The work directory does not change the result; named WORK_DIR (as the run is RUN_DIR) so that
+        # the record holds no directory of the machine it was made on.
+        "made_with": "scripts/make_champion.py " + " ".join(
+            "WORK_DIR" if args.work is not None and word == str(args.work) else word for word in sys.argv[1:]),
         "made_at_commit": git_commit(),
         "made_on": datetime.date.today().isoformat(),
         "versions": {**best["run"]["versions"], **check["versions"]},

@@ -6,9 +6,10 @@ slots that the rollout ping-pongs; a differentiable one keeps steps * substeps +
 physics substep, so nothing is overwritten and the tape's adjoint is exact. Step k of the rollout
 reads slot k % slot_count and writes slot (k + 1) % slot_count.
 
-A new state variable is one field here (its dtype in `FIELDS`, a line in `_set_slot_kernel`) plus
-its place in the step's signatures (`sandbox.sim.step`, `sandbox.sim.kernel`); the other helpers
-loop over `FIELDS`.
+A new state variable is one field here (the dataclass field, its dtype in `FIELDS`, a parameter
+and a line in `_set_slot_kernel`), its start value in `Simulator.reset` (which hands `assign` one
+host array per entry of `FIELDS`, so a missing one is a KeyError), and its place in the step's
+signatures (`sandbox.sim.step`, `sandbox.sim.kernel`); the other helpers loop over `FIELDS`.
 """
 
 from __future__ import annotations

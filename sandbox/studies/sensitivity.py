@@ -10,7 +10,7 @@ tests claims 5 and 7 (as `sandbox paper` does: `sandbox.studies.paper.claims`) f
 closest to the paper's distances.
 
     python -m sandbox.studies.sensitivity --out runs/sensitivity --threads 2     # the study, ~20 min
-    python -m sandbox.studies.sensitivity --out /tmp/sens --tiny                 # seconds (the test's size)
+    python -m sandbox.studies.sensitivity --out runs/sens-tiny --tiny                # seconds (the test's size)
 
 DIR/study.json                   the study's settings; a second command on DIR must repeat them
 DIR/cells/READING/seedK/         cell.json (the run's SimConfig, front, distances), best.npz
