@@ -4,8 +4,7 @@ Each row of `CASES` is (id, argv, pattern). In argv, {in} is a directory of prep
 (`make_inputs`) and {out} an empty directory that receives every output; the test compares the
 listing of both before and after the command, so a half-written file, a leftover temporary or a
 created directory fails the row as surely as a wrong exit status. Rows run in-process through
-`sandbox.cli.main` (a traceback would be an exception here); the lead extends the table with the
-rows of `evolve` and `compare`.
+`sandbox.cli.main` (a traceback would be an exception here).
 """
 
 import json

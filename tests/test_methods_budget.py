@@ -1,4 +1,4 @@
-"""The issue-11 methods (guided, gradients_early, nsga2) through `compare` at a tiny size: within
+"""The methods guided, gradients_early and nsga2 through `compare` at a tiny size: within
 the budget, by the cells' own accounts and by an independent count of every simulated step."""
 
 import json

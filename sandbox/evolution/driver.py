@@ -60,7 +60,7 @@ class RunState:
     history: list = dataclasses.field(default_factory=list)
     spent: Cost = Cost()
     evaluations: int = 0
-    wall_seconds: float = 0.0  # in earlier sessions of a resumed run
+    wall_seconds: float = 0.0  # in earlier invocations of a resumed run
 
     @property
     def generation(self) -> int:

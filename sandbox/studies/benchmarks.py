@@ -1,4 +1,4 @@
-"""Benchmarks against issue 3's quality and speed targets (benchmarks, not timed tests).
+"""Benchmarks of PDE's quality against random search and of a run's speed (benchmarks, not timed tests).
 
     .venv/bin/python -m sandbox.studies.benchmarks evolve-vs-random --seeds 10 --threads 2 --out DIR
 
@@ -7,7 +7,7 @@ evolve-vs-random: for each seed, one `sandbox evolve` run with the paper's setti
 then random search: genomes drawn from the paper's initial distribution (`Genomes.random`:
 weights N(0, 1), each rho_h = 1 with probability 0.5) from a stream of its own, best distance
 kept. Random search gets exactly as many simulations as that seed's run used (`run.json`'s
-`evaluations`, about 500) and, as a second figure, the 600 the issue names; both come from one
+`evaluations`, about 500) and, as a second figure, a fixed 600; both come from one
 batch of max(600, N) genomes, whose rows are independent draws, so its first N are a sample of N.
 
 Reported per seed: the best front distance, both random-search bests, the run's wall time split
@@ -33,7 +33,7 @@ from sandbox.errors import UsageError
 from sandbox.evolution.methods.pde import PDE
 from sandbox.evolution.methods.random_search import RANDOM_SEARCH_KEY
 
-RANDOM_COUNT = 600  # the issue's "600 random genomes"
+RANDOM_COUNT = 600  # a fixed budget, above any paper-settings run's ~500 simulations
 
 
 def random_search(seed: int, count: int, steps: int, sim, threads: int, hidden_max: int = 15) -> np.ndarray:
@@ -199,7 +199,7 @@ def add_evolve_vs_random_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--mutation", type=float, default=d.mutation, help=f"MR (default {d.mutation})")
     parser.add_argument("--steps", type=int, default=500, help="control steps per rollout (default 500)")
     parser.add_argument("--random-count", type=int, default=RANDOM_COUNT,
-                        help="the second random-search budget (default 600, the issue's)")
+                        help="the second random-search budget (default 600)")
     parser.add_argument("--threads", type=int, default=2, help="simulator threads (default 2)")
     parser.add_argument("--out", required=True, help="benchmark directory to create (new or empty)")
 

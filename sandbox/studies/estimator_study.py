@@ -1,6 +1,6 @@
 """How good is each gradient estimator, for what it costs? Cosine similarity to a high-sample
 reference gradient against cost in creature-steps, at random, evolved and champion genomes, over
-horizons (the diagnostics of issue 11; docs/gradients.md, notebook 02).
+horizons (docs/gradients.md, notebook 02).
 
     rows = study(StudyConfig.tiny())              # or StudyConfig() for the docs' figures
     print(estimator_markdown(rows, config)); figure(rows)

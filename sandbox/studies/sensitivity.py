@@ -1,4 +1,4 @@
-"""The unknown constants (issue 12): claim 1's distances under the settings the paper does not give.
+"""The unknown constants: claim 1's distances under the settings the paper does not give.
 
 Teo & Abbass (2002) do not give the motors' speed and torque limits, the length of a timestep or
 Vortex's contact settings. Each `Reading` changes one of them from the defaults; for each, `seeds`
