@@ -1,6 +1,6 @@
 """The one evolution loop: ask, evaluate, tell, until a termination says stop.
 
-    result = run(PDE(PDEConfig(seed=0)), SimulatorEvaluator(steps=500), MaxGenerations(20), seed=0)
+    result = run(PDE(PDEConfig(seed=0)), Evaluator(steps=500), MaxGenerations(20), seed=0)
 
 Used by `sandbox evolve`, `sandbox compare`, the benchmarks and the notebooks; the methods
 (`sandbox.evolution.methods`) hold the algorithms, the terminations (`sandbox.evolution.termination`) say when to stop,
