@@ -2,9 +2,12 @@
 
 import json
 
+import pytest
+
 from sandbox.studies import benchmarks
 
 
+@pytest.mark.slow
 def test_evolve_vs_random_gives_random_search_the_runs_own_budget(tmp_path, capsys):
     out = tmp_path / "bench"
     argv = ["evolve-vs-random", "--seeds", "2", "--population", "5", "--generations", "3", "--steps", "30",

@@ -12,6 +12,7 @@ TINY = CompareConfig(methods=("pde", "lamarckian", "baldwinian"), seeds=2, budge
                      tune_count=1, every=1, finetune=FinetuneConfig(iterations=1, horizon=10, lr=0.02), grad_cost=4.0)
 
 
+@pytest.mark.slow
 def test_each_method_stays_within_the_budget_and_the_summary_is_written(tmp_path):
     summary = compare(TINY, tmp_path / "cmp")
     for cell in summary["cells"]:
@@ -119,6 +120,7 @@ def test_a_foreign_non_empty_directory_is_refused(tmp_path, capsys):
     assert "no settings.json" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_the_local_engine_gives_the_serial_cells(tmp_path, capsys):
     """Cells run in worker processes and written by the driver equal the cells run here, apart from
     wall times and where they ran."""

@@ -6,7 +6,11 @@ import math
 import subprocess
 import sys
 
+import pytest
+
 from sandbox.studies import estimator_study
+
+pytestmark = pytest.mark.slow
 
 
 def test_tiny_study_has_every_row_with_counted_costs_and_repeats_bit_for_bit():

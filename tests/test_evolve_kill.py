@@ -8,6 +8,10 @@ import subprocess
 import sys
 import time
 
+import pytest
+
+pytestmark = pytest.mark.slow
+
 ARGS = ["evolve", "--population", "6", "--generations", "40", "--steps", "60", "--seed", "5"]
 
 

@@ -3,6 +3,7 @@
 import json
 
 import numpy as np
+import pytest
 import torch
 
 from sandbox import cli
@@ -18,6 +19,7 @@ def random_genome(seed=3):
     return Genomes.random(np.random.default_rng(seed), 1)
 
 
+@pytest.mark.slow
 def test_a_small_learning_rate_improves_the_short_horizon_distance_of_a_random_genome():
     g = tape.small_weights(random_genome(), 0.3)
     config = FinetuneConfig(iterations=5, horizon=None, steps=30, lr=0.01, clip=None, keep_best=False)

@@ -67,6 +67,7 @@ def paper_fronts():
     return fronts
 
 
+@pytest.mark.slow
 def test_front_gradients_are_finite_or_overflow_never_undefined(paper_fronts):
     causes = []
     for front in paper_fronts:

@@ -68,6 +68,7 @@ def run_in_empty_dir(venv, tmp_path, *argv):
                           timeout=600)
 
 
+@pytest.mark.wheel
 def test_the_wheel_holds_every_module_and_every_asset(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     modules = {p.relative_to(ROOT).as_posix() for p in (ROOT / "sandbox").rglob("*.py")}
@@ -77,6 +78,7 @@ def test_the_wheel_holds_every_module_and_every_asset(wheel):
     assert "sandbox/assets/quadruped.xml" in names
 
 
+@pytest.mark.wheel
 def test_a_plain_install_runs_rollout_and_evolve_from_an_empty_directory(venv, tmp_path):
     source = run_in_empty_dir(venv, tmp_path, venv / "bin" / "python", "-c",
                               "from sandbox.sim.morphology import load_morphology; print(load_morphology().source)")
@@ -127,6 +129,7 @@ def runtime_closure(requirements: list[str]) -> set[str]:
     return seen
 
 
+@pytest.mark.wheel
 def test_every_module_the_commands_import_comes_with_a_plain_install(wheel):
     with zipfile.ZipFile(wheel) as zf:
         meta = email.message_from_bytes(zf.read("sandbox-0.1.0.dist-info/METADATA"))
@@ -182,6 +185,7 @@ def test_the_notebooks_name_the_kernel_that_setup_registers_in_the_venv():
     assert "ipykernel install --sys-prefix --name sandbox" in (ROOT / "setup.sh").read_text()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("tool", ["lab", "nbconvert"])
 def test_the_jupyter_tools_of_the_notebook_instructions_are_installed(tool):
     result = subprocess.run([sys.executable, "-m", "jupyter", tool, "--version"], capture_output=True, text=True,

@@ -34,6 +34,7 @@ def counted(monkeypatch):
     return counts
 
 
+@pytest.mark.slow
 def test_the_new_methods_run_through_compare_within_the_budget(tmp_path):
     summary = compare(TINY, tmp_path / "cmp")
     assert summary["methods"] == ["pde", *NEW] and set(summary["mann_whitney_vs_pde"]) == set(NEW)

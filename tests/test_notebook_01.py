@@ -6,6 +6,8 @@ import pytest
 
 from notebook_runner import NOTEBOOKS, execute_at_size, stdout_of
 
+pytestmark = pytest.mark.slow
+
 NOTEBOOK = NOTEBOOKS / "01_explore.ipynb"
 TINY_SIZES = "POPULATION = 5\nGENERATIONS = 3\nSTEPS = 40\nSEED = 0\nTHREADS = 1\n"
 

@@ -1,6 +1,10 @@
 """notebooks/02_evolution_vs_gradients.ipynb runs top to bottom at a tiny size, headless."""
 
+import pytest
+
 from notebook_runner import execute_at_size
+
+pytestmark = pytest.mark.slow
 
 TINY = """GENOMES = 2
 HORIZONS = [10, 20]

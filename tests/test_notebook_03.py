@@ -11,6 +11,8 @@ from sandbox.viewer import html
 
 from notebook_runner import NOTEBOOKS, execute_at_size, stdout_of
 
+pytestmark = pytest.mark.slow
+
 NOTEBOOK = NOTEBOOKS / "03_gait_viewer.ipynb"
 TINY_SIZES = "STEPS = 20\nPATH_STEPS = 30\nHEIGHT = 200\n"
 PERTURBATIONS = ("friction 0", "friction 5", "the Moon", "Jupiter", "front-right leg disabled")

@@ -7,6 +7,8 @@ import pytest
 
 from notebook_runner import NOTEBOOKS, execute_at_size, stdout_of
 
+pytestmark = pytest.mark.slow
+
 TINY_SIZES = ("SEEDS = 2\nPOPULATIONS = [(20, 2), (30, 2)]\nCROSSOVER = [0.1, 0.5]\nMUTATION = [0.2, 1.0]\n"
               "STEPS = 20\nWORKERS = 2\nOUT = 'sweep_notebook'\n")
 

@@ -15,6 +15,8 @@ from sandbox.cli import main
 from sandbox.studies.paper import QUICK, claims, markdown
 from sandbox.studies.paper.report import figure_names
 
+pytestmark = pytest.mark.slow
+
 STAGES = ("seeds", "typical", "champion", "robustness/typical", "robustness/champion")
 
 

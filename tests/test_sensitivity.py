@@ -15,6 +15,8 @@ from sandbox.studies.robustness import PAPER_CONDITIONS
 from sandbox.sim.model import build_model
 from sandbox.sim.simulator import Controller, Simulator
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):

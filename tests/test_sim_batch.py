@@ -1,6 +1,7 @@
 """Batching, determinism, robustness and gradients of the simulator."""
 
 import numpy as np
+import pytest
 import warp as wp
 
 from sandbox.sim.config import SimConfig
@@ -29,6 +30,7 @@ def test_same_creature_is_bitwise_identical_alone_in_a_batch_and_across_threads(
     assert np.array_equal(run_records(genomes[:5], steps)["body_pos"], batch["body_pos"][:5])
 
 
+@pytest.mark.slow
 def test_random_motor_sequences_stay_finite_and_absurd_states_are_flagged():
     rng = np.random.default_rng(0)
     count, steps = 1000, 500

@@ -120,6 +120,7 @@ sys.exit(main(sys.argv[1:]))
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("threads", [1, 2])
 def test_ctrl_c_stops_a_long_batch_within_seconds_with_status_130_and_no_traceback(threads):
     command = [sys.executable, "-c", INTERRUPTIBLE, "bench", "--population", "64", "--steps", "100000",

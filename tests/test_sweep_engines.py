@@ -18,6 +18,7 @@ def run_all(engine, tasks):
     return results
 
 
+@pytest.mark.slow
 def test_every_task_gets_its_result_from_a_worker_process():
     tasks = [Task(f"t{x}", sweep_helpers.square, (x,)) for x in range(7)]
     results = run_all(LocalEngine(workers=2), tasks)
@@ -28,6 +29,7 @@ def test_every_task_gets_its_result_from_a_worker_process():
     assert all(r.host and r.seconds >= 0 for r in results)
 
 
+@pytest.mark.slow
 def test_a_raising_task_is_a_failed_result_and_the_others_finish():
     results = {r.key: r for r in run_all(LocalEngine(workers=2), [Task(str(x), sweep_helpers.raise_on_three, (x,))
                                                                      for x in range(6)])}
@@ -37,6 +39,7 @@ def test_a_raising_task_is_a_failed_result_and_the_others_finish():
     assert all(results[str(x)].ok and results[str(x)].value == x for x in (0, 1, 2, 4, 5))
 
 
+@pytest.mark.slow
 def test_a_worker_that_dies_fails_only_its_task_and_is_replaced():
     results = {r.key: r for r in run_all(LocalEngine(workers=2), [Task(str(x), sweep_helpers.die_on_three, (x,))
                                                                      for x in range(8)])}

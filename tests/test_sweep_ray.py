@@ -12,10 +12,13 @@ import tempfile
 import uuid
 
 import pandas as pd
+import pytest
 
 from sandbox import cli
 
 from sweep_helpers import results_table, write_grid
+
+pytestmark = pytest.mark.root
 
 INSIDE = """
 import json, os, pathlib, subprocess, sys, time

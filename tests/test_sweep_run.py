@@ -18,6 +18,8 @@ from sandbox.studies.sweep.report import FIGURES
 
 from sweep_helpers import cell_failing_for_seed_1, results_table, write_grid
 
+pytestmark = pytest.mark.slow
+
 CELLS = 12
 
 

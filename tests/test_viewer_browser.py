@@ -15,6 +15,8 @@ from sandbox import cli
 from sandbox.viewer import html
 from sandbox.viewer.synthetic import scripted_trot
 
+pytestmark = pytest.mark.browser
+
 CHROMIUM_FLAGS = [
     "--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
     "--disable-background-networking", "--disable-component-update", "--disable-sync", "--no-first-run",

@@ -15,6 +15,7 @@ from sandbox.errors import UsageError
 from sandbox.viewer.synthetic import scripted_trot
 
 
+@pytest.mark.slow
 def test_serve_answers_and_leaves_no_process_after_ctrl_c(tmp_path):
     scripted_trot(steps=30).save(tmp_path / "trot.npz")
     proc = subprocess.Popen([sys.executable, "-m", "sandbox.cli", "view", str(tmp_path / "trot.npz"), "--serve"],
