@@ -123,6 +123,46 @@ def acting_weights(genomes: Genomes) -> tuple[np.ndarray, np.ndarray]:
     return w_ih, w_ho
 
 
+@dataclasses.dataclass
+class Scores:
+    """What genomes score: the simulator's `evaluate_genomes` returns it, every method's `tell` reads it
+    (any object with these two attributes will do)."""
+
+    distance: np.ndarray  # [m] float64 (n,): horizontal torso distance after the rollout, 0 where invalid
+    valid: np.ndarray  # bool (n,): False when the simulation blew up; such creatures score 0
+
+
+# -- flat weight vectors: w_ih (13, H) then w_ho (H + 1, 8), row-major; the order of every gradient,
+# estimator perturbation, Guided ES subspace and NSGA-II encoding.
+
+
+def flat_weights(w_ih: np.ndarray, w_ho: np.ndarray) -> np.ndarray:
+    """(m, 13 H + 8 (H + 1)): each genome's w_ih then w_ho, row-major, in their dtype."""
+    return np.concatenate([w_ih.reshape(len(w_ih), -1), w_ho.reshape(len(w_ho), -1)], axis=1)
+
+
+def flatten(genomes: Genomes) -> np.ndarray:
+    """(m, 13 H + 8 (H + 1)) float64: the genomes' weights in `flat_weights` order."""
+    return flat_weights(genomes.w_ih, genomes.w_ho).astype(np.float64)
+
+
+def unflatten(flat: np.ndarray, hidden: int) -> tuple[np.ndarray, np.ndarray]:
+    """(w_ih (m, 13, H), w_ho (m, H + 1, 8)) of weights in `flat_weights` order."""
+    n, cut = len(flat), INPUT_COUNT * hidden
+    return flat[:, :cut].reshape(n, INPUT_COUNT, hidden), flat[:, cut:].reshape(n, hidden + 1, OUTPUT_COUNT)
+
+
+def active_mask(rho: np.ndarray) -> np.ndarray:
+    """(m, 13 H + 8 (H + 1)) bool in `flat_weights` order: the weights that act (those of switched-on
+    units, and the output biases)."""
+    n, hidden = rho.shape
+    on = rho.astype(bool)
+    ih = np.broadcast_to(on[:, None, :], (n, INPUT_COUNT, hidden))
+    ho = np.concatenate([np.broadcast_to(on[:, :, None], (n, hidden, OUTPUT_COUNT)),
+                         np.ones((n, 1, OUTPUT_COUNT), bool)], axis=1)
+    return flat_weights(ih, ho)
+
+
 def save_genome(path: str | os.PathLike, genomes: Genomes, index: int = 0) -> None:
     """Write genome `index` of the batch to `path` atomically (temporary file, then rename)."""
     from sandbox.files import atomic_file

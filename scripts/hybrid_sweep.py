@@ -5,7 +5,7 @@ in the first directory).
 
     .venv/bin/python scripts/hybrid_sweep.py --work /tmp/sweep --threads 2
 
-The cost of a differentiated step is fixed (--grad-cost, default 5.49, the value measured on this
+The cost of a differentiated step is fixed (--grad-cost, default `sandbox.grad.timing.GRAD_COST`, the value measured on this
 project's machine for the comparison in docs/gradients-and-hybrids.md), so budgets do not depend
 on the machine.
 """
@@ -20,6 +20,7 @@ import numpy as np
 
 from sandbox.studies.compare import CompareConfig, compare
 from sandbox.studies.statistics import mann_whitney
+from sandbox.grad.timing import GRAD_COST
 
 VARIANTS = {
     "default": {},
@@ -49,7 +50,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--work", required=True, help="a directory for the comparisons (resumed if it exists)")
     parser.add_argument("--seeds", type=int, default=10)
-    parser.add_argument("--grad-cost", type=float, default=5.49)
+    parser.add_argument("--grad-cost", type=float, default=GRAD_COST)
     parser.add_argument("--threads", type=int, default=1)
     args = parser.parse_args()
     work = pathlib.Path(args.work)

@@ -24,8 +24,7 @@ import numpy as np
 from sandbox.studies.compare import CompareConfig, run_compare_cell
 from sandbox.evolution.methods.guided import GuidedConfig
 from sandbox.evolution.methods.nsga2 import NSGA2Config
-
-GRAD_COST = 5.5
+from sandbox.grad.timing import GRAD_COST
 
 
 def config_for(method: str, overrides: dict) -> CompareConfig:

@@ -10,7 +10,7 @@ from sandbox.grad import tape
 from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
 from sandbox.grad.estimators import EstimatorConfig, estimate
-from sandbox.genome import Genomes
+from sandbox.genome import Genomes, active_mask, flatten
 
 FREE = SimConfig(ground=False)
 
@@ -59,9 +59,9 @@ def run(kind, genome, oracle, samples=64, sigma=0.1, seed=0, **kw):
 
 def quadratic_case(units=2):
     genome = toy_genome(units)
-    mask = estimators.active_mask(genome.rho)[0]
+    mask = active_mask(genome.rho)[0]
     oracle = Quadratic(mask.size)
-    truth = np.where(mask, oracle.grad(estimators.flatten(genome))[0], 0.0)
+    truth = np.where(mask, oracle.grad(flatten(genome))[0], 0.0)
     return genome, mask, oracle, truth
 
 
@@ -95,7 +95,7 @@ def test_alpha_order_trusts_an_exact_pathwise_gradient():
 
 def test_alpha_order_distrusts_a_wrong_pathwise_gradient():
     genome = toy_genome(0)  # only the 8 output biases act
-    mask = estimators.active_mask(genome.rho)[0]
+    mask = active_mask(genome.rho)[0]
     oracle = Sawtooth(mask.size)
     est = run("alpha", genome, oracle, samples=2000, sigma=0.1)
     truth = np.where(mask, oracle.c, 0.0)

@@ -6,8 +6,8 @@ import pytest
 from sandbox.evolution import pde
 from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
-from sandbox.evolution.methods.guided import (Guided, GuidedConfig, GuidedState, active_mask, flat_weights, guided_noise,
-                                    orthonormal_basis)
+from sandbox.evolution.methods.guided import Guided, GuidedConfig, GuidedState, guided_noise, orthonormal_basis
+from sandbox.genome import active_mask, flat_weights
 from sandbox.evolution.termination import MaxGenerations
 
 N = 13 * 15 + 16 * 8  # weights of a 15-unit genome

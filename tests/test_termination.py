@@ -3,7 +3,7 @@
 import pytest
 
 from sandbox.errors import UsageError
-from sandbox.evolution.methods import Cost
+from sandbox.evolution.cost import Cost
 from sandbox.evolution.termination import AnyOf, CreatureStepBudget, MaxGenerations, Progress
 
 

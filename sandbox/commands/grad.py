@@ -13,6 +13,7 @@ import dataclasses
 
 import numpy as np
 
+from sandbox.grad.timing import GRAD_COST
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 
@@ -20,7 +21,6 @@ EPS_RANGE = (1e-6, 1.0)  # finite-difference steps on O(1) float32 weights
 # JSON has no NaN or infinity; strict parsers reject them, so they are written as null.
 NULL_MEANS = ("null stands for a non-finite value (inf or NaN), which strict JSON cannot hold: a gradient "
               "entry or norm that overflowed float32 or came from an undefined adjoint (see 'finite')")
-GRAD_COST = 5.49  # (forward + backward) / forward of a creature-step, as `sandbox bench --grad` measured it
 
 
 def add_estimator_arguments(parser) -> None:

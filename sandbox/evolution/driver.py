@@ -21,7 +21,8 @@ import numpy as np
 
 from sandbox.evolution import pde
 from sandbox.genome import Genomes
-from sandbox.evolution.methods.base import Cost, Method
+from sandbox.evolution.cost import Cost
+from sandbox.evolution.methods.base import Method
 from sandbox.evolution.pareto import HV_REF, hypervolume_2d, non_dominated
 from sandbox.evolution.termination import Progress, Termination
 

@@ -48,7 +48,7 @@ import dataclasses
 import numpy as np
 
 from sandbox.errors import UsageError
-from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes
+from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes, Scores  # noqa: F401 (pde.Scores)
 from sandbox.evolution.pareto import DUPLICATES, FILLS, non_dominated, pde_survivors
 
 STEPS = ("unit", "child", "weight")
@@ -101,14 +101,6 @@ class Offspring(Genomes):
     def __post_init__(self):
         super().__post_init__()
         self.parent_ids = np.asarray(self.parent_ids, dtype=np.int64).reshape(len(self), 3)
-
-
-@dataclasses.dataclass
-class Scores:
-    """What an evaluator returns; `tell` accepts any object with these two attributes."""
-
-    distance: np.ndarray  # [m] float64 (n,): horizontal torso distance after the rollout
-    valid: np.ndarray  # bool (n,): False when the simulation blew up; such creatures score 0
 
 
 @dataclasses.dataclass(frozen=True)

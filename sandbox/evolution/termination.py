@@ -21,6 +21,7 @@ import dataclasses
 import math
 
 from sandbox.errors import UsageError
+from sandbox.evolution.cost import Cost
 
 
 @dataclasses.dataclass(frozen=True)
@@ -29,7 +30,7 @@ class Progress:
     evaluations: int  # genomes simulated so far
     forward_steps: int  # creature-steps simulated forward so far
     differentiated_steps: int  # creature-steps simulated on a tape and back so far
-    next_cost: object  # sandbox.evolution.methods.Cost: worst case of the next generation
+    next_cost: Cost  # worst case of the next generation
 
 
 class Termination:

@@ -2,7 +2,7 @@
 with its cost counted in creature-steps.
 
     config = EstimatorConfig(kind="alpha", samples=16, sigma=0.05)
-    est = estimate(genomes, config, sim, steps=100, rng=np.random.default_rng(0), grad_cost=5.49)
+    est = estimate(genomes, config, sim, steps=100, rng=np.random.default_rng(0), grad_cost=GRAD_COST)
     est.d_w_ih, est.d_w_ho   # (n, 13, H), (n, H+1, 8) float64: d objective / d weights, genome shapes
     est.cost                 # creature-steps: a forward step counts 1, a differentiated one grad_cost
     est.info["alpha"]        # per-genome diagnostics, each (n,)
@@ -56,7 +56,7 @@ import numpy as np
 
 from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
-from sandbox.genome import INPUT_COUNT, OUTPUT_COUNT, Genomes
+from sandbox.genome import Genomes, active_mask, flat_weights, flatten, unflatten
 
 KINDS = ("pathwise", "smoothed", "zeroth", "alpha")
 
@@ -93,36 +93,14 @@ class Estimate:
 
     @property
     def flat(self) -> np.ndarray:
-        n = len(self.d_w_ih)
-        return np.concatenate([self.d_w_ih.reshape(n, -1), self.d_w_ho.reshape(n, -1)], axis=1)
+        return flat_weights(self.d_w_ih, self.d_w_ho)
 
     @property
     def finite(self) -> np.ndarray:
         return np.isfinite(self.flat).all(axis=1)
 
 
-# -- flat weight vectors -----------------------------------------------------------------------
-
-
-def flatten(genomes: Genomes) -> np.ndarray:
-    """(n, 13 H + (H+1) 8) float64: w_ih then w_ho, row-major."""
-    n = len(genomes)
-    return np.concatenate([genomes.w_ih.reshape(n, -1), genomes.w_ho.reshape(n, -1)], 1).astype(np.float64)
-
-
-def unflatten(flat: np.ndarray, hidden: int) -> tuple[np.ndarray, np.ndarray]:
-    n, cut = len(flat), INPUT_COUNT * hidden
-    return flat[:, :cut].reshape(n, INPUT_COUNT, hidden), flat[:, cut:].reshape(n, hidden + 1, OUTPUT_COUNT)
-
-
-def active_mask(rho: np.ndarray) -> np.ndarray:
-    """(n, D) bool: the weights that act (of switched-on units, and the output biases)."""
-    n, hidden = rho.shape
-    on = rho.astype(bool)
-    ih = np.broadcast_to(on[:, None, :], (n, INPUT_COUNT, hidden))
-    ho = np.concatenate([np.broadcast_to(on[:, :, None], (n, hidden, OUTPUT_COUNT)),
-                         np.ones((n, 1, OUTPUT_COUNT), bool)], axis=1)
-    return np.concatenate([ih.reshape(n, -1), ho.reshape(n, -1)], axis=1)
+# -- flat weight vectors (`sandbox.genome.flatten` order) ------------------------------------
 
 
 def as_weights(X: np.ndarray) -> np.ndarray:
@@ -180,7 +158,7 @@ class SimulatorOracle:
                 self._tapes[count] = GradientSimulator(self.sim, count, self.steps, self.horizon)
             result = self._tapes[count](self._genomes(X[part], owner[part]))
             values.append(result.distance)
-            grads.append(np.concatenate([result.d_w_ih.reshape(count, -1), result.d_w_ho.reshape(count, -1)], 1))
+            grads.append(flat_weights(result.d_w_ih, result.d_w_ho))
             forward += result.forward_steps
             differentiated += result.differentiated_steps
         return np.concatenate(values), np.concatenate(grads), forward, differentiated

@@ -17,7 +17,7 @@ import numpy as np
 from sandbox import files
 from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
-from sandbox.genome import Genomes
+from sandbox.genome import Genomes, Scores
 from sandbox.sim.trajectory import Trajectory
 
 GAITS = ("zero", "off", "sine")
@@ -45,12 +45,6 @@ class RolloutResult:
             "sim": self.sim.to_dict(),
             "versions": files.versions(),
         }
-
-
-@dataclasses.dataclass
-class Evaluation:
-    distance: np.ndarray  # [m] (n,) float64, 0 for invalid creatures
-    valid: np.ndarray  # (n,) bool
 
 
 def _controller_and_config(controller, sim: SimConfig):
@@ -98,7 +92,7 @@ def rollout(controller, steps: int = 500, sim: SimConfig | None = None, record: 
                          cfg.control_dt, cfg, trajectory, motor_u)
 
 
-def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None = None, threads: int = 1) -> Evaluation:
+def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None = None, threads: int = 1) -> Scores:
     """Distance and validity of every genome, each in its own world of one batched simulation."""
     from sandbox.sim.simulator import Controller, Simulator
 
@@ -106,17 +100,17 @@ def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None =
     if not genomes.finite.all():
         return _scored_where_finite(genomes, steps, sim, threads)
     if len(genomes) == 0:
-        return Evaluation(np.zeros(0), np.zeros(0, dtype=bool))
+        return Scores(np.zeros(0), np.zeros(0, dtype=bool))
     simulator = Simulator(sim or SimConfig(), world_count=len(genomes), steps=steps)
     batch = simulator.run(Controller.network(genomes), threads=threads)
-    return Evaluation(batch.distance, batch.valid)
+    return Scores(batch.distance, batch.valid)
 
 
-def _scored_where_finite(genomes: Genomes, steps: int, sim: SimConfig | None, threads: int) -> Evaluation:
+def _scored_where_finite(genomes: Genomes, steps: int, sim: SimConfig | None, threads: int) -> Scores:
     """A genome with a non-finite weight is invalid (distance 0) and never simulated: its network's
     outputs would be NaN, which the servos turn into a plausible-looking walk."""
     finite = genomes.finite
     distance, valid = np.zeros(len(genomes)), np.zeros(len(genomes), dtype=bool)
     part = evaluate_genomes(genomes[np.flatnonzero(finite)], steps, sim, threads)
     distance[finite], valid[finite] = part.distance, part.valid
-    return Evaluation(distance, valid)
+    return Scores(distance, valid)

@@ -24,6 +24,7 @@ import numpy as np
 from sandbox.sim.config import SimConfig
 from sandbox.grad.estimators import EstimatorConfig, estimate
 from sandbox.genome import Genomes
+from sandbox.grad.timing import GRAD_COST
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,7 +38,7 @@ class StudyConfig:
     estimators: tuple[tuple[str, int], ...] = (("pathwise", 1), ("smoothed", 4), ("smoothed", 16), ("zeroth", 16),
                                                ("zeroth", 64), ("zeroth", 256), ("alpha", 4), ("alpha", 16))
     repeats: int = 4
-    grad_cost: float = 5.49  # differentiated / forward step cost (sandbox bench --grad, README)
+    grad_cost: float = GRAD_COST  # differentiated / forward step cost (sandbox.grad.timing)
     seed: int = 0
     threads: int = 2
 

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 from sandbox.errors import UsageError
 from sandbox.evolution.methods.baldwinian import Baldwinian
-from sandbox.evolution.methods.base import Cost, Method
+from sandbox.evolution.cost import Cost
+from sandbox.evolution.methods.base import Method
 from sandbox.evolution.methods.estimator_variants import VARIANTS
 from sandbox.evolution.methods.gradients_early import GradientsEarly
 from sandbox.evolution.methods.guided import Guided

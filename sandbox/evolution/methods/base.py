@@ -24,18 +24,8 @@ import dataclasses
 
 import numpy as np
 
+from sandbox.evolution.cost import Cost
 from sandbox.genome import Genomes
-
-
-@dataclasses.dataclass(frozen=True)
-class Cost:
-    """Creature-steps: forward ones cost 1, differentiated ones (tape forward + backward) more."""
-
-    forward_steps: int = 0
-    differentiated_steps: int = 0
-
-    def __add__(self, other: Cost) -> Cost:
-        return Cost(self.forward_steps + other.forward_steps, self.differentiated_steps + other.differentiated_steps)
 
 
 class Method:

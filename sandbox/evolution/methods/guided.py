@@ -38,9 +38,9 @@ import numpy as np
 
 from sandbox.evolution import pde
 from sandbox.errors import UsageError
-from sandbox.genome import INPUT_COUNT, OUTPUT_COUNT
+from sandbox.genome import active_mask, flat_weights
 from sandbox.grad.tape import window_starts
-from sandbox.evolution.methods.base import Cost
+from sandbox.evolution.cost import Cost
 from sandbox.evolution.methods.pde import PDE, children, pde_config
 
 
@@ -68,23 +68,8 @@ class GuidedConfig:
 @dataclasses.dataclass(frozen=True)
 class GuidedState:
     pde: pde.PDEState
-    gradients: tuple = ()  # the last k gradients, unit vectors (n,) float64 in `flat_weights` order
+    gradients: tuple = ()  # the last k gradients, unit vectors (n,) float64 in `sandbox.genome.flat_weights` order
     taken: int = 0  # gradients computed so far (zero ones included)
-
-
-def flat_weights(w_ih: np.ndarray, w_ho: np.ndarray) -> np.ndarray:
-    """(m, n): each genome's w_ih (13, H) then w_ho (H + 1, 8), row-major."""
-    return np.concatenate([w_ih.reshape(len(w_ih), -1), w_ho.reshape(len(w_ho), -1)], axis=1)
-
-
-def active_mask(rho: np.ndarray) -> np.ndarray:
-    """(m, n) float64 in `flat_weights` order: 1 for the weights of active units and the output biases."""
-    on = rho.astype(np.float64)
-    m, hidden = on.shape
-    ih = np.broadcast_to(on[:, None, :], (m, INPUT_COUNT, hidden))
-    biases = np.ones((m, 1, OUTPUT_COUNT))
-    ho = np.concatenate([np.broadcast_to(on[:, :, None], (m, hidden, OUTPUT_COUNT)), biases], axis=1)
-    return flat_weights(ih, ho)
 
 
 def orthonormal_basis(gradients) -> np.ndarray:

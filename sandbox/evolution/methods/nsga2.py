@@ -32,8 +32,9 @@ import dataclasses
 import numpy as np
 
 from sandbox.errors import UsageError
-from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes
-from sandbox.evolution.methods.base import Cost, Method
+from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes, flat_weights, unflatten
+from sandbox.evolution.cost import Cost
+from sandbox.evolution.methods.base import Method
 
 
 @dataclasses.dataclass(frozen=True)
@@ -77,15 +78,13 @@ def weight_count(hidden_max: int) -> int:
 
 def encode(X: Genomes, switches: np.ndarray) -> np.ndarray:
     """(n, n_var) pymoo variables: the weights, then the switches' reals `switches` (n, H)."""
-    return np.concatenate([X.w_ih.reshape(len(X), -1), X.w_ho.reshape(len(X), -1), switches], axis=1).astype(np.float64)
+    return np.concatenate([flat_weights(X.w_ih, X.w_ho), switches], axis=1).astype(np.float64)
 
 
 def decode(x: np.ndarray, hidden_max: int) -> Genomes:
     """Genomes of pymoo variables (n, n_var): weights as they are, rho_h = s_h >= 0.5."""
     x = np.asarray(x, np.float64).reshape(-1, weight_count(hidden_max) + hidden_max)
-    split = INPUT_COUNT * hidden_max
-    w_ih = x[:, :split].reshape(-1, INPUT_COUNT, hidden_max)
-    w_ho = x[:, split:weight_count(hidden_max)].reshape(-1, hidden_max + 1, OUTPUT_COUNT)
+    w_ih, w_ho = unflatten(x[:, :weight_count(hidden_max)], hidden_max)
     return Genomes(w_ih, w_ho, (x[:, weight_count(hidden_max):] >= 0.5).astype(np.int8))
 
 

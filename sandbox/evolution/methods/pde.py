@@ -4,7 +4,8 @@ the evaluations."""
 from __future__ import annotations
 
 from sandbox.evolution import pde
-from sandbox.evolution.methods.base import Cost, Method
+from sandbox.evolution.cost import Cost
+from sandbox.evolution.methods.base import Method
 
 
 class PDE(Method):

@@ -16,7 +16,8 @@ import numpy as np
 
 from sandbox.evolution import pde
 from sandbox.genome import HIDDEN_MAX, Genomes
-from sandbox.evolution.methods.base import Cost, Method
+from sandbox.evolution.cost import Cost
+from sandbox.evolution.methods.base import Method
 from sandbox.evolution.pareto import non_dominated
 
 RANDOM_SEARCH_KEY = 0x52414E44  # "RAND"

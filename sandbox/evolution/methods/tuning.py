@@ -20,7 +20,7 @@ import numpy as np
 from sandbox.evolution import pde
 from sandbox.errors import UsageError
 from sandbox.grad.finetune import FinetuneConfig, finetune, planned_cost
-from sandbox.evolution.methods.base import Cost
+from sandbox.evolution.cost import Cost
 from sandbox.evolution.methods.pde import PDE, children, pde_config
 
 
