@@ -1,8 +1,10 @@
-"""`sandbox evolve`: one Pareto-frontier Differential Evolution run into a run directory.
+"""`sandbox evolve`: one evolution run (Pareto-frontier Differential Evolution unless `--method`
+names another) into a run directory.
 
 Progress on stderr (generation, simulations done, best distance, front size); stdout gets a short
 table of the final front, or with `--json` the run's summary. Run again after an interruption to
-continue it (`sandbox.evolution.evolve`). Defaults come from `PDEConfig` and `EvolveConfig`.
+continue it (`sandbox.evolution.evolve`). Defaults come from `EvolveConfig` and the method's `Config`, whose fields are the method options
+(`sandbox.evolution.methods.settings`).
 """
 
 from __future__ import annotations
@@ -12,45 +14,29 @@ import sys
 
 from sandbox.evolution import pde
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
-from sandbox.evolution.pareto import DUPLICATES, FILLS
 
 PDE = pde.PDEConfig()  # the defaults
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from sandbox.evolution.evolve import EvolveConfig
+    from sandbox.evolution.methods import METHODS
+    from sandbox.evolution.methods.settings import add_method_arguments
 
     run = EvolveConfig()
-    paper = parser.add_argument_group("the paper's settings")
-    paper.add_argument("--population", metavar="M", type=int, default=PDE.population,
-                       help=f"M, at least 3 (default {PDE.population})")
+    parser.add_argument("--method", choices=tuple(METHODS), default=run.method, metavar="NAME",
+                        help=f"the evolution method, one of {', '.join(METHODS)} (default {run.method}: the paper's "
+                             "PDE); its settings are the options below")
+    paper = parser.add_argument_group("the run")
     paper.add_argument("--generations", metavar="G", type=int, default=PDE.generations,
                        help="evaluated populations, the initial one included, so M x G = 600 genotypes as "
                             "in the paper; about 500 simulations, since survivors are not re-simulated "
                             f"(default {PDE.generations})")
-    paper.add_argument("--crossover", metavar="CR", type=float, default=PDE.crossover,
-                       help=f"CR in [0, 1] (default {PDE.crossover})")
-    paper.add_argument("--mutation", metavar="MR", type=float, default=PDE.mutation,
-                       help=f"MR in [0, 1]: probability and noise std (default {PDE.mutation})")
-    paper.add_argument("--hidden-max", metavar="H", type=int, default=PDE.hidden_max,
-                       help=f"hidden units in a genome, 1..15 (default {PDE.hidden_max})")
     paper.add_argument("--steps", metavar="T", type=int, default=run.steps,
                        help=f"control steps per rollout (default {run.steps})")
     paper.add_argument("--seed", metavar="N", type=int, default=PDE.seed,
                        help=f"seed of every random draw (default {PDE.seed})")
-    choices = parser.add_argument_group("choices where the paper is ambiguous (see sandbox/evolution/pde.py)")
-    choices.add_argument("--step", choices=pde.STEPS, default=PDE.step,
-                         help=f"draw the N(0,1) crossover ratio per unit, child or weight (default {PDE.step})")
-    choices.add_argument("--force", choices=pde.FORCES, default=PDE.force,
-                         help="'at least one variable changed': force one unit unless CR=0, always, or never "
-                              f"(default {PDE.force})")
-    choices.add_argument("--mutation-scope", choices=pde.MUTATION_SCOPES, default=PDE.mutation_scope,
-                         help=f"MR applies per weight, unit or child (default {PDE.mutation_scope})")
-    choices.add_argument("--fill", choices=FILLS, default=PDE.fill,
-                         help=f"top the survivors up to 3 one at a time or by whole fronts (default {PDE.fill})")
-    choices.add_argument("--duplicates", choices=DUPLICATES, default=PDE.duplicates,
-                         help="members with identical objectives: keep all (the paper) or drop all but the oldest "
-                              f"(default {PDE.duplicates})")
+    add_method_arguments(parser, METHODS.values())  # pde's are the paper's settings and its ambiguous choices
     add_sim_arguments(parser)
     parser.add_argument("--threads", metavar="K", type=int, default=run.threads,
                         help=f"simulator CPU threads (default {run.threads})")
@@ -60,15 +46,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def config_from_args(args: argparse.Namespace):
-    from sandbox.evolution.evolve import EvolveConfig
+    from sandbox.evolution.evolve import evolve_config
+    from sandbox.evolution.methods import METHODS
+    from sandbox.evolution.methods.settings import given_settings
 
-    return EvolveConfig(
-        pde=pde.PDEConfig(population=args.population, generations=args.generations, crossover=args.crossover,
-                          mutation=args.mutation, hidden_max=args.hidden_max, seed=args.seed, step=args.step,
-                          force=args.force, mutation_scope=args.mutation_scope, fill=args.fill,
-                          duplicates=args.duplicates),
-        steps=args.steps, threads=args.threads, sim=sim_config_from_args(args),
-    )
+    given = given_settings(args, METHODS.values())
+    return evolve_config(args.method, given, generations=args.generations, seed=args.seed, steps=args.steps,
+                         threads=args.threads, sim=sim_config_from_args(args), where=f"--method {args.method}")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -79,9 +63,10 @@ def run(args: argparse.Namespace) -> int:
     config = config_from_args(args)
     with Progress(config.pde.generations, "evolve", unit="gen") as bar:
         def progress(info):
+            survivors = f"  survivors {info['survivors']}" if "survivors" in info else ""
             bar.update(info["generation"] + 1, f"gen {info['generation'] + 1}/{info['generations']}  sims "
-                       f"{info['evaluations']}  best {info['best_distance']:.3f} m  front {info['front_size']}  "
-                       f"survivors {info['survivors']}")
+                       f"{info['evaluations']}  best {info['best_distance']:.3f} m  front {info['front_size']}"
+                       f"{survivors}")
 
         result = evolve(config, progress=progress, out_dir=args.out)
     run = result.run

@@ -1,12 +1,17 @@
-"""One PDE run: `sandbox.evolution.driver.run` with the PDE method for G generations, and its run directory.
+"""One evolution run: `sandbox.evolution.driver.run` with a method of the registry (PDE by default)
+for G generations, and its run directory.
 
-DIR/run.json        config (every setting, the simulator's included), front, history, evaluations,
-                    wall_seconds, versions; keys sorted, so one seed gives one file apart from
-                    `wall_seconds`
-DIR/genomes/        the final population, one `<id>.npz` genome file each
+DIR/run.json        config (every setting: `method`, the method's settings under its name with the
+                    run's generations and seed (for pde: the PDEConfig), steps, threads, the
+                    simulator's), front, history, evaluations, wall_seconds, versions; keys sorted,
+                    so one seed gives one file apart from `wall_seconds`
+DIR/genomes/        the final population (the creatures the method would field: a Baldwinian
+                    run's tuned phenotypes), one `<id>.npz` genome file each
 DIR/evaluations.csv one row per simulated individual: generation, id, parent_ids (space-separated
                     alpha_1 alpha_2 alpha_3), hidden_units, distance, valid, survived (into the
-                    next generation; for the last one: would survive)
+                    next generation; for the last one: would survive); written by the methods
+                    built on PDE, which keep these records (not random_search or nsga2, whose
+                    genomes are numbered in the final population's order)
 DIR/front.png       the final front and the best distance over generations
 
 Nothing is lost to an interruption. DIR is built in a hidden sibling, `.DIR.partial`, locked
@@ -44,8 +49,12 @@ from sandbox import files
 from sandbox.evolution import pde
 from sandbox.evolution.driver import Evaluator, RunState, run as drive
 from sandbox.errors import UsageError
-from sandbox.genome import save_genome
+from sandbox.genome import Genomes, save_genome
+from sandbox.evolution.methods import method_class
+from sandbox.evolution.methods.base import Method
 from sandbox.evolution.methods.pde import PDE
+from sandbox.evolution.methods.settings import config_dict, make_config
+from sandbox.evolution.pareto import non_dominated
 from sandbox.evolution.termination import MaxGenerations
 
 CSV_FIELDS = ("generation", "id", "parent_ids", "hidden_units", "distance", "valid", "survived")
@@ -55,23 +64,58 @@ CHECKPOINT = "checkpoint.pkl"
 
 @dataclasses.dataclass(frozen=True)
 class EvolveConfig:
-    pde: pde.PDEConfig = pde.PDEConfig()
+    pde: pde.PDEConfig = pde.PDEConfig()  # the run's generations and seed; with method "pde" its settings too
     steps: int = 500  # control steps per rollout, >= 1 (paper: 500)
     threads: int = 1  # simulator CPU threads, >= 1; changes the speed, never the result
     sim: object = None  # sandbox.sim.config.SimConfig; None: the simulator's defaults
+    method: str = "pde"  # a key of sandbox.evolution.methods.METHODS
+    settings: object = None  # another method's settings, its `Config` (None: its defaults); pde's are `pde`
 
     def __post_init__(self):
         if self.steps < 1:
             raise UsageError(f"steps must be >= 1, not {self.steps}")
         if self.threads < 1:
             raise UsageError(f"threads must be >= 1, not {self.threads}")
+        cls = method_class(self.method)
+        if self.method == PDE.name and self.settings is not None:
+            raise UsageError("pde's settings are EvolveConfig.pde, not EvolveConfig.settings")
+        if self.settings is not None and type(self.settings) is not cls.Config:
+            raise UsageError(f"{self.method}'s settings must be a {self.method}.Config, not {type(self.settings).__name__}")
+
+    def method_settings(self):
+        """The method's Config."""
+        if self.method == PDE.name:
+            return PDE.Config.of(self.pde)
+        return self.settings if self.settings is not None else method_class(self.method).Config()
+
+
+def evolve_config(method: str = PDE.name, settings: dict | None = None, generations: int = pde.PDEConfig.generations,
+                  seed: int = 0, steps: int = 500, threads: int = 1, sim=None, where: str = "settings") -> EvolveConfig:
+    """An EvolveConfig from a method's name and its settings (option key -> value, as `sandbox evolve`
+    and a sweep grid spell them), each checked; what is not given takes the method's default."""
+    cls = method_class(method)
+    config = make_config(cls, settings or {}, where)
+    if method == PDE.name:
+        return EvolveConfig(pde=config.pde_config(seed, generations), steps=steps, threads=threads, sim=sim)
+    return EvolveConfig(pde=pde.PDEConfig(generations=generations, seed=seed), steps=steps, threads=threads, sim=sim,
+                        method=method, settings=config)
+
+
+@dataclasses.dataclass
+class Population:
+    """What a run directory is written from: the final creatures, their ids and the PDE records."""
+
+    X: Genomes  # the method's controllers (for a Baldwinian run: the tuned phenotypes)
+    ids: np.ndarray  # int64 (n,): PDE's ids; the population's order for methods without them
+    records: tuple | None  # PDE's one dict per evaluated individual (evaluations.csv); None: not kept
 
 
 @dataclasses.dataclass
 class RunResult:
-    state: pde.PDEState  # after the last generation: the final population and every record
+    state: object  # the method's state after the last generation (for pde: the PDEState, every record)
     run: dict  # the contents of run.json
     out_dir: pathlib.Path | None  # where it was written, if anywhere
+    population: Population | None = None
 
 
 def simulator_evaluator(config: EvolveConfig) -> tuple[Callable, dict]:
@@ -84,9 +128,10 @@ def simulator_evaluator(config: EvolveConfig) -> tuple[Callable, dict]:
 
 def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = None,
            progress: Callable[[dict], None] | None = None, out_dir: str | os.PathLike | None = None,
-           method: PDE | None = None) -> RunResult:
-    """Run PDE; `progress(info)` is called after every generation; write (or resume) `out_dir` if given.
-    `method` replaces `PDE(config.pde)` by a variant with the same state (benchmarks time one)."""
+           method: Method | None = None) -> RunResult:
+    """Run the configured method; `progress(info)` is called after every generation; write (or resume)
+    `out_dir` if given. `method` replaces the one built from `config` by a variant with the same
+    state (benchmarks time one)."""
     if isinstance(config, pde.PDEConfig):
         config = EvolveConfig(pde=config)
     if evaluator is None:
@@ -95,8 +140,9 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
         sim_dict = config.sim.to_dict() if config.sim is not None else None
     if not isinstance(evaluator, Evaluator):  # a bare callable (a fake, a timer): give it the episode's settings
         evaluator = Evaluator(steps=config.steps, sim=config.sim, threads=config.threads, evaluate=evaluator)
-    run_config = {"pde": dataclasses.asdict(config.pde), "steps": config.steps, "threads": config.threads,
-                  "sim": sim_dict}
+    run_config = {"method": config.method, **method_record(config), "steps": config.steps,
+                  "threads": config.threads, "sim": sim_dict}
+    method = method or build_method(config)
     if out_dir is None:
         return _evolve(config, method, evaluator, run_config, progress, None, None)
     out_dir = pathlib.Path(out_dir)
@@ -106,13 +152,27 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
     with files.DirectoryLock(partial):
         resume = _load_checkpoint(partial, run_config)
         result = _evolve(config, method, evaluator, run_config, progress, partial, resume)
-        _write_files(partial, result.run, result.state, figure=True)
+        _write_files(partial, result.run, result.population, figure=True)
         files.check_output_dir(out_dir)
         (partial / CHECKPOINT).unlink(missing_ok=True)
         os.rename(partial, out_dir)  # the lock file moves with it; removed below, released on exit
         (out_dir / ".lock").unlink(missing_ok=True)
     result.out_dir = out_dir
     return result
+
+
+def build_method(config: EvolveConfig) -> Method:
+    if config.method == PDE.name:
+        return PDE(config.pde)
+    return method_class(config.method).build(config.method_settings(), config.pde.seed)
+
+
+def method_record(config: EvolveConfig) -> dict:
+    """run.json's record of the method's settings: under its name, with the run's generations and seed."""
+    if config.method == PDE.name:
+        return {"pde": dataclasses.asdict(config.pde)}
+    return {config.method: {**config_dict(config.method_settings()), "generations": config.pde.generations,
+                            "seed": config.pde.seed}}
 
 
 def partial_dir(out_dir: pathlib.Path) -> pathlib.Path:
@@ -122,24 +182,40 @@ def partial_dir(out_dir: pathlib.Path) -> pathlib.Path:
 def _evolve(config, method, evaluator, run_config, progress, partial, resume) -> RunResult:
     def report(state: RunState):
         if progress is not None:
+            survivors = _pde_state(state.method_state)
             progress({**_run_history(state.history[-1]), "generations": config.pde.generations,
-                      "survivors": int(state.method_state.survived.sum())})
+                      **({} if survivors is None else {"survivors": int(survivors.survived.sum())})})
 
     def checkpoint(state: RunState):
         files.write_bytes(partial / CHECKPOINT, pickle.dumps({"config": run_config, "run": state}))
 
-    final = drive(method or PDE(config.pde), evaluator, MaxGenerations(config.pde.generations), config.pde.seed,
+    final = drive(method, evaluator, MaxGenerations(config.pde.generations), config.pde.seed,
                   progress=report, checkpoint=checkpoint if partial is not None else None, resume=resume)
     state = final.method_state
+    population = _population(method, state)
     run = {
         "config": run_config,
-        "front": _front(state),
+        "front": _front(method, state, population),
         "history": [_run_history(h) for h in final.history],
         "evaluations": final.evaluations,
         "wall_seconds": final.wall_seconds,
         "versions": files.versions(),
     }
-    return RunResult(state=state, run=run, out_dir=None)
+    return RunResult(state=state, run=run, out_dir=None, population=population)
+
+
+def _pde_state(state) -> pde.PDEState | None:
+    """The PDEState of a method built on PDE (pde itself, the hybrids, guided), else None."""
+    inner = getattr(state, "pde", state)
+    return inner if isinstance(inner, pde.PDEState) else None
+
+
+def _population(method: Method, state) -> Population:
+    X = method.controllers(state)
+    inner = _pde_state(state)
+    if inner is None:
+        return Population(X, np.arange(len(X), dtype=np.int64), None)
+    return Population(X, inner.ids, inner.records)
 
 
 def _run_history(entry: dict) -> dict:
@@ -165,14 +241,20 @@ def genome_path(genome_id: int) -> str:
     return f"genomes/{genome_id:06d}.npz"
 
 
-def _front(state: pde.PDEState) -> list[dict]:
+def _front(method: Method, state, population: Population) -> list[dict]:
     """The final non-dominated set, by hidden units, then farthest first, then id."""
-    hidden = state.X.hidden_units
-    rows = np.flatnonzero(pde.front_mask(state))
-    rows = rows[np.lexsort((state.ids[rows], -state.distance[rows], hidden[rows]))]
+    inner = _pde_state(state)
+    if inner is not None:
+        mask, distance = pde.front_mask(inner), inner.distance
+    else:
+        F = method.objectives(state)
+        mask, distance = non_dominated(F), -F[:, 0]
+    hidden, ids = population.X.hidden_units, population.ids
+    rows = np.flatnonzero(mask)
+    rows = rows[np.lexsort((ids[rows], -distance[rows], hidden[rows]))]
     return [
-        {"id": int(state.ids[k]), "hidden_units": int(hidden[k]), "distance": float(state.distance[k]),
-         "genome": genome_path(int(state.ids[k]))}
+        {"id": int(ids[k]), "hidden_units": int(hidden[k]), "distance": float(distance[k]),
+         "genome": genome_path(int(ids[k]))}
         for k in rows
     ]
 
@@ -187,17 +269,18 @@ def summary(run: dict) -> dict:
     }
 
 
-def write_run(out_dir: str | os.PathLike, run: dict, state: pde.PDEState, figure: bool = False) -> None:
+def write_run(out_dir: str | os.PathLike, run: dict, population: Population, figure: bool = False) -> None:
     """Write DIR atomically: everything into a temporary sibling, then one rename. `figure` adds
     front.png (about 0.2 s of matplotlib, which a sweep of hundreds of runs may not want)."""
     with files.atomic_dir(out_dir) as tmp:
-        _write_files(tmp, run, state, figure)
+        _write_files(tmp, run, population, figure)
 
 
-def _write_files(directory: pathlib.Path, run: dict, state: pde.PDEState, figure: bool) -> None:
-    for k, genome_id in enumerate(state.ids):
-        save_genome(directory / genome_path(int(genome_id)), state.X, k)
-    files.write_text(directory / "evaluations.csv", _csv_text(state.records))
+def _write_files(directory: pathlib.Path, run: dict, population: Population, figure: bool) -> None:
+    for k, genome_id in enumerate(population.ids):
+        save_genome(directory / genome_path(int(genome_id)), population.X, k)
+    if population.records is not None:
+        files.write_text(directory / "evaluations.csv", _csv_text(population.records))
     if figure:
         files.save_figure(evolution_figure(run), directory / "front.png")
     files.write_json(directory / "run.json", run)

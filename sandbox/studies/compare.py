@@ -5,12 +5,15 @@
 Every (method, seed) cell runs `sandbox.evolution.driver.run` with a method from the registry
 (`sandbox.evolution.methods.METHODS`: pure PDE, its Lamarckian and Baldwinian hybrids, random search, and
 whatever is added there) and the same budget of creature-steps (`CreatureStepBudget`: a forward
-step costs 1, a differentiated step `grad_cost`, the measured ratio of a taped forward+backward
-rollout to a plain forward one, `sandbox bench --grad`, measured once per DIR and recorded). Its
+step costs 1, a differentiated step `grad_cost`, the ratio of a taped forward+backward rollout to a
+plain forward one: `sandbox.grad.timing.GRAD_COST` as `sandbox bench --grad` measured it, or, with
+grad_cost None, measured once per DIR; recorded either way). Each method takes its own settings
+(`method_settings`: its `Config`, defaults where not given). Its
 final controllers are then re-scored in the same unsmoothed `steps`-step forward simulation (this
 scoring is not charged to the budget: every method gets it alike).
 
-DIR/settings.json           the CompareConfig, grad_cost and versions; a re-run must match it
+DIR/settings.json           the CompareConfig, each method's settings, grad_cost and versions; a
+                            re-run must match it (it may add methods)
 DIR/cells/METHOD-SEED.json  one finished cell: front, hypervolume, best distance, spread, cost,
                             wall time, history; written atomically, so a re-run skips it
 DIR/compare.json            the summary: per method median and IQR, hypervolume-vs-budget curves,
@@ -34,12 +37,9 @@ from sandbox.evolution import pde
 from sandbox.sim.config import SimConfig
 from sandbox.evolution.driver import Evaluator, run as drive
 from sandbox.errors import UsageError
-from sandbox.grad.finetune import FinetuneConfig
 from sandbox.evolution.methods import METHODS, method_class
-from sandbox.evolution.methods.gradients_early import UNTIL
-from sandbox.evolution.methods.guided import GuidedConfig
-from sandbox.evolution.methods.nsga2 import NSGA2Config
-from sandbox.evolution.methods.tuning import TuningConfig
+from sandbox.evolution.methods.settings import config_dict, configs_for
+from sandbox.grad.timing import GRAD_COST
 from sandbox.evolution.pareto import HV_REF, hypervolume_2d, non_dominated
 from sandbox.studies.statistics import holm, mann_whitney, quartiles
 from sandbox.evolution.termination import CreatureStepBudget
@@ -56,46 +56,56 @@ class CompareConfig:
     methods: tuple[str, ...] = ("pde", "lamarckian", "baldwinian")  # keys of sandbox.evolution.methods.METHODS
     seeds: int = 10  # seeds 0 .. seeds-1, >= 1
     budget: float = PAPER_BUDGET  # [creature-steps] per run
-    population: int = 30  # M (paper: 30)
-    crossover: float = 0.2  # CR (paper's best setting)
-    mutation: float = 0.1  # MR
     steps: int = 500  # control steps per simulation (paper: 500)
-    tune_count: int = 2  # hybrids: children tuned per tuning generation
-    every: int = 2  # hybrids: tune every this many generations
-    finetune: FinetuneConfig = FinetuneConfig(iterations=3, horizon=50, lr=0.02)
-    grad_cost: float | None = None  # differentiated step cost in forward steps; None: measure
+    grad_cost: float | None = GRAD_COST  # differentiated step cost in forward steps; None: measure once per DIR
     sim: SimConfig = SimConfig()
-    guided: GuidedConfig = GuidedConfig()  # guided: the gradient-shaped noise (sandbox.evolution.methods.guided)
-    tune_until: int = UNTIL  # gradients_early: fine-tune only in generations < this, >= 1
-    nsga2: NSGA2Config = NSGA2Config()  # nsga2: weight bounds and pymoo's operator settings
+    # method -> its Config (sandbox.evolution.methods.settings); a method not named takes its defaults
+    method_settings: dict = dataclasses.field(default_factory=dict)
 
     def __post_init__(self):
         if not self.methods:
             raise UsageError(f"methods must be some of {', '.join(METHODS)}")
-        for name in self.methods:
-            method_class(name)
+        classes = [method_class(name) for name in self.methods]
+        extra = sorted(set(self.method_settings) - set(self.methods))
+        if extra:
+            raise UsageError(f"settings for {extra[0]!r}, which is not among the methods compared")
+        for method in classes:
+            given = self.method_settings.get(method.name)
+            if given is not None and type(given) is not method.Config:
+                raise UsageError(f"{method.name}'s settings must be a {method.name}.Config, not {type(given).__name__}")
+        object.__setattr__(self, "method_settings",  # frozen: filled in once, here
+                           {m.name: self.method_settings.get(m.name) or m.Config() for m in classes})
         if self.seeds < 1:
             raise UsageError(f"seeds must be >= 1, not {self.seeds}")
         if not 1 <= self.steps <= MAX_STEPS:
             raise UsageError(f"steps must be in [1, {MAX_STEPS}], not {self.steps}")
         CreatureStepBudget(self.budget, 1.0 if self.grad_cost is None else self.grad_cost)  # checks both
-        TuningConfig(tune_count=self.tune_count, every=self.every, finetune=self.finetune)
-        if self.tune_until < 1:
-            raise UsageError(f"tune_until must be >= 1, not {self.tune_until}")
-        pde.PDEConfig(population=self.population, crossover=self.crossover, mutation=self.mutation)
+
+    @property
+    def uses_gradients(self) -> bool:
+        return any(method_class(m).uses_gradients for m in self.methods)
 
     def to_dict(self) -> dict:
-        data = dataclasses.asdict(self)
-        data["methods"] = list(self.methods)
-        data["sim"] = self.sim.to_dict()
-        return data
+        return {"methods": list(self.methods), "seeds": self.seeds, "budget": self.budget, "steps": self.steps,
+                "grad_cost": self.grad_cost, "sim": self.sim.to_dict(),
+                "method_settings": {m: config_dict(c) for m, c in self.method_settings.items()}}
 
     def result_settings(self) -> dict:
-        """The settings a cell's result depends on (not which methods or how many seeds)."""
+        """The settings a cell's result depends on, but its method's (not which methods or how many seeds)."""
         data = self.to_dict()
-        for key in ("methods", "seeds", "grad_cost"):
+        for key in ("methods", "seeds", "grad_cost", "method_settings"):
             data.pop(key)
         return data
+
+
+def compare_config(methods=CompareConfig.methods, **changes) -> CompareConfig:
+    """A CompareConfig from keywords: its own fields, and any method setting (an option key of
+    `sandbox.evolution.methods.settings`, as `sandbox compare` takes it) for every method that has it."""
+    own = {f.name for f in dataclasses.fields(CompareConfig)} - {"methods", "method_settings"}
+    settings = {k: v for k, v in changes.items() if k not in own}
+    classes = [method_class(m) for m in methods]
+    return CompareConfig(methods=tuple(methods), method_settings=configs_for(classes, settings),
+                         **{k: v for k, v in changes.items() if k in own})
 
 
 def measure_grad_cost(sim: SimConfig, steps: int) -> dict:
@@ -111,7 +121,7 @@ def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_co
     from sandbox.sim.rollout import evaluate_genomes
 
     start = time.perf_counter()
-    method = method_class(method_name).build(config, seed)
+    method = method_class(method_name).build(config.method_settings[method_name], seed)
     budget = CreatureStepBudget(config.budget, grad_cost)
     final = drive(method, Evaluator(steps=config.steps, sim=config.sim, threads=threads), budget, seed)
     wall = time.perf_counter() - start
@@ -145,21 +155,34 @@ def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_co
 
 
 def _settings(config: CompareConfig, out: pathlib.Path) -> dict:
-    """Load DIR/settings.json (checking it matches) or measure grad_cost and write it."""
+    """Load DIR/settings.json (checking it matches) or write it, measuring grad_cost if asked to."""
     path = out / "settings.json"
     if path.exists():
         saved = files.read_json(path, "comparison settings")
-        if not isinstance(saved, dict) or not {"result_settings", "grad_cost"} <= set(saved):
+        if not isinstance(saved, dict) or not {"result_settings", "grad_cost", "method_settings"} <= set(saved):
             raise UsageError(f"comparison settings {path} are incomplete; use a new --out")
-        if saved["result_settings"] != json.loads(files.to_json(config.result_settings())):
-            raise UsageError(f"{out} holds a comparison with other settings; use a new --out")
+        current = json.loads(files.to_json({"result_settings": config.result_settings(),
+                                            "method_settings": config.to_dict()["method_settings"]}))
+        changed = [m for m in config.methods if m in saved["method_settings"]
+                   and saved["method_settings"][m] != current["method_settings"][m]]
+        if saved["result_settings"] != current["result_settings"] or changed:
+            raise UsageError(f"{out} holds a comparison with other settings"
+                             f"{' of ' + changed[0] if changed else ''}; use a new --out")
         if config.grad_cost is not None and config.grad_cost != saved["grad_cost"]:
             raise UsageError(f"{out} was run with grad_cost {saved['grad_cost']}, not {config.grad_cost}")
+        saved["method_settings"] = {**saved["method_settings"], **current["method_settings"]}  # methods added
+        files.write_json(path, saved)
         return saved
-    measured = {"grad_cost": config.grad_cost, "bench": None} if config.grad_cost else measure_grad_cost(config.sim, config.steps)
-    saved = {"config": config.to_dict(), "result_settings": config.result_settings(), **measured,
-             "grad_cost_source": "given" if config.grad_cost else "measured (sandbox bench --grad)",
-             "versions": files.versions()}
+    if config.grad_cost is not None:
+        measured = {"grad_cost": config.grad_cost, "bench": None, "grad_cost_source": "given (default: "
+                    "sandbox.grad.timing.GRAD_COST, measured by sandbox bench --grad)"}
+    elif not config.uses_gradients:  # nothing would be priced by it: no need to spend the measurement
+        measured = {"grad_cost": GRAD_COST, "bench": None, "grad_cost_source": "not measured: no method uses "
+                    "gradients (sandbox.grad.timing.GRAD_COST)"}
+    else:
+        measured = {**measure_grad_cost(config.sim, config.steps), "grad_cost_source": "measured (sandbox bench --grad)"}
+    saved = {"config": config.to_dict(), "result_settings": config.result_settings(),
+             "method_settings": config.to_dict()["method_settings"], **measured, "versions": files.versions()}
     files.write_json(path, saved)
     return saved
 
@@ -184,7 +207,7 @@ def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None, eng
         raise UsageError(f"output {out} is not empty and holds no comparison (no settings.json)")
     with files.DirectoryLock(out):
         settings = _settings(config, out)
-        if engine is None and any(method_class(m).uses_gradients for m in config.methods):
+        if engine is None and config.uses_gradients:
             import torch  # noqa: F401  (imported before the cells, so no cell's wall time includes it)
         keys = [(method, seed) for seed in range(config.seeds) for method in config.methods]
         paths = {key: out / "cells" / f"{key[0]}-{key[1]}.json" for key in keys}

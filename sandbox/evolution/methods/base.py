@@ -1,8 +1,10 @@
 """What an evolution method is: ask / tell over a population of genomes, and what it spends.
 
-A method is a small class (one file each, listed in `sandbox.evolution.methods.METHODS`). Its public calls:
+A method is a small class (one file each, listed in `sandbox.evolution.methods.METHODS`) with its
+own settings, `SomeMethod.Config` (a frozen dataclass, `sandbox.evolution.methods.settings`). Its
+public calls:
 
-    method = SomeMethod.build(settings, seed)  # from a comparison's settings (duck-typed, below)
+    method = SomeMethod.build(SomeMethod.Config(population=20), seed)
     state = method.init(rng)
     X = method.ask(rng, state)                 # the genomes to simulate
     state, spent = method.tell(rng, state, X, scores, evaluator)
@@ -13,27 +15,27 @@ A method is a small class (one file each, listed in `sandbox.evolution.methods.M
 one generation at a time or swap the evaluator. `tell` returns what the method spent beyond the
 driver's evaluation of X (a hybrid's fine-tuning), so each method owns its own costs.
 
-`build(settings, seed)` reads, from any object with these attributes (`sandbox.studies.compare
-.CompareConfig` is one): population, crossover, mutation, hidden_max, tune_count, every,
-finetune; a method takes what it needs and ignores the rest.
+`sandbox evolve`, `sandbox compare` and `sandbox sweep` generate their options and grid keys from
+`Config`, so a method with settings of its own needs nothing beyond its file and a registry line.
 """
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from sandbox.evolution.cost import Cost
+from sandbox.evolution.methods.settings import MethodConfig
 from sandbox.genome import Genomes
 
 
 class Method:
-    name: str = ""  # the registry key, as `sandbox compare --methods` spells it
+    name: str = ""  # the registry key, as `--method` and `--methods` spell it
     uses_gradients: bool = False  # simulates on a tape (so torch is loaded before timing starts)
+    Config = MethodConfig  # its settings; a subclass with settings of its own extends it
 
     @classmethod
-    def build(cls, settings, seed: int) -> Method:
+    def build(cls, config, seed: int) -> Method:
+        """The method with settings `config` (a `cls.Config`), drawing from `seed`'s stream."""
         raise NotImplementedError
 
     def make_rng(self, seed: int) -> np.random.Generator:

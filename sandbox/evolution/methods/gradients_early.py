@@ -10,10 +10,11 @@ saved budget buys more PDE generations.
 
 from __future__ import annotations
 
+import dataclasses
+
 from sandbox.evolution import pde
 from sandbox.errors import UsageError
 from sandbox.evolution.methods.lamarckian import Lamarckian
-from sandbox.evolution.methods.pde import pde_config
 from sandbox.evolution.methods.tuning import TuningConfig
 
 UNTIL = 6  # default: tune in generations 0 .. 5 (with every = 2: generations 0, 2 and 4)
@@ -22,6 +23,15 @@ UNTIL = 6  # default: tune in generations 0 .. 5 (with every = 2: generations 0,
 class GradientsEarly(Lamarckian):
     name = "gradients_early"
 
+    @dataclasses.dataclass(frozen=True)
+    class Config(Lamarckian.Config):
+        tune_until: int = UNTIL  # fine-tune only in generations below this, >= 1
+
+        def __post_init__(self):
+            super().__post_init__()
+            if self.tune_until < 1:
+                raise UsageError(f"tune_until must be >= 1, not {self.tune_until}")
+
     def __init__(self, config: pde.PDEConfig, tuning: TuningConfig = TuningConfig(), until: int = UNTIL):
         super().__init__(config, tuning)
         if until < 1:
@@ -29,9 +39,8 @@ class GradientsEarly(Lamarckian):
         self.until = until
 
     @classmethod
-    def build(cls, settings, seed: int) -> GradientsEarly:
-        tuning = TuningConfig(tune_count=settings.tune_count, every=settings.every, finetune=settings.finetune)
-        return cls(pde_config(settings, seed), tuning, getattr(settings, "tune_until", UNTIL))
+    def build(cls, config: GradientsEarly.Config, seed: int) -> GradientsEarly:
+        return cls(config.pde_config(seed), config.tuning(), config.tune_until)
 
     def _tunes(self, state) -> bool:
         return state.pde.generation < self.until and super()._tunes(state)

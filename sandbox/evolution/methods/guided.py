@@ -37,15 +37,16 @@ import dataclasses
 import numpy as np
 
 from sandbox.evolution import pde
-from sandbox.errors import UsageError
+from sandbox.evolution.methods.settings import raise_first
 from sandbox.genome import active_mask, flat_weights
 from sandbox.grad.tape import window_starts
 from sandbox.evolution.cost import Cost
-from sandbox.evolution.methods.pde import PDE, children, pde_config
+from sandbox.evolution.methods.pde import PDE, children
 
 
 @dataclasses.dataclass(frozen=True)
 class GuidedConfig:
+    option_prefix = "guided"  # its settings are --guided-alpha, ... (sandbox.evolution.methods.settings)
     alpha: float = 0.1  # share of the noise's variance outside the gradient subspace, [0, 1] (Guided ES: 0.5)
     sigma: float = 0.3  # noise scale, E|e|^2 = sigma^2, > 0 (PDE's mutation at MR 0.1 has E|e|^2 = 0.32)
     k: int = 3  # gradients kept: the subspace's dimension, >= 1 (Guided ES: 1 to 10)
@@ -53,16 +54,13 @@ class GuidedConfig:
     every: int = 1  # take a gradient every `every`-th generation (the initial population is 0), >= 1
 
     def __post_init__(self):
-        checks = [
+        raise_first([
             (0 <= self.alpha <= 1, f"guided alpha must be in [0, 1], not {self.alpha}"),
             (self.sigma > 0 and np.isfinite(self.sigma), f"guided sigma must be a positive number, not {self.sigma}"),
             (self.k >= 1, f"guided k must be >= 1, not {self.k}"),
             (self.horizon is None or self.horizon >= 1, f"guided horizon must be >= 1, not {self.horizon}"),
             (self.every >= 1, f"guided every must be >= 1, not {self.every}"),
-        ]
-        for ok, message in checks:
-            if not ok:
-                raise UsageError(message)
+        ])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -92,14 +90,20 @@ class Guided(PDE):
     name = "guided"
     uses_gradients = True
 
+    @dataclasses.dataclass(frozen=True)
+    class Config(PDE.Config, GuidedConfig):
+        def __post_init__(self):
+            PDE.Config.__post_init__(self)
+            GuidedConfig.__post_init__(self)
+
     def __init__(self, config: pde.PDEConfig, guided: GuidedConfig = GuidedConfig()):
         super().__init__(config)
         self.guided = guided
         self._simulator = None  # a GradientSimulator, built at the first gradient and reused
 
     @classmethod
-    def build(cls, settings, seed: int) -> Guided:
-        return cls(pde_config(settings, seed), getattr(settings, "guided", GuidedConfig()))
+    def build(cls, config: Guided.Config, seed: int) -> Guided:
+        return cls(config.pde_config(seed), config)  # a Guided.Config is a GuidedConfig
 
     def init(self, rng):
         return GuidedState(pde.init(self.config, rng))

@@ -35,26 +35,25 @@ from sandbox.errors import UsageError
 from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes, flat_weights, unflatten
 from sandbox.evolution.cost import Cost
 from sandbox.evolution.methods.base import Method
+from sandbox.evolution.methods.settings import MethodConfig, raise_first
 
 
 @dataclasses.dataclass(frozen=True)
 class NSGA2Config:
+    option_prefix = "nsga2"  # its settings are --nsga2-weight-bound, ... (sandbox.evolution.methods.settings)
     weight_bound: float = 10.0  # b: weights lie in [-b, b], > 0 (measured: 5, 10, 40; the start is N(0, 1))
     crossover_eta: float = 15.0  # SBX distribution index, > 0 (pymoo's NSGA2 default)
     crossover_prob: float = 0.9  # SBX probability per mating, [0, 1] (pymoo's default)
     mutation_eta: float = 20.0  # polynomial mutation index, > 0 (pymoo's default; 1/n_var per variable)
 
     def __post_init__(self):
-        checks = [
+        raise_first([
             (self.weight_bound > 0 and np.isfinite(self.weight_bound),
              f"nsga2 weight_bound must be a positive number, not {self.weight_bound}"),
             (self.crossover_eta > 0 and self.mutation_eta > 0,
              f"nsga2 crossover_eta and mutation_eta must be > 0, not {self.crossover_eta}, {self.mutation_eta}"),
             (0 <= self.crossover_prob <= 1, f"nsga2 crossover_prob must be in [0, 1], not {self.crossover_prob}"),
-        ]
-        for ok, message in checks:
-            if not ok:
-                raise UsageError(message)
+        ])
 
 
 @dataclasses.dataclass
@@ -97,15 +96,20 @@ def initial_variables(rng: np.random.Generator, population: int, hidden_max: int
 class NSGA2(Method):
     name = "nsga2"
 
+    @dataclasses.dataclass(frozen=True)
+    class Config(MethodConfig, NSGA2Config):
+        def __post_init__(self):
+            MethodConfig.__post_init__(self)
+            NSGA2Config.__post_init__(self)
+
     def __init__(self, population: int, hidden_max: int = HIDDEN_MAX, config: NSGA2Config = NSGA2Config()):
         if population < 2:
             raise UsageError(f"nsga2 population must be >= 2, not {population}")
         self.population, self.hidden_max, self.config = population, hidden_max, config
 
     @classmethod
-    def build(cls, settings, seed: int) -> NSGA2:
-        return cls(settings.population, getattr(settings, "hidden_max", HIDDEN_MAX),
-                   getattr(settings, "nsga2", NSGA2Config()))
+    def build(cls, config: NSGA2.Config, seed: int) -> NSGA2:
+        return cls(config.population, config.hidden_max, config)  # an NSGA2.Config is an NSGA2Config
 
     def init(self, rng):
         from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2

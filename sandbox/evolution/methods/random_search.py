@@ -38,8 +38,8 @@ class RandomSearch(Method):
         self.population, self.hidden_max, self.seed = population, hidden_max, seed
 
     @classmethod
-    def build(cls, settings, seed: int) -> RandomSearch:
-        return cls(settings.population, getattr(settings, "hidden_max", HIDDEN_MAX), seed)
+    def build(cls, config: RandomSearch.Config, seed: int) -> RandomSearch:  # population and hidden_max
+        return cls(config.population, config.hidden_max, seed)
 
     def make_rng(self, seed: int) -> np.random.Generator:
         return np.random.default_rng(np.random.SeedSequence([RANDOM_SEARCH_KEY, seed]))

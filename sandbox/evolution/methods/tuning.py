@@ -19,9 +19,11 @@ import numpy as np
 
 from sandbox.evolution import pde
 from sandbox.errors import UsageError
-from sandbox.grad.finetune import FinetuneConfig, finetune, planned_cost
 from sandbox.evolution.cost import Cost
-from sandbox.evolution.methods.pde import PDE, children, pde_config
+from sandbox.evolution.methods.pde import PDE, children
+from sandbox.evolution.methods.settings import choice
+from sandbox.grad.estimators import KINDS, EstimatorConfig
+from sandbox.grad.finetune import FinetuneConfig, finetune, planned_cost
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,6 +49,34 @@ class TunedState:
 class GradientTuned(PDE):
     uses_gradients = True
 
+    @dataclasses.dataclass(frozen=True)
+    class Config(PDE.Config):
+        """PDE's settings and the fine-tuning's, flat (`tuning()` builds the TuningConfig)."""
+
+        tune_count: int = 2  # children fine-tuned per tuning generation (the farthest valid ones), >= 1
+        every: int = 2  # tune every N generations (the initial population is generation 0), >= 1
+        iterations: int = 3  # fine-tuning iterations (Adam steps) per child, >= 0
+        horizon: int = 50  # fine-tuning window [control steps], >= 1; 0: the whole episode
+        lr: float = 0.02  # Adam learning rate, > 0
+        clip: float = 1.0  # gradient norm clip per genome, > 0; 0: none
+        smoothing: float = 0.0  # contact smoothing [m] of the gradient simulations, >= 0 (0: exact)
+        estimator: str = choice("pathwise", KINDS)  # gradient estimator (the *_smoothed, *_zeroth, *_alpha methods fix theirs)
+        samples: int = 16  # perturbations or antithetic pairs per estimate, >= 1 (alpha: >= 2)
+        sigma: float = 0.05  # perturbation scale of the weights of the stochastic estimators, > 0
+
+        def __post_init__(self):
+            super().__post_init__()
+            if self.horizon < 0 or self.clip < 0:
+                raise UsageError(f"horizon and clip must be >= 0, not {self.horizon}, {self.clip}")
+            self.tuning()
+
+        def tuning(self, estimator_kind: str | None = None) -> TuningConfig:
+            """The TuningConfig these settings describe; `estimator_kind` overrides the estimator."""
+            estimator = EstimatorConfig(kind=estimator_kind or self.estimator, samples=self.samples, sigma=self.sigma)
+            finetune = FinetuneConfig(iterations=self.iterations, horizon=self.horizon or None, lr=self.lr,
+                                      clip=self.clip or None, smoothing=self.smoothing, estimator=estimator)
+            return TuningConfig(tune_count=self.tune_count, every=self.every, finetune=finetune)
+
     def __init__(self, config: pde.PDEConfig, tuning: TuningConfig = TuningConfig()):
         super().__init__(config)
         self.tuning = tuning
@@ -54,13 +84,8 @@ class GradientTuned(PDE):
     estimator_kind: str | None = None  # a variant's gradient estimator; None: the settings' (pathwise)
 
     @classmethod
-    def build(cls, settings, seed: int):
-        finetune = settings.finetune
-        if cls.estimator_kind is not None:
-            finetune = dataclasses.replace(finetune, estimator=dataclasses.replace(finetune.estimator,
-                                                                                 kind=cls.estimator_kind))
-        return cls(pde_config(settings, seed), TuningConfig(tune_count=settings.tune_count, every=settings.every,
-                                                            finetune=finetune))
+    def build(cls, config: GradientTuned.Config, seed: int):
+        return cls(config.pde_config(seed), config.tuning(cls.estimator_kind))
 
     def init(self, rng):
         return TunedState(pde.init(self.config, rng), {})

@@ -33,7 +33,7 @@ def run_sweep_cell(cell: Cell, threads: int) -> dict:
     from sandbox.evolution.evolve import evolve
 
     result = evolve(evolve_config(cell, threads))
-    return {"run": result.run, "state": result.state, "host": socket.gethostname(), "worker": os.getpid()}
+    return {"run": result.run, "population": result.population, "host": socket.gethostname(), "worker": os.getpid()}
 
 
 def runs_dir(out_dir: pathlib.Path) -> pathlib.Path:
@@ -51,7 +51,7 @@ def write_cell(out_dir: pathlib.Path, cell: Cell, output: dict, engine: str) -> 
     placement = {"cell": cell.name, "settings": jsonable(cell.settings), "seed": cell.seed, "engine": engine,
                  "host": output["host"], "worker": output["worker"]}
     with atomic_dir(runs_dir(out_dir) / cell.name) as tmp:
-        write_run(tmp, output["run"], output["state"])  # an empty directory: write_run renames onto it
+        write_run(tmp, output["run"], output["population"])  # an empty directory: write_run renames onto it
         write_json(tmp / "cell.json", placement)
     failure_path(out_dir, cell.name).unlink(missing_ok=True)
     return row(output["run"], placement)
