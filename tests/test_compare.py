@@ -5,11 +5,10 @@ import json
 import pytest
 
 from sandbox import cli
-from sandbox.studies.compare import CompareConfig, compare
-from sandbox.grad.finetune import FinetuneConfig
+from sandbox.studies.compare import compare, compare_config
 
-TINY = CompareConfig(methods=("pde", "lamarckian", "baldwinian"), seeds=2, budget=2400, population=4, steps=20,
-                     tune_count=1, every=1, finetune=FinetuneConfig(iterations=1, horizon=10, lr=0.02), grad_cost=4.0)
+TINY = compare_config(("pde", "lamarckian", "baldwinian"), seeds=2, budget=2400, population=4, steps=20,
+                      tune_count=1, every=1, iterations=1, horizon=10, lr=0.02, grad_cost=4.0)
 
 
 def test_each_method_stays_within_the_budget_and_the_summary_is_written(tmp_path):
@@ -53,21 +52,30 @@ def test_bad_input_exits_non_zero_with_one_line(tmp_path, capsys):
 
 
 def test_a_new_method_is_one_class_and_one_registry_line(tmp_path, monkeypatch):
-    """The proof that adding a method to `compare` needs nothing else: a toy 'mutate only' PDE."""
+    """The proof that adding a method to `compare` needs nothing else: the README's toy 'mutate only'
+    PDE, with a setting of its own."""
+    import dataclasses
+
     from sandbox.evolution import pde
     from sandbox.evolution.methods import METHODS
+    from sandbox.evolution.methods.base import MethodConfig
     from sandbox.evolution.methods.pde import PDE
 
     class MutateOnly(PDE):  # crossover off: variation by mutation alone
         name = "mutate_only"
 
+        @dataclasses.dataclass(frozen=True)
+        class Config(MethodConfig):
+            mutation: float = 0.5  # MR, probability and noise std, [0, 1]
+
         @classmethod
-        def build(cls, settings, seed):
-            return cls(pde.PDEConfig(population=settings.population, crossover=0.0, mutation=0.5, seed=seed))
+        def build(cls, config, seed):
+            return cls(pde.PDEConfig(population=config.population, hidden_max=config.hidden_max, crossover=0.0,
+                                     mutation=config.mutation, seed=seed))
 
     monkeypatch.setitem(METHODS, "mutate_only", MutateOnly)
-    config = CompareConfig(methods=("pde", "mutate_only", "random_search"), seeds=2, budget=600, population=4,
-                           steps=20, grad_cost=4.0)
+    config = compare_config(("pde", "mutate_only", "random_search"), seeds=2, budget=600, population=4, steps=20,
+                            grad_cost=4.0)
     summary = compare(config, tmp_path / "cmp")
     assert summary["methods"] == ["pde", "mutate_only", "random_search"]
     assert set(summary["mann_whitney_vs_pde"]) == {"mutate_only", "random_search"}
@@ -79,7 +87,7 @@ def test_a_new_method_is_one_class_and_one_registry_line(tmp_path, monkeypatch):
 
 def test_compare_rescores_with_the_configured_episode_length(tmp_path):
     """Pure PDE's final population re-scored at the run's own 20 steps gives the run's own distances."""
-    config = CompareConfig(methods=("pde",), seeds=1, budget=400, population=4, steps=20, grad_cost=4.0)
+    config = compare_config(("pde",), seeds=1, budget=400, population=4, steps=20, grad_cost=4.0)
     compare(config, tmp_path / "cmp")
     cell = json.loads((tmp_path / "cmp" / "cells" / "pde-0.json").read_text())
     assert cell["best_distance"] == cell["history"][-1]["best_distance"]

@@ -1,7 +1,6 @@
 """The evolution methods in the one driver: who keeps the tuned weights, what each spends, budgets."""
 
 import dataclasses
-import types
 
 import numpy as np
 import pytest
@@ -9,16 +8,21 @@ import pytest
 from sandbox.evolution import pde
 from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
-from sandbox.grad.estimators import EstimatorConfig
 from sandbox.grad.finetune import FinetuneConfig, planned_cost
 from sandbox.evolution.methods import METHODS, Baldwinian, Lamarckian, RandomSearch
 from sandbox.evolution.methods.pde import PDE
+from sandbox.evolution.methods.settings import make_config, options
 from sandbox.evolution.methods.tuning import TuningConfig
 from sandbox.evolution.termination import AnyOf, CreatureStepBudget, MaxGenerations
 
 STEPS = 30
 TUNE = FinetuneConfig(iterations=2, horizon=15, lr=0.05, keep_best=False)
 EVALUATOR = Evaluator(steps=STEPS)
+
+
+def settings_of(cls, **values):
+    """cls.Config with those of `values` it has (one keyword set for every method, as `sandbox compare` takes)."""
+    return make_config(cls, {k: v for k, v in values.items() if k in options(cls.Config)})
 
 
 def one_generation(method_class, evaluator=EVALUATOR):
@@ -87,9 +91,7 @@ def test_every_method_stays_within_its_budget_counted_independently():
             counted["forward"] += len(X) * STEPS
             return Evaluator(steps=STEPS)(X)
 
-        settings = types.SimpleNamespace(population=4, crossover=0.2, mutation=0.1, tune_count=1, every=1,
-                                         finetune=dataclasses.replace(TUNE, iterations=1,
-                                                                      estimator=EstimatorConfig(samples=2)))
+        settings = settings_of(cls, population=4, tune_count=1, every=1, iterations=1, horizon=15, lr=0.05, samples=2)
         method = cls.build(settings, 0)
         final = run(method, Evaluator(steps=STEPS, evaluate=evaluate), CreatureStepBudget(budget, grad_cost), 0)
         spent = [h["forward_steps"] + grad_cost * h["differentiated_steps"] for h in final.history]
@@ -137,8 +139,7 @@ def test_a_run_resumed_from_any_checkpoint_ends_bitwise_the_same():
 def test_estimator_variants_tune_with_their_estimator_and_pay_its_cost():
     from sandbox.evolution.methods import METHODS
 
-    settings = types.SimpleNamespace(population=4, crossover=0.2, mutation=0.1, tune_count=1, every=1,
-                                     finetune=dataclasses.replace(TUNE, iterations=1))
+    settings = settings_of(METHODS["lamarckian"], population=4, tune_count=1, every=1, iterations=1, horizon=15, lr=0.05)
     zeroth = METHODS["lamarckian_zeroth"].build(settings, 0)
     assert zeroth.tuning.finetune.estimator.kind == "zeroth" and METHODS["lamarckian"].build(settings, 0) \
         .tuning.finetune.estimator.kind == "pathwise"

@@ -5,19 +5,16 @@ import json
 
 import pytest
 
-from sandbox.studies.compare import CompareConfig, compare
+from sandbox.studies.compare import compare, compare_config
 from sandbox.evolution.driver import Evaluator, run
-from sandbox.grad.finetune import FinetuneConfig
 from sandbox.evolution.methods import method_class
-from sandbox.evolution.methods.guided import GuidedConfig
 from sandbox.sim.simulator import Simulator
 from sandbox.evolution.termination import CreatureStepBudget
 
 NEW = ("guided", "gradients_early", "nsga2")
 GRAD_COST = 4.0
-TINY = CompareConfig(methods=("pde", *NEW), seeds=2, budget=3000, population=6, steps=20, tune_count=1, every=1,
-                     finetune=FinetuneConfig(iterations=1, horizon=10, lr=0.02), grad_cost=GRAD_COST,
-                     guided=GuidedConfig(horizon=10), tune_until=2)
+TINY = compare_config(("pde", *NEW), seeds=2, budget=3000, population=6, steps=20, tune_count=1, every=1,
+                      iterations=1, horizon=10, lr=0.02, grad_cost=GRAD_COST, guided_horizon=10, tune_until=2)
 
 
 @pytest.fixture
@@ -46,7 +43,7 @@ def test_the_new_methods_run_through_compare_within_the_budget(tmp_path):
 
 @pytest.mark.parametrize("name", NEW)
 def test_a_new_method_spends_what_it_counts_and_no_more_than_its_budget(name, counted):
-    method = method_class(name).build(TINY, 1)
+    method = method_class(name).build(TINY.method_settings[name], 1)
     final = run(method, Evaluator(steps=TINY.steps), CreatureStepBudget(TINY.budget, GRAD_COST), 1)
     assert counted == {"forward": final.spent.forward_steps, "differentiated": final.spent.differentiated_steps}
     assert 0 < counted["forward"] + GRAD_COST * counted["differentiated"] <= TINY.budget
@@ -60,9 +57,9 @@ def test_a_new_method_spends_what_it_counts_and_no_more_than_its_budget(name, co
 
 @pytest.mark.parametrize("name", NEW)
 def test_a_new_method_gives_the_same_run_for_the_same_seed(name):
-    runs = [run(method_class(name).build(TINY, 2), Evaluator(steps=TINY.steps), CreatureStepBudget(1500, GRAD_COST), 2)
+    runs = [run(method_class(name).build(TINY.method_settings[name], 2), Evaluator(steps=TINY.steps), CreatureStepBudget(1500, GRAD_COST), 2)
             for _ in range(2)]
     a, b = ([h["hypervolume"] for h in r.history] for r in runs)
     assert a == b and len(a) >= 2
-    Xa, Xb = (method_class(name).build(TINY, 2).controllers(r.method_state) for r in runs)
+    Xa, Xb = (method_class(name).build(TINY.method_settings[name], 2).controllers(r.method_state) for r in runs)
     assert (Xa.w_ih == Xb.w_ih).all() and (Xa.w_ho == Xb.w_ho).all() and (Xa.rho == Xb.rho).all()

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from sandbox.evolution import pde
-from sandbox.studies.compare import CompareConfig
 from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
 from sandbox.grad.finetune import FinetuneConfig
@@ -42,4 +41,4 @@ def test_until_below_one_is_a_usage_error():
     with pytest.raises(UsageError):
         GradientsEarly(CONFIG, TUNING, until=0)
     with pytest.raises(UsageError, match="tune_until"):
-        CompareConfig(tune_until=0)
+        GradientsEarly.Config(tune_until=0)

@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from sandbox.evolution.cost import Cost
-from sandbox.evolution.methods.settings import MethodConfig
+from sandbox.evolution.methods.settings import MethodConfig  # noqa: F401 (a new method's base settings)
 from sandbox.genome import Genomes
 
 
