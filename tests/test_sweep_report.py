@@ -35,4 +35,6 @@ def test_the_report_writes_figures_tables_and_one_verdict_per_claim(tmp_path):
 def test_an_empty_table_gives_a_report_that_says_so(tmp_path):
     (tmp_path / "sweep.csv").write_text(cells.csv_text([]))
     assert "No run has finished yet" in report.write_report(tmp_path).read_text()
-    assert pd.read_csv(tmp_path / "sweep.csv").columns.tolist() == list(cells.COLUMNS)
+    # the columns of the methods' own settings appear only when a cell has them
+    assert pd.read_csv(tmp_path / "sweep.csv").columns.tolist() == [c for c in cells.COLUMNS
+                                                                     if c not in cells.METHOD_SETTINGS]

@@ -21,11 +21,12 @@ import socket
 import time
 
 from sandbox.files import atomic_dir, atomic_file, read_json, write_json
-from sandbox.studies.sweep.grid import PDE_SETTINGS, SETTINGS, SIM_SETTINGS, Cell, evolve_config, jsonable
+from sandbox.studies.sweep.grid import (METHOD_SETTINGS, PDE_SETTINGS, SETTINGS, SIM_SETTINGS, Cell, evolve_config,
+                                        jsonable)
 
 RESULTS = ("front_size", "spread", "quality", "best_distance", "hypervolume", "simulations")
 PLACEMENT = ("wall_seconds", "host", "worker", "engine", "threads")  # differ between engines and runs
-COLUMNS = ("cell", *SETTINGS, "seed", *RESULTS, *PLACEMENT)
+COLUMNS = ("cell", *SETTINGS, "seed", *RESULTS, *PLACEMENT)  # a method setting only when some cell has it
 
 
 def run_sweep_cell(cell: Cell, threads: int) -> dict:
@@ -85,18 +86,22 @@ def finished_rows(out_dir: pathlib.Path) -> dict[str, dict]:
 
 
 def row(run: dict, placement: dict) -> dict:
-    """Every setting (from run.json's config), the seed, the results and where it ran."""
+    """Every setting (from run.json's config; empty where the cell's method has none), the seed, the
+    results and where it ran."""
     config = run["config"]
     front = run["front"]
     last = run["history"][-1]
-    settings = {**{k: config["pde"][k] for k in PDE_SETTINGS}, "steps": config["steps"],
+    method = config.get("method", "pde")
+    own = config[method]  # the method's settings with the run's generations and seed
+    settings = {"method": method, **{k: own.get(k, "") for k in PDE_SETTINGS},
+                **{k: own[k] for k in METHOD_SETTINGS if k in own}, "steps": config["steps"],
                 **{k: _cell_text(config["sim"][k]) for k in SIM_SETTINGS}}
     results = {"front_size": len(front), "spread": len({m["hidden_units"] for m in front}),
                "quality": sum(m["distance"] for m in front) / len(front), "best_distance": last["best_distance"],
                "hypervolume": last["hypervolume"], "simulations": run["evaluations"]}
     where = {"wall_seconds": run["wall_seconds"], "host": placement["host"], "worker": placement["worker"],
              "engine": placement["engine"], "threads": config["threads"]}
-    return {"cell": placement["cell"], **settings, "seed": config["pde"]["seed"], **results, **where}
+    return {"cell": placement["cell"], **settings, "seed": own["seed"], **results, **where}
 
 
 def _cell_text(value):
@@ -108,7 +113,8 @@ def _cell_text(value):
 
 def csv_text(rows: list[dict]) -> str:
     handle = io.StringIO()
-    writer = csv.DictWriter(handle, fieldnames=COLUMNS, lineterminator="\n")
+    unused = {k for k in METHOD_SETTINGS if not any(k in r for r in rows)}
+    writer = csv.DictWriter(handle, fieldnames=[c for c in COLUMNS if c not in unused], lineterminator="\n")
     writer.writeheader()
     for r in rows:
         writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in r.items()})

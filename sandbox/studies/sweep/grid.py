@@ -15,8 +15,23 @@ A key that names a setting is an axis of that setting. Any other key is a linked
 are tables of settings that change together (population with its generations). Settings: every
 field of `sandbox.evolution.pde.PDEConfig` but the seed, `steps`, and every field of `sandbox.sim.config.SimConfig`
 (the world options: friction, gravity (a number or moon|mars|earth|jupiter), mass_scale (a table
-{front_legs = 2}), disabled_legs (a list of legs), drop_height, substeps, contact_smoothing, ...).
+{front_legs = 2}), disabled_legs (a list of legs), drop_height, substeps, contact_smoothing, ...),
+`method` (a key of `sandbox.evolution.methods.METHODS`, default pde) and every method's settings,
+spelled as `sandbox evolve`'s options (tune_count, lr, guided_alpha, nsga2_weight_bound, ...).
 Hyphens may stand for underscores. Anything not named takes `sandbox evolve`'s default.
+
+Per-method axes: a table `[grid.NAME]` for a method on the `method` axis holds axes that only
+that method's cells take, so one file sweeps hybrids over their own settings:
+
+    [grid]
+    method = ["pde", "lamarckian", "baldwinian"]
+    crossover = [0.1, 0.2]             # every method's cells
+    [grid.lamarckian]
+    lr = [0.01, 0.05]                  # lamarckian's cells only: 2 x 2 of them
+    [grid.baldwinian]
+    lr = [0.02]
+
+A cell's setting must be one of its method's (crossover with method = ["nsga2"] is an error).
 
 Every cell's `EvolveConfig` is built when the grid is read, so a bad value is a `UsageError` before
 any cell runs. Cells are ordered seed by seed, so a partial sweep covers the whole grid early.
@@ -33,12 +48,17 @@ import tomllib
 
 from sandbox.sim.config import SimConfig, parse_gravity
 from sandbox.errors import UsageError
+from sandbox.evolution.methods import METHODS
+from sandbox.evolution.methods import settings as method_settings
 from sandbox.evolution.pde import PDEConfig
 
 PDE_SETTINGS = tuple(f.name for f in dataclasses.fields(PDEConfig) if f.name != "seed")
 SIM_SETTINGS = tuple(f.name for f in dataclasses.fields(SimConfig))
-SETTINGS = (*PDE_SETTINGS, "steps", *SIM_SETTINGS)  # the order of sweep.csv's setting columns
-DEFAULTS = {**{name: getattr(PDEConfig(), name) for name in PDE_SETTINGS}, "steps": 500,
+# the other methods' own settings, as their options spell them (tune_count, lr, guided_alpha, ...)
+METHOD_SETTINGS = tuple(sorted({k for m in METHODS.values() for k in method_settings.options(m.Config)}
+                               - set(PDE_SETTINGS)))
+SETTINGS = ("method", *PDE_SETTINGS, *METHOD_SETTINGS, "steps", *SIM_SETTINGS)  # sweep.csv's setting columns
+DEFAULTS = {"method": "pde", **{name: getattr(PDEConfig(), name) for name in PDE_SETTINGS}, "steps": 500,
             **{name: getattr(SimConfig(), name) for name in SIM_SETTINGS}}
 
 PAPER_TOML = """\
@@ -65,36 +85,62 @@ class Cell:
     seed: int
 
 
+Axes = tuple[tuple[str, tuple[dict, ...]], ...]  # (axis name, values: each a dict setting -> value)
+
+
 @dataclasses.dataclass(frozen=True)
 class Grid:
-    axes: tuple[tuple[str, tuple[dict, ...]], ...]  # (axis name, values: each a dict setting -> value)
+    axes: Axes
     seeds: tuple[int, ...]
     exclude: tuple[dict, ...] = ()  # each a dict setting (or "seed") -> value
+    method_axes: tuple[tuple[str, Axes], ...] = ()  # (method, axes only its cells take)
 
     def cells(self) -> list[Cell]:
         cells = []
+        own = dict(self.method_axes)
         for seed in self.seeds:
             for combination in itertools.product(*(values for _, values in self.axes)):
-                settings = {k: v for value in combination for k, v in value.items()}
-                if not any(_matches(rule, settings, seed) for rule in self.exclude):
-                    cells.append(Cell(self._name(settings, seed), settings, seed))
+                shared = {k: v for value in combination for k, v in value.items()}
+                method_axes = own.get(shared.get("method", DEFAULTS["method"]), ())
+                for extra in itertools.product(*(values for _, values in method_axes)):
+                    settings = {**shared, **{k: v for value in extra for k, v in value.items()}}
+                    if not any(_matches(rule, settings, seed) for rule in self.exclude):
+                        cells.append(Cell(self._name(settings, method_axes, seed), settings, seed))
         return cells
 
-    def _name(self, settings: dict, seed: int) -> str:
-        varying = [k for _, values in self.axes if len(values) > 1 for k in values[0]]
+    def _name(self, settings: dict, method_axes: Axes, seed: int) -> str:
+        varying = [k for _, values in (*self.axes, *method_axes) if len(values) > 1 for k in values[0]]
         parts = [f"{k}={_format(settings[k])}" for k in varying] + [f"seed={seed}"]
         return "_".join(parts)
 
     def to_dict(self) -> dict:
         """The canonical form (JSON-ready) that sweep.json records and a re-run must match."""
-        # axes as lists, not tables: the settings' order names the cells, and JSON writers sort keys
-        return {"axes": [{"name": name, "settings": list(values[0]),
-                          "values": [[jsonable(v[k]) for k in values[0]] for v in values]} for name, values in self.axes],
-                "seeds": list(self.seeds), "exclude": [jsonable(rule) for rule in self.exclude]}
+        data = {"axes": _axes_dict(self.axes), "seeds": list(self.seeds),
+                "exclude": [jsonable(rule) for rule in self.exclude]}
+        if self.method_axes:  # only then: a grid without them keeps the form it always had
+            data["method_axes"] = [{"method": m, "axes": _axes_dict(axes)} for m, axes in self.method_axes]
+        return data
+
+
+def _axes_dict(axes: Axes) -> list:
+    # axes as lists, not tables: the settings' order names the cells, and JSON writers sort keys
+    return [{"name": name, "settings": list(values[0]), "values": [[jsonable(v[k]) for k in values[0]] for v in values]}
+            for name, values in axes]
 
 
 def _matches(rule: dict, settings: dict, seed: int) -> bool:
-    return all((seed if k == "seed" else settings.get(k, DEFAULTS[k])) == v for k, v in rule.items())
+    method = settings.get("method", DEFAULTS["method"])
+    return all((seed if k == "seed" else settings.get(k, _default(k, method))) == v for k, v in rule.items())
+
+
+def _default(name: str, method: str):
+    """A setting's value in a cell that does not name it: its method's default, or evolve's."""
+    option = method_settings.options(METHODS[method].Config).get(name)
+    if option is not None:
+        return option.default
+    if name in METHOD_SETTINGS or (name in PDE_SETTINGS and name != "generations"):
+        return None  # a setting this method does not have matches no rule
+    return DEFAULTS[name]
 
 
 def _format(value) -> str:
@@ -118,10 +164,13 @@ def grid_from_canonical(data: dict) -> Grid:
     def value(name, v):
         return tuple((str(p), float(k)) for p, k in v) if name == "mass_scale" else coerce(name, v)
 
-    axes = tuple((axis["name"], tuple({k: value(k, v) for k, v in zip(axis["settings"], row)} for row in axis["values"]))
-                 for axis in data["axes"])
+    def axes(listed):
+        return tuple((axis["name"], tuple({k: value(k, v) for k, v in zip(axis["settings"], row)}
+                                          for row in axis["values"])) for axis in listed)
+
     exclude = tuple({k: (v if k == "seed" else value(k, v)) for k, v in rule.items()} for rule in data["exclude"])
-    return Grid(axes=axes, seeds=tuple(data["seeds"]), exclude=exclude)
+    method_axes = tuple((entry["method"], axes(entry["axes"])) for entry in data.get("method_axes", ()))
+    return Grid(axes=axes(data["axes"]), seeds=tuple(data["seeds"]), exclude=exclude, method_axes=method_axes)
 
 
 def setting_name(key: str) -> str:
@@ -133,6 +182,14 @@ def setting_name(key: str) -> str:
 
 def coerce(name: str, value):
     """A grid value as the type of the setting's default; a wrong type is a `UsageError`."""
+    if name == "method":
+        if value not in METHODS:
+            raise UsageError(f"method must be one of {', '.join(METHODS)}, not {value!r}")
+        return value
+    if name in METHOD_SETTINGS:
+        option = next(method_settings.options(m.Config)[name] for m in METHODS.values()
+                      if name in method_settings.options(m.Config))
+        return method_settings.coerce(option, value, "the grid")
     default = DEFAULTS[name]
     if name == "gravity" and isinstance(value, str):
         return parse_gravity(value)
@@ -190,17 +247,26 @@ def grid_from_dict(data: dict) -> Grid:
         raise UsageError("the grid needs seeds (a count or a list)")
     if not isinstance(data.get("grid", {}), dict):
         raise UsageError("[grid] must be a table of axes")
-    axes = tuple(_axis(k, v) for k, v in data.get("grid", {}).items())
-    named = [k for _, values in axes for k in values[0]]
-    twice = sorted({k for k in named if named.count(k) > 1})
-    if twice:
-        raise UsageError(f"setting {twice[0]!r} is on two axes of the grid")
+    table = data.get("grid", {})
+    per_method = {k: v for k, v in table.items() if k in METHODS and isinstance(v, dict)}
+    axes = tuple(_axis(k, v) for k, v in table.items() if k not in per_method)
+    method_axes = tuple((m, tuple(_axis(k, v) for k, v in own.items())) for m, own in per_method.items())
+    on_axis = {v["method"] for _, values in axes for v in values if "method" in v}
+    for m, own in method_axes:
+        if m not in on_axis:
+            raise UsageError(f"[grid.{m}] holds axes of method {m}, which is not on the method axis")
+        if any(k == "method" for _, values in own for k in values[0]):
+            raise UsageError(f"[grid.{m}] cannot set the method")
+    for named in ([k for _, values in (*axes, *own) for k in values[0]] for _, own in (*method_axes, ("", ()))):
+        twice = sorted({k for k in named if named.count(k) > 1})
+        if twice:
+            raise UsageError(f"setting {twice[0]!r} is on two axes of the grid")
     rules = data.get("exclude", [])
     if not isinstance(rules, list) or not all(isinstance(r, dict) and r for r in rules):
         raise UsageError("exclude must be a list of tables ([[exclude]] with settings)")
     exclude = tuple({("seed" if k == "seed" else setting_name(k)): (v if k == "seed" else coerce(setting_name(k), v))
                      for k, v in rule.items()} for rule in rules)
-    grid = Grid(axes=axes, seeds=_seeds(data["seeds"]), exclude=exclude)
+    grid = Grid(axes=axes, seeds=_seeds(data["seeds"]), exclude=exclude, method_axes=method_axes)
     cells = grid.cells()
     if not cells:
         raise UsageError("the grid has no cells (every combination is excluded)")
@@ -234,12 +300,15 @@ def load_grid(spec: str) -> Grid:
 
 def evolve_config(cell: Cell, threads: int):
     """The cell's `EvolveConfig`: `sandbox evolve`'s defaults with the cell's settings."""
-    from sandbox.evolution.evolve import EvolveConfig
+    from sandbox.evolution.evolve import evolve_config as build
 
-    pde_changes = {k: v for k, v in cell.settings.items() if k in PDE_SETTINGS}
+    run_keys = ("method", "generations", "steps", *SIM_SETTINGS)
+    method = cell.settings.get("method", DEFAULTS["method"])
     sim_changes = {k: v for k, v in cell.settings.items() if k in SIM_SETTINGS}
     try:
-        return EvolveConfig(pde=PDEConfig(**pde_changes, seed=cell.seed), steps=cell.settings.get("steps", 500),
-                            threads=threads, sim=SimConfig().replace(**sim_changes))
+        return build(method, {k: v for k, v in cell.settings.items() if k not in run_keys},
+                     generations=cell.settings.get("generations", DEFAULTS["generations"]), seed=cell.seed,
+                     steps=cell.settings.get("steps", DEFAULTS["steps"]), threads=threads,
+                     sim=SimConfig().replace(**sim_changes), where=f"cell {cell.name}")
     except TypeError as exc:  # e.g. comparing a number with a string the coercion let through
         raise UsageError(f"bad value in cell {cell.name}: {exc}") from None
