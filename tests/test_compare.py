@@ -147,3 +147,44 @@ def test_the_local_engine_gives_the_serial_cells(tmp_path, capsys):
     assert len(serial) == 6 and serial == local
     assert "host" in json.loads((tmp_path / "local" / "cells" / "pde-0.json").read_text())
     assert cli.main([*base, "--workers", "2", "--out", str(tmp_path / "x")]) == 2  # --workers needs an engine
+
+
+def test_grad_cost_defaults_to_the_measured_constant_and_is_measured_only_when_asked_and_needed(tmp_path, monkeypatch):
+    """Same command, same budgets: no --grad-cost means GRAD_COST; 'measure' measures, but not for
+    methods that never take a gradient."""
+    from sandbox.grad.timing import GRAD_COST
+    from sandbox.studies import compare as compare_module
+
+    def no_measuring(*args):
+        raise AssertionError("measured")
+
+    monkeypatch.setattr(compare_module, "measure_grad_cost", no_measuring)
+    small = ["--seeds", "1", "--budget", "400", "--population", "4", "--steps", "20"]
+    assert cli.main(["compare", "--methods", "pde", *small, "--out", str(tmp_path / "a")]) == 0
+    saved = json.loads((tmp_path / "a" / "settings.json").read_text())
+    assert saved["grad_cost"] == GRAD_COST and saved["bench"] is None and "given" in saved["grad_cost_source"]
+    assert cli.main(["compare", "--methods", "pde,random_search", *small, "--grad-cost", "measure", "--out",
+                     str(tmp_path / "b")]) == 0
+    assert "not measured" in json.loads((tmp_path / "b" / "settings.json").read_text())["grad_cost_source"]
+    monkeypatch.setattr(compare_module, "measure_grad_cost", lambda sim, steps: {"grad_cost": 3.0, "bench": {}})
+    config = compare_module.compare_config(("lamarckian",), seeds=1, budget=2000, population=4, steps=20,
+                                           tune_count=1, iterations=1, horizon=10, grad_cost=None)
+    assert compare(config, tmp_path / "c")["grad_cost"] == 3.0
+
+
+def test_a_method_option_none_of_the_compared_methods_takes_is_refused(tmp_path, capsys):
+    assert cli.main(["compare", "--methods", "pde,random_search", "--lr", "0.1", "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--lr is a setting of none of the methods compared" in err
+    assert not (tmp_path / "x").exists()
+
+
+def test_each_method_gets_its_own_settings_and_a_resume_must_keep_them(tmp_path, capsys):
+    args = ["compare", "--methods", "pde,lamarckian", "--seeds", "1", "--budget", "1200", "--population", "4",
+            "--steps", "20", "--tune-count", "1", "--iterations", "1", "--horizon", "10", "--grad-cost", "4"]
+    assert cli.main([*args, "--out", str(tmp_path / "c")]) == 0
+    settings = json.loads((tmp_path / "c" / "settings.json").read_text())["method_settings"]
+    assert settings["lamarckian"]["horizon"] == 10 and "horizon" not in settings["pde"]
+    capsys.readouterr()
+    assert cli.main([*args[:-2], "--lr", "0.5", "--grad-cost", "4", "--out", str(tmp_path / "c")]) == 2
+    assert "other settings of lamarckian" in capsys.readouterr().err
