@@ -13,12 +13,11 @@ on the machine.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import pathlib
 
 import numpy as np
 
-from sandbox.studies.compare import CompareConfig, compare
+from sandbox.studies.compare import CompareConfig, compare, compare_config
 from sandbox.studies.statistics import mann_whitney
 from sandbox.grad.timing import GRAD_COST
 
@@ -34,16 +33,9 @@ VARIANTS = {
 }
 
 
-COMPARE_FIELDS = ("tune_count", "every")  # the other variant settings belong to the FinetuneConfig
-
-
 def config_for(changes: dict, seeds: int, grad_cost: float, methods) -> CompareConfig:
-    """`sandbox compare`'s defaults (CompareConfig()) with one variant's changes."""
-    base = CompareConfig()
-    outer = {k: v for k, v in changes.items() if k in COMPARE_FIELDS}
-    tuning = {k: v for k, v in changes.items() if k not in COMPARE_FIELDS}
-    return dataclasses.replace(base, methods=methods, seeds=seeds, grad_cost=grad_cost,
-                               finetune=dataclasses.replace(base.finetune, **tuning), **outer)
+    """`sandbox compare`'s defaults with one variant's changes (the hybrids' settings, as its options spell them)."""
+    return compare_config(tuple(methods), seeds=seeds, grad_cost=grad_cost, **changes)
 
 
 def main() -> None:

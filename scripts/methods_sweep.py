@@ -2,38 +2,30 @@
 set of its settings at the paper's budget over seeds 0..N-1; prints one JSON line (median
 hypervolume and best distance, per-seed values, generations, differentiated steps, wall time).
 
-    .venv/bin/python scripts/methods_sweep.py guided 5 '{"sigma": 0.3, "alpha": 0.1}'
-    .venv/bin/python scripts/methods_sweep.py nsga2 5 '{"weight_bound": 40.0}'
+    .venv/bin/python scripts/methods_sweep.py guided 5 '{"guided_sigma": 0.3, "guided_alpha": 0.1}'
+    .venv/bin/python scripts/methods_sweep.py nsga2 5 '{"nsga2_weight_bound": 40.0}'
     .venv/bin/python scripts/methods_sweep.py pde 5
 
-The settings JSON fills `GuidedConfig` for guided, `NSGA2Config` for nsga2, and `CompareConfig`
-otherwise; the rest are `sandbox compare`'s defaults. A differentiated step costs 5.5 forward
-steps (fixed, so budgets do not depend on the machine). Cells run in-process (`run_compare_cell`); nothing
-is written.
+The settings JSON holds the method's settings as `sandbox compare`'s options spell them (the
+method's `Config`); the rest are its defaults. A differentiated step costs
+`sandbox.grad.timing.GRAD_COST` forward steps (fixed, so budgets do not depend on the machine).
+Cells run in-process (`run_compare_cell`); nothing is written.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import sys
 import time
 
 import numpy as np
 
-from sandbox.studies.compare import CompareConfig, run_compare_cell
-from sandbox.evolution.methods.guided import GuidedConfig
-from sandbox.evolution.methods.nsga2 import NSGA2Config
+from sandbox.studies.compare import CompareConfig, compare_config, run_compare_cell
 from sandbox.grad.timing import GRAD_COST
 
 
 def config_for(method: str, overrides: dict) -> CompareConfig:
-    base = CompareConfig(methods=(method,), grad_cost=GRAD_COST)
-    if method == "guided":
-        return dataclasses.replace(base, guided=GuidedConfig(**overrides))
-    if method == "nsga2":
-        return dataclasses.replace(base, nsga2=NSGA2Config(**overrides))
-    return dataclasses.replace(base, **overrides)
+    return compare_config((method,), grad_cost=GRAD_COST, **overrides)
 
 
 def main(argv: list[str]) -> None:
