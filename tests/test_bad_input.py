@@ -142,7 +142,7 @@ CASES = [
     ("evolve-out-unwritable", ["evolve", "--out", f"{UNWRITABLE}/run"], r"is not writable"),
     ("evolve-population-two", ["evolve", "--population", "2", "--out", "{out}/r"], r"population must be >= 3"),
     ("evolve-crossover-high", ["evolve", "--crossover", "1.5", "--out", "{out}/r"], r"crossover must be in \[0, 1\]"),
-    ("evolve-mutation-nan", ["evolve", "--mutation", "nan", "--out", "{out}/r"], r"mutation must be in \[0, 1\]"),
+    ("evolve-mutation-nan", ["evolve", "--mutation", "nan", "--out", "{out}/r"], r"mutation must be a number, not nan"),
     ("evolve-hidden-max", ["evolve", "--hidden-max", "16", "--out", "{out}/r"], r"hidden_max must be in"),
     ("evolve-steps-zero", ["evolve", "--steps", "0", "--out", "{out}/r"], r"steps must be >= 1"),
     ("evolve-threads-zero", ["evolve", "--threads", "0", "--out", "{out}/r"], r"threads must be >= 1"),
@@ -158,6 +158,10 @@ CASES = [
     ("compare-out-foreign", ["compare", "--grad-cost", "4", "--out", "{in}/full"], r"holds no comparison"),
     ("compare-out-is-a-file", ["compare", "--grad-cost", "4", "--out", "{in}/a_file"], r"is not a directory"),
     ("compare-out-unwritable", ["compare", "--grad-cost", "4", "--out", f"{UNWRITABLE}/c"], r"is not writable"),
+    ("compare-grad-cost-text", ["compare", "--grad-cost", "fast", "--out", "{out}/c"], r"a number or .measure."),
+    ("compare-option-of-no-method", ["compare", "--methods", "pde", "--lr", "0.1", "--out", "{out}/c"],
+     r"--lr is a setting of none of the methods compared"),
+    ("evolve-option-of-another-method", ["evolve", "--tune-count", "2", "--out", "{out}/r"], r"pde has no setting .tune_count."),
 ]
 
 
