@@ -161,7 +161,8 @@ CASES = [
     ("compare-grad-cost-text", ["compare", "--grad-cost", "fast", "--out", "{out}/c"], r"a number or .measure."),
     ("compare-option-of-no-method", ["compare", "--methods", "pde", "--lr", "0.1", "--out", "{out}/c"],
      r"--lr is a setting of none of the methods compared"),
-    ("evolve-option-of-another-method", ["evolve", "--tune-count", "2", "--out", "{out}/r"], r"pde has no setting .tune_count."),
+    ("evolve-option-of-another-method", ["evolve", "--tune-count", "2", "--out", "{out}/r"],
+     r"pde has no setting .tune_count."),
 ]
 
 

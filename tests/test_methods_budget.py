@@ -57,7 +57,8 @@ def test_a_new_method_spends_what_it_counts_and_no_more_than_its_budget(name, co
 
 @pytest.mark.parametrize("name", NEW)
 def test_a_new_method_gives_the_same_run_for_the_same_seed(name):
-    runs = [run(method_class(name).build(TINY.method_settings[name], 2), Evaluator(steps=TINY.steps), CreatureStepBudget(1500, GRAD_COST), 2)
+    runs = [run(method_class(name).build(TINY.method_settings[name], 2), Evaluator(steps=TINY.steps),
+                CreatureStepBudget(1500, GRAD_COST), 2)
             for _ in range(2)]
     a, b = ([h["hypervolume"] for h in r.history] for r in runs)
     assert a == b and len(a) >= 2

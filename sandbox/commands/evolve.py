@@ -3,8 +3,8 @@ names another) into a run directory.
 
 Progress on stderr (generation, simulations done, best distance, front size); stdout gets a short
 table of the final front, or with `--json` the run's summary. Run again after an interruption to
-continue it (`sandbox.evolution.evolve`). Defaults come from `EvolveConfig` and the method's `Config`, whose fields are the method options
-(`sandbox.evolution.methods.settings`).
+continue it (`sandbox.evolution.evolve`). Defaults come from `EvolveConfig` and the method's
+`Config`, whose fields are the method options (`sandbox.evolution.methods.settings`).
 """
 
 from __future__ import annotations

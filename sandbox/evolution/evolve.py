@@ -80,7 +80,8 @@ class EvolveConfig:
         if self.method == PDE.name and self.settings is not None:
             raise UsageError("pde's settings are EvolveConfig.pde, not EvolveConfig.settings")
         if self.settings is not None and type(self.settings) is not cls.Config:
-            raise UsageError(f"{self.method}'s settings must be a {self.method}.Config, not {type(self.settings).__name__}")
+            raise UsageError(f"{self.method}'s settings must be a {self.method}.Config, "
+                             f"not {type(self.settings).__name__}")
 
     def method_settings(self):
         """The method's Config."""

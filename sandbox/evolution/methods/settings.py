@@ -155,7 +155,7 @@ def add_method_arguments(parser: argparse.ArgumentParser, methods) -> None:
         defaults = {}
         for m in takers[key]:
             defaults.setdefault(str(options(m.Config)[key].default), []).append(m.name)
-        shown = next(iter(defaults)) if len(defaults) == 1 else "; ".join(f"{d} for {', '.join(n)}" for d, n in defaults.items())
+        shown = "; ".join(d if len(defaults) == 1 else f"{d} for {', '.join(n)}" for d, n in defaults.items())
         groups[names].add_argument(option.flag, dest=key, type=option.kind, choices=option.choices, default=None,
                                    metavar=None if option.choices else key.split("_")[-1].upper(),
                                    help=f"{option.help} (default {shown})".replace("%", "%%"))

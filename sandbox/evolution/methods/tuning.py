@@ -60,7 +60,7 @@ class GradientTuned(PDE):
         lr: float = 0.02  # Adam learning rate, > 0
         clip: float = 1.0  # gradient norm clip per genome, > 0; 0: none
         smoothing: float = 0.0  # contact smoothing [m] of the gradient simulations, >= 0 (0: exact)
-        estimator: str = choice("pathwise", KINDS)  # gradient estimator (the *_smoothed, *_zeroth, *_alpha methods fix theirs)
+        estimator: str = choice("pathwise", KINDS)  # gradient estimator (*_smoothed, *_zeroth, *_alpha fix theirs)
         samples: int = 16  # perturbations or antithetic pairs per estimate, >= 1 (alpha: >= 2)
         sigma: float = 0.05  # perturbation scale of the weights of the stochastic estimators, > 0
 
