@@ -5,7 +5,7 @@ in the first directory).
 
     .venv/bin/python scripts/hybrid_sweep.py --work runs/hybrid-sweep --threads 2
 
-The cost of a differentiated step is fixed (--grad-cost, default 5.49, the value measured on this
+The cost of a differentiated step is fixed (--grad-cost, default `sandbox.grad.timing.GRAD_COST`, the value measured on this
 project's machine for the comparison in docs/gradients-and-hybrids.md), so budgets do not depend
 on the machine.
 """
@@ -13,13 +13,13 @@ on the machine.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import pathlib
 
 import numpy as np
 
-from sandbox.studies.compare import CompareConfig, compare
+from sandbox.studies.compare import CompareConfig, compare, compare_config
 from sandbox.studies.statistics import mann_whitney
+from sandbox.grad.timing import GRAD_COST
 
 VARIANTS = {
     "default": {},
@@ -33,23 +33,16 @@ VARIANTS = {
 }
 
 
-COMPARE_FIELDS = ("tune_count", "every")  # the other variant settings belong to the FinetuneConfig
-
-
 def config_for(changes: dict, seeds: int, grad_cost: float, methods) -> CompareConfig:
-    """`sandbox compare`'s defaults (CompareConfig()) with one variant's changes."""
-    base = CompareConfig()
-    outer = {k: v for k, v in changes.items() if k in COMPARE_FIELDS}
-    tuning = {k: v for k, v in changes.items() if k not in COMPARE_FIELDS}
-    return dataclasses.replace(base, methods=methods, seeds=seeds, grad_cost=grad_cost,
-                               finetune=dataclasses.replace(base.finetune, **tuning), **outer)
+    """`sandbox compare`'s defaults with one variant's changes (the hybrids' settings, as its options spell them)."""
+    return compare_config(tuple(methods), seeds=seeds, grad_cost=grad_cost, **changes)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--work", required=True, help="a directory for the comparisons (resumed if it exists)")
     parser.add_argument("--seeds", type=int, default=10)
-    parser.add_argument("--grad-cost", type=float, default=5.49)
+    parser.add_argument("--grad-cost", type=float, default=GRAD_COST)
     parser.add_argument("--threads", type=int, default=1)
     args = parser.parse_args()
     work = pathlib.Path(args.work)

@@ -5,11 +5,10 @@ import json
 import pytest
 
 from sandbox import cli
-from sandbox.studies.compare import CompareConfig, compare
-from sandbox.grad.finetune import FinetuneConfig
+from sandbox.studies.compare import compare, compare_config
 
-TINY = CompareConfig(methods=("pde", "lamarckian", "baldwinian"), seeds=2, budget=2400, population=4, steps=20,
-                     tune_count=1, every=1, finetune=FinetuneConfig(iterations=1, horizon=10, lr=0.02), grad_cost=4.0)
+TINY = compare_config(("pde", "lamarckian", "baldwinian"), seeds=2, budget=2400, population=4, steps=20,
+                      tune_count=1, every=1, iterations=1, horizon=10, lr=0.02, grad_cost=4.0)
 
 
 @pytest.mark.slow
@@ -54,21 +53,30 @@ def test_bad_input_exits_non_zero_with_one_line(tmp_path, capsys):
 
 
 def test_a_new_method_is_one_class_and_one_registry_line(tmp_path, monkeypatch):
-    """The proof that adding a method to `compare` needs nothing else: a toy 'mutate only' PDE."""
+    """The proof that adding a method to `compare` needs nothing else: the README's toy 'mutate only'
+    PDE, with a setting of its own."""
+    import dataclasses
+
     from sandbox.evolution import pde
     from sandbox.evolution.methods import METHODS
+    from sandbox.evolution.methods.base import MethodConfig
     from sandbox.evolution.methods.pde import PDE
 
     class MutateOnly(PDE):  # crossover off: variation by mutation alone
         name = "mutate_only"
 
+        @dataclasses.dataclass(frozen=True)
+        class Config(MethodConfig):
+            mutation: float = 0.5  # MR, probability and noise std, [0, 1]
+
         @classmethod
-        def build(cls, settings, seed):
-            return cls(pde.PDEConfig(population=settings.population, crossover=0.0, mutation=0.5, seed=seed))
+        def build(cls, config, seed):
+            return cls(pde.PDEConfig(population=config.population, hidden_max=config.hidden_max, crossover=0.0,
+                                     mutation=config.mutation, seed=seed))
 
     monkeypatch.setitem(METHODS, "mutate_only", MutateOnly)
-    config = CompareConfig(methods=("pde", "mutate_only", "random_search"), seeds=2, budget=600, population=4,
-                           steps=20, grad_cost=4.0)
+    config = compare_config(("pde", "mutate_only", "random_search"), seeds=2, budget=600, population=4, steps=20,
+                            grad_cost=4.0)
     summary = compare(config, tmp_path / "cmp")
     assert summary["methods"] == ["pde", "mutate_only", "random_search"]
     assert set(summary["mann_whitney_vs_pde"]) == {"mutate_only", "random_search"}
@@ -80,7 +88,7 @@ def test_a_new_method_is_one_class_and_one_registry_line(tmp_path, monkeypatch):
 
 def test_compare_rescores_with_the_configured_episode_length(tmp_path):
     """Pure PDE's final population re-scored at the run's own 20 steps gives the run's own distances."""
-    config = CompareConfig(methods=("pde",), seeds=1, budget=400, population=4, steps=20, grad_cost=4.0)
+    config = compare_config(("pde",), seeds=1, budget=400, population=4, steps=20, grad_cost=4.0)
     compare(config, tmp_path / "cmp")
     cell = json.loads((tmp_path / "cmp" / "cells" / "pde-0.json").read_text())
     assert cell["best_distance"] == cell["history"][-1]["best_distance"]
@@ -141,3 +149,44 @@ def test_the_local_engine_gives_the_serial_cells(tmp_path, capsys):
     assert len(serial) == 6 and serial == local
     assert "host" in json.loads((tmp_path / "local" / "cells" / "pde-0.json").read_text())
     assert cli.main([*base, "--workers", "2", "--out", str(tmp_path / "x")]) == 2  # --workers needs an engine
+
+
+def test_grad_cost_defaults_to_the_measured_constant_and_is_measured_only_when_asked_and_needed(tmp_path, monkeypatch):
+    """Same command, same budgets: no --grad-cost means GRAD_COST; 'measure' measures, but not for
+    methods that never take a gradient."""
+    from sandbox.grad.timing import GRAD_COST
+    from sandbox.studies import compare as compare_module
+
+    def no_measuring(*args):
+        raise AssertionError("measured")
+
+    monkeypatch.setattr(compare_module, "measure_grad_cost", no_measuring)
+    small = ["--seeds", "1", "--budget", "400", "--population", "4", "--steps", "20"]
+    assert cli.main(["compare", "--methods", "pde", *small, "--out", str(tmp_path / "a")]) == 0
+    saved = json.loads((tmp_path / "a" / "settings.json").read_text())
+    assert saved["grad_cost"] == GRAD_COST and saved["bench"] is None and "given" in saved["grad_cost_source"]
+    assert cli.main(["compare", "--methods", "pde,random_search", *small, "--grad-cost", "measure", "--out",
+                     str(tmp_path / "b")]) == 0
+    assert "not measured" in json.loads((tmp_path / "b" / "settings.json").read_text())["grad_cost_source"]
+    monkeypatch.setattr(compare_module, "measure_grad_cost", lambda sim, steps: {"grad_cost": 3.0, "bench": {}})
+    config = compare_module.compare_config(("lamarckian",), seeds=1, budget=2000, population=4, steps=20,
+                                           tune_count=1, iterations=1, horizon=10, grad_cost=None)
+    assert compare(config, tmp_path / "c")["grad_cost"] == 3.0
+
+
+def test_a_method_option_none_of_the_compared_methods_takes_is_refused(tmp_path, capsys):
+    assert cli.main(["compare", "--methods", "pde,random_search", "--lr", "0.1", "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--lr is a setting of none of the methods compared" in err
+    assert not (tmp_path / "x").exists()
+
+
+def test_each_method_gets_its_own_settings_and_a_resume_must_keep_them(tmp_path, capsys):
+    args = ["compare", "--methods", "pde,lamarckian", "--seeds", "1", "--budget", "1200", "--population", "4",
+            "--steps", "20", "--tune-count", "1", "--iterations", "1", "--horizon", "10", "--grad-cost", "4"]
+    assert cli.main([*args, "--out", str(tmp_path / "c")]) == 0
+    settings = json.loads((tmp_path / "c" / "settings.json").read_text())["method_settings"]
+    assert settings["lamarckian"]["horizon"] == 10 and "horizon" not in settings["pde"]
+    capsys.readouterr()
+    assert cli.main([*args[:-2], "--lr", "0.5", "--grad-cost", "4", "--out", str(tmp_path / "c")]) == 2
+    assert "other settings of lamarckian" in capsys.readouterr().err

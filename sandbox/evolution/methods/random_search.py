@@ -16,7 +16,8 @@ import numpy as np
 
 from sandbox.evolution import pde
 from sandbox.genome import HIDDEN_MAX, Genomes
-from sandbox.evolution.methods.base import Cost, Method
+from sandbox.evolution.cost import Cost
+from sandbox.evolution.methods.base import Method
 from sandbox.evolution.pareto import non_dominated
 
 RANDOM_SEARCH_KEY = 0x52414E44  # "RAND"
@@ -37,8 +38,8 @@ class RandomSearch(Method):
         self.population, self.hidden_max, self.seed = population, hidden_max, seed
 
     @classmethod
-    def build(cls, settings, seed: int) -> RandomSearch:
-        return cls(settings.population, getattr(settings, "hidden_max", HIDDEN_MAX), seed)
+    def build(cls, config: RandomSearch.Config, seed: int) -> RandomSearch:  # population and hidden_max
+        return cls(config.population, config.hidden_max, seed)
 
     def make_rng(self, seed: int) -> np.random.Generator:
         return np.random.default_rng(np.random.SeedSequence([RANDOM_SEARCH_KEY, seed]))
