@@ -155,7 +155,7 @@ CASES = [
     ("compare-grad-cost-inf", ["compare", "--grad-cost", "inf", "--out", "{out}/c"], r"grad_cost must be a positive"),
     ("compare-steps-absurd", ["compare", "--steps", "100000000", "--out", "{out}/c"], r"steps must be in"),
     ("compare-method-unknown", ["compare", "--methods", "pde,magic", "--out", "{out}/c"], r"unknown method 'magic'"),
-    ("compare-out-foreign", ["compare", "--grad-cost", "4", "--out", "{in}/full"], r"holds no comparison"),
+    ("compare-out-foreign", ["compare", "--grad-cost", "4", "--out", "{in}/full"], r"not a comparison directory"),
     ("compare-out-is-a-file", ["compare", "--grad-cost", "4", "--out", "{in}/a_file"], r"is not a directory"),
     ("compare-out-unwritable", ["compare", "--grad-cost", "4", "--out", f"{UNWRITABLE}/c"], r"is not writable"),
 ]

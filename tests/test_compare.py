@@ -33,6 +33,7 @@ def test_each_method_stays_within_the_budget_and_the_summary_is_written(tmp_path
               for m in ("lamarckian", "baldwinian")}
     expected = ", ".join(f"{m} {improved} of {tuned}" for m, (improved, tuned) in counts.items())
     assert f"Fine-tunings that raised the {TINY.steps}-step distance: {expected}." in (tmp_path / "cmp" / "compare.md").read_text()
+    assert not [p for p in (tmp_path / "cmp").iterdir() if p.name.startswith(".")]  # no lock left in a finished DIR
 
 
 def test_a_rerun_skips_finished_cells_and_rejects_other_settings(tmp_path, capsys):

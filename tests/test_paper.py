@@ -30,6 +30,7 @@ def verdict_rows(report: str) -> list[list[str]]:
 
 
 def test_the_report_has_every_claims_section_and_figure(quick):
+    assert not [p for p in quick.rglob(".*")]  # no lock left in a finished DIR or its sweep
     report = (quick / "REPORT.md").read_text()
     for n in range(1, 9):
         assert f"## Claim {n}: {markdown.TITLES[n]}" in report

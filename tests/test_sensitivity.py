@@ -90,7 +90,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     assert len(err) == 3 and "nope" in err[0] and "seeds" in err[1]
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "other.txt").write_text("x")
-    with pytest.raises(UsageError, match="holds no study"):
+    with pytest.raises(UsageError, match="not a study directory"):
         sensitivity.run_study(tmp_path / "full", sensitivity.TINY)
 
 

@@ -107,7 +107,7 @@ def test_an_existing_directory_of_another_kind_or_grid_is_refused(tmp_path, caps
     (sweep_dir / "sweep.json").write_text(json.dumps({"grid": parse_grid(TINY_TOML.replace("seeds = 2", "seeds = 3"))
                                                      .to_dict()}))
     assert cli.main(["sweep", "--grid", str(grid), "--out", str(sweep_dir)]) == 2
-    assert "another grid" in capsys.readouterr().err
+    assert "a sweep of other settings" in capsys.readouterr().err
     assert sorted(p.name for p in sweep_dir.iterdir()) == ["sweep.json"]
 
 

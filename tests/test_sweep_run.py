@@ -33,6 +33,7 @@ def reference(tmp_path_factory):
 
 def test_every_cell_is_an_evolve_run_and_a_row_of_the_table(reference, capsys):
     grid, out = reference
+    assert not [p for p in out.iterdir() if p.name.startswith(".")]  # no lock left in a finished DIR
     table = pd.read_csv(out / "sweep.csv", keep_default_na=False)
     assert len(table) == CELLS and table["cell"].is_unique
     assert sorted(p.name for p in (out / "runs").iterdir()) == sorted(table["cell"])

@@ -35,7 +35,6 @@ import io as text_io
 import os
 import pathlib
 import pickle
-import shutil
 from collections.abc import Callable
 
 import numpy as np
@@ -102,15 +101,16 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
     out_dir = pathlib.Path(out_dir)
     files.check_output_dir(out_dir)  # before the run, not after minutes of simulation
     partial = partial_dir(out_dir)
-    files.check_output_dir(partial, allow_existing=True)
-    with files.DirectoryLock(partial):
-        resume = _load_checkpoint(partial, run_config)
+    # the partial build is evolve's own: without a checkpoint, what it holds was left by a kill
+    # during the final write (scratch), and is removed
+    with files.study_directory(partial, CHECKPOINT, run_config, "an interrupted run", key="config",
+                               load=_read_checkpoint, scratch=True) as build:
+        resume = build.stored["run"] if build.stored is not None else None
         result = _evolve(config, method, evaluator, run_config, progress, partial, resume)
         _write_files(partial, result.run, result.state, figure=True)
         files.check_output_dir(out_dir)
         (partial / CHECKPOINT).unlink(missing_ok=True)
-        os.rename(partial, out_dir)  # the lock file moves with it; removed below, released on exit
-        (out_dir / ".lock").unlink(missing_ok=True)
+        build.lock.move(out_dir)  # one rename: DIR appears complete; its lock is removed on release
     result.out_dir = out_dir
     return result
 
@@ -146,19 +146,11 @@ def _run_history(entry: dict) -> dict:
     return {k: entry[k] for k in HISTORY_FIELDS}
 
 
-def _load_checkpoint(partial: pathlib.Path, run_config: dict) -> RunState | None:
-    path = partial / CHECKPOINT
-    if not path.exists():
-        shutil.rmtree(partial / "genomes", ignore_errors=True)  # left by a kill during the final write
-        return None
+def _read_checkpoint(path: pathlib.Path) -> dict:
     try:
-        saved = pickle.loads(path.read_bytes())
+        return pickle.loads(path.read_bytes())
     except Exception as exc:  # a checkpoint is written atomically, so this is someone else's file
-        raise UsageError(f"cannot resume from {path}: {exc}; remove {partial} to start afresh") from None
-    if saved.get("config") != run_config:
-        raise UsageError(f"{partial} holds an interrupted run with other settings; run the same command to "
-                         f"resume it, or remove {partial}")
-    return saved["run"]
+        raise UsageError(f"cannot resume from {path}: {exc}; remove {path.parent} to start afresh") from None
 
 
 def genome_path(genome_id: int) -> str:

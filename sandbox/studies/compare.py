@@ -17,13 +17,12 @@ DIR/compare.json            the summary: per method median and IQR, hypervolume-
                             two-sided Mann-Whitney U of each method against pure PDE
 DIR/compare.md              the summary as a Markdown table
 DIR/hypervolume_vs_budget.png, DIR/final_metrics.png
-DIR is locked while a comparison runs in it (`sandbox.files.DirectoryLock`).
+DIR is locked while a comparison runs in it (`sandbox.files.study_directory`).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import json
 import pathlib
 import time
 
@@ -144,15 +143,13 @@ def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_co
     }
 
 
-def _settings(config: CompareConfig, out: pathlib.Path) -> dict:
-    """Load DIR/settings.json (checking it matches) or measure grad_cost and write it."""
+def _settings(config: CompareConfig, out: pathlib.Path, saved: dict | None) -> dict:
+    """DIR/settings.json as `files.study_directory` found it (its result settings match), or, for a
+    new comparison, measure grad_cost and write it."""
     path = out / "settings.json"
-    if path.exists():
-        saved = files.read_json(path, "comparison settings")
-        if not isinstance(saved, dict) or not {"result_settings", "grad_cost"} <= set(saved):
+    if saved is not None:
+        if not isinstance(saved, dict) or "grad_cost" not in saved:
             raise UsageError(f"comparison settings {path} are incomplete; use a new --out")
-        if saved["result_settings"] != json.loads(files.to_json(config.result_settings())):
-            raise UsageError(f"{out} holds a comparison with other settings; use a new --out")
         if config.grad_cost is not None and config.grad_cost != saved["grad_cost"]:
             raise UsageError(f"{out} was run with grad_cost {saved['grad_cost']}, not {config.grad_cost}")
         return saved
@@ -179,11 +176,9 @@ def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None, eng
     Either way this process alone writes the cell files, so remote workers need no shared disk.
     """
     out = pathlib.Path(out_dir)
-    files.check_output_dir(out, allow_existing=True)
-    if out.is_dir() and not (out / "settings.json").exists() and any(p.name != ".lock" for p in out.iterdir()):
-        raise UsageError(f"output {out} is not empty and holds no comparison (no settings.json)")
-    with files.DirectoryLock(out):
-        settings = _settings(config, out)
+    with files.study_directory(out, "settings.json", config.result_settings(), "a comparison",
+                               key="result_settings") as study:
+        settings = _settings(config, out, study.stored)
         if engine is None and any(method_class(m).uses_gradients for m in config.methods):
             import torch  # noqa: F401  (imported before the cells, so no cell's wall time includes it)
         keys = [(method, seed) for seed in range(config.seeds) for method in config.methods]

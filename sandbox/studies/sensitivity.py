@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import json
 import math
 import os
 import pathlib
@@ -210,27 +209,14 @@ def _study_record(study: StudyConfig) -> dict:
     return fields
 
 
-def _open(out: pathlib.Path, study: StudyConfig) -> None:
-    """Check DIR (locked) is new, empty, or holds this very study (then it resumes); record its settings."""
-    path = out / "study.json"
-    record = json.loads(files.to_json(_study_record(study)))
-    if path.exists():
-        if files.read_json(path, "study settings") != record:
-            raise UsageError(f"{out} holds a study with other settings; use another --out or the same options")
-        return
-    if any(p.name != ".lock" for p in out.iterdir()):
-        raise UsageError(f"{out} is not empty and holds no study")
-    files.write_json(path, record)
-
-
 def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), threads: int = 2,
               log=lambda line: None) -> dict:
     """Run (or resume) every cell, then the watches; write and return the summary."""
     out = pathlib.Path(out)
     start, load_start, commit = time.perf_counter(), os.getloadavg(), _commit()  # the code that runs
-    files.check_output_dir(out, allow_existing=True)  # before the lock creates DIR
-    with files.DirectoryLock(out):
-        _open(out, study)
+    with files.study_directory(out, "study.json", _study_record(study), "a study") as opened:
+        if opened.stored is None:
+            files.write_json(out / "study.json", _study_record(study))
         cells = {name: [] for name in study.readings}
         total, done = len(study.readings) * study.seeds, 0
         for name in study.readings:
@@ -265,7 +251,6 @@ def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), thread
                    "versions": files.versions()}
         files.write_json(out / "sensitivity.json", summary)
         files.write_text(out / "sensitivity.md", sensitivity_markdown(summary))
-        (out / ".lock").unlink(missing_ok=True)  # released on leaving the block
     return summary
 
 

@@ -13,46 +13,28 @@ and `markdown` write DIR/REPORT.md and DIR/paper.json.
 
 from __future__ import annotations
 
-import json
 import os
 import pathlib
 import time
 
-from sandbox.errors import UsageError
 from sandbox.studies.paper.config import QUICK, PaperConfig
 
 __all__ = ["PaperConfig", "QUICK", "run_paper"]
 
 
-def check_paper_dir(out_dir: pathlib.Path, config: PaperConfig) -> None:
-    """DIR is new, empty, or a report of the same settings (which then resumes)."""
-    from sandbox.files import check_output_dir, read_json
-
-    check_output_dir(out_dir, allow_existing=True)
-    stored = out_dir / "config.json"
-    if stored.is_file():
-        if read_json(stored, "paper settings") != json.loads(json.dumps(config.to_dict())):
-            raise UsageError(f"{out_dir} holds a paper report of other settings; use a new --out or the same settings")
-    elif out_dir.exists() and any(p.name != ".lock" for p in out_dir.iterdir()):
-        raise UsageError(f"output {out_dir} exists and is not a paper report directory (no config.json)")
-
-
 def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int = 1, progress: bool = True,
               command: str = "") -> dict:
     """Run every stage not yet in DIR, then write DIR/REPORT.md; return paper.json's content."""
-    from sandbox.files import source_state
-    from sandbox.files import DirectoryLock, write_json
+    from sandbox.files import source_state, study_directory, write_json
     from sandbox.studies.paper import stages
     from sandbox.studies.paper.report import write_report
 
     out_dir = pathlib.Path(out_dir)
     start = time.perf_counter()
     load = os.getloadavg()
-    check_paper_dir(out_dir, config)
     if sweep_dir is not None:
         stages.check_sweep(sweep_dir)  # before DIR is created: a bad --sweep writes nothing
-    with DirectoryLock(out_dir):
-        check_paper_dir(out_dir, config)  # again, now that no other command can write DIR
+    with study_directory(out_dir, "config.json", config.to_dict(), "a paper report"):
         write_json(out_dir / "config.json", config.to_dict())
         df, sweep_source = stages.sweep_table(config, out_dir, engine, sweep_dir, progress)
         runs = stages.seed_runs(config, out_dir, engine, progress)

@@ -3,8 +3,8 @@
     summary = run_sweep(load_grid("paper"), "runs/paper", make_engine("local"))
 
 DIR/sweep.json  the grid (canonical form), its cell count, the versions, the engine of the latest
-                invocation; a re-run with another grid is refused before any cell runs
-DIR/.lock       held for the command's lifetime (`sandbox.files.DirectoryLock`)
+                invocation; a re-run with another grid is refused before any cell runs, and DIR is
+                locked for the command's lifetime (`sandbox.files.study_directory`)
 The cells, failures and sweep.csv: see `sandbox.studies.sweep.cells`; report.md and PNGs:
 `sandbox.studies.sweep.report`.
 
@@ -15,13 +15,12 @@ whatever the engine, the worker count or the interruptions, apart from the place
 
 from __future__ import annotations
 
-import json
 import pathlib
 import sys
 import time
 
 from sandbox.errors import UsageError
-from sandbox.files import DirectoryLock, check_output_dir, read_json, to_json, versions, write_json
+from sandbox.files import check_study_dir, study_directory, versions, write_json
 from sandbox.studies.sweep import cells as cell_io
 from sandbox.studies.sweep.engines import Task, TaskResult
 from sandbox.studies.sweep.grid import Grid, grid_from_canonical
@@ -29,28 +28,15 @@ from sandbox.studies.sweep.grid import Grid, grid_from_canonical
 
 def check_sweep_dir(out_dir: pathlib.Path, grid: Grid | None) -> dict | None:
     """DIR is new, empty or a sweep of this grid (any grid if None); returns its sweep.json."""
-    check_output_dir(out_dir, allow_existing=True)
-    manifest = out_dir / "sweep.json"
-    if not manifest.is_file():
-        if grid is None:
-            raise UsageError(f"{out_dir} is not a sweep directory (no sweep.json)")
-        if out_dir.exists() and any(p.name != ".lock" for p in out_dir.iterdir()):
-            raise UsageError(f"output {out_dir} exists and is not a sweep directory (no sweep.json)")
-        return None
-    stored = read_json(manifest, "sweep file")
-    if grid is not None and stored.get("grid") != json.loads(to_json(grid.to_dict())):
-        raise UsageError(f"{out_dir} holds a sweep of another grid; use a new --out or the same grid")
-    return stored
+    return check_study_dir(out_dir, "sweep.json", None if grid is None else grid.to_dict(), "a sweep", key="grid")
 
 
 def run_sweep(grid: Grid, out_dir, engine, threads_per_run: int = 1, progress: bool = True,
               cell_fn=cell_io.run_sweep_cell, report: bool = True) -> dict:
     """Run every unfinished cell; return counts and timings. `cell_fn(cell, threads)` is the worker's job."""
     out_dir = pathlib.Path(out_dir)
-    check_sweep_dir(out_dir, grid)
     start = time.perf_counter()
-    with DirectoryLock(out_dir):
-        check_sweep_dir(out_dir, grid)  # again, now that no other command can write DIR
+    with study_directory(out_dir, "sweep.json", grid.to_dict(), "a sweep", key="grid"):
         write_json(out_dir / "sweep.json", {"grid": grid.to_dict(), "cells": len(grid.cells()), "versions": versions(),
                                             "engine": {"name": engine.name, "workers": engine.workers,
                                                        "threads_per_run": threads_per_run}})
@@ -108,8 +94,8 @@ def report_sweep(out_dir) -> dict:
     from sandbox.studies.sweep.report import write_report
 
     out_dir = pathlib.Path(out_dir)
-    stored = check_sweep_dir(out_dir, None)
-    with DirectoryLock(out_dir):
+    with study_directory(out_dir, "sweep.json", None, "a sweep", key="grid") as study:
+        stored = study.stored
         rows = cell_io.finished_rows(out_dir)
         try:
             order = [c.name for c in grid_from_canonical(stored["grid"]).cells()]
