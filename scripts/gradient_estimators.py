@@ -16,6 +16,7 @@ import sys
 import time
 
 from sandbox.errors import UsageError
+from sandbox.options import add_threads_argument
 
 
 def main(argv=None) -> int:
@@ -24,7 +25,7 @@ def main(argv=None) -> int:
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", choices=("full", "tiny"), default="full")
-    parser.add_argument("--threads", type=int, default=2)
+    add_threads_argument(parser, 2)
     parser.add_argument("--out", required=True, metavar="DIR")
     args = parser.parse_args(argv)
     try:

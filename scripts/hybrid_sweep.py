@@ -20,6 +20,7 @@ import numpy as np
 
 from sandbox.studies.compare import CompareConfig, compare
 from sandbox.studies.statistics import mann_whitney
+from sandbox.options import add_threads_argument
 
 VARIANTS = {
     "default": {},
@@ -50,7 +51,7 @@ def main() -> None:
     parser.add_argument("--work", required=True, help="a directory for the comparisons (resumed if it exists)")
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--grad-cost", type=float, default=5.49)
-    parser.add_argument("--threads", type=int, default=1)
+    add_threads_argument(parser, 1)
     args = parser.parse_args()
     work = pathlib.Path(args.work)
     pde_cells = None

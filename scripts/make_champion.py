@@ -28,6 +28,8 @@ import tempfile
 
 import numpy as np
 
+from sandbox.options import add_threads_argument
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 
@@ -110,7 +112,7 @@ def parse_args() -> argparse.Namespace:
     parser.add_argument("--crossover", type=float, default=0.2)
     parser.add_argument("--mutation", type=float, default=0.1)
     parser.add_argument("--steps", type=int, default=500, help="control steps per rollout during evolution")
-    parser.add_argument("--threads", type=int, default=2)
+    add_threads_argument(parser, 2)
     parser.add_argument("--watch-steps", type=int, default=5000, help="steps each front member is watched for")
     parser.add_argument("--moving-window", type=int, default=1000, help="last steps of the watch that must move")
     parser.add_argument("--moving-min", type=float, default=1.0, help="[m] travel over that window to count as moving")

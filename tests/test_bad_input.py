@@ -129,11 +129,11 @@ CASES = [
     ("robustness-out-not-empty", ["robustness", str(CHAMPION), "--out", "{in}/full"], r"not an empty directory"),
     ("robustness-out-is-a-file", ["robustness", str(CHAMPION), "--out", "{in}/a_file"], r"is not a directory"),
     ("robustness-out-unwritable", ["robustness", str(CHAMPION), "--out", f"{UNWRITABLE}/study"], r"is not writable"),
-    ("robustness-threads-zero", ["robustness", str(CHAMPION), "--threads", "0"], r"--threads must be at least 1"),
+    ("robustness-threads-zero", ["robustness", str(CHAMPION), "--threads", "0"], r"argument --threads: must be a positive integer, not '0'"),
     ("robustness-steps-zero", ["robustness", str(CHAMPION), "--steps", "0", "--out", "{out}/s"], r"steps must be"),
     ("bench-population-zero", ["bench", "--population", "0"], r"--population must be at least 1"),
     ("bench-steps-zero", ["bench", "--steps", "0"], r"--steps must be at least 1"),
-    ("bench-threads-zero", ["bench", "--threads", "0"], r"--threads must be at least 1"),
+    ("bench-threads-zero", ["bench", "--threads", "0"], r"argument --threads: must be a positive integer, not '0'"),
     ("bench-repeats-zero", ["bench", "--repeats", "0"], r"--repeats must be at least 1"),
     ("bench-gravity-unknown", ["bench", "--gravity", "pluto"], r"gravity"),
     ("evolve-out-not-empty", ["evolve", "--out", "{in}/full"], r"not an empty directory"),
@@ -145,7 +145,7 @@ CASES = [
     ("evolve-mutation-nan", ["evolve", "--mutation", "nan", "--out", "{out}/r"], r"mutation must be in \[0, 1\]"),
     ("evolve-hidden-max", ["evolve", "--hidden-max", "16", "--out", "{out}/r"], r"hidden_max must be in"),
     ("evolve-steps-zero", ["evolve", "--steps", "0", "--out", "{out}/r"], r"steps must be >= 1"),
-    ("evolve-threads-zero", ["evolve", "--threads", "0", "--out", "{out}/r"], r"threads must be >= 1"),
+    ("evolve-threads-zero", ["evolve", "--threads", "0", "--out", "{out}/r"], r"argument --threads: must be a positive integer, not '0'"),
     ("evolve-generations-text", ["evolve", "--generations", "x", "--out", "{out}/r"], r"invalid int value"),
     ("evolve-gravity-unknown", ["evolve", "--gravity", "pluto", "--out", "{out}/r"], r"gravity"),
     ("compare-every-zero", ["compare", "--every", "0", "--out", "{out}/c"], r"every must be >= 1"),
@@ -157,6 +157,12 @@ CASES = [
     ("compare-method-unknown", ["compare", "--methods", "pde,magic", "--out", "{out}/c"], r"unknown method 'magic'"),
     ("compare-out-foreign", ["compare", "--grad-cost", "4", "--out", "{in}/full"], r"not a comparison directory"),
     ("compare-out-is-a-file", ["compare", "--grad-cost", "4", "--out", "{in}/a_file"], r"is not a directory"),
+    ("compare-threads-text", ["compare", "--threads", "two", "--out", "{out}/c"],
+     r"argument --threads: must be a positive integer, not 'two'"),
+    ("sweep-threads-per-run-zero", ["sweep", "--grid", "paper", "--threads-per-run", "0", "--out", "{out}/s"],
+     r"argument --threads-per-run: must be a positive integer, not '0'"),
+    ("paper-threads-negative", ["paper", "--quick", "--threads", "-1", "--out", "{out}/p"],
+     r"argument --threads: must be a positive integer, not '-1'"),
     ("compare-out-unwritable", ["compare", "--grad-cost", "4", "--out", f"{UNWRITABLE}/c"], r"is not writable"),
 ]
 
@@ -188,3 +194,19 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(argv, pattern, inputs, 
     assert "Traceback" not in captured.err and captured.out == ""
     assert _listing(inputs, out) == before
 
+
+def test_every_threads_option_has_one_help_text_and_one_check():
+    """`--threads` is `sandbox.options.add_threads_argument` in every command that simulates."""
+    import argparse
+
+    from sandbox.studies import benchmarks, sensitivity
+
+    parsers = {name: cli.build_parser(name)._subparsers._group_actions[0].choices[name]
+               for name in ("bench", "compare", "evolve", "paper", "robustness", "sweep")}
+    parsers["benchmarks"] = argparse.ArgumentParser()
+    benchmarks.add_evolve_vs_random_arguments(parsers["benchmarks"])
+    for name, parser in parsers.items():
+        action = next(a for a in parser._actions if a.dest in ("threads", "threads_per_run"))
+        assert action.help.startswith("simulator CPU threads") and action.help.endswith(f"(default {action.default})")
+        assert action.type.__name__ == "positive_int" and action.metavar == "K", name
+    assert sensitivity.main(["--out", "unused", "--threads", "0"]) == 2

@@ -83,7 +83,7 @@ def test_a_rerun_skips_finished_stages_redoes_a_lost_one_to_the_same_numbers_and
 
 @pytest.mark.parametrize("extra, message", [
     (["--seeds", "0"], "--seeds must be at least 1"),
-    (["--threads", "0"], "--threads must be at least 1"),
+    (["--threads", "0"], "argument --threads: must be a positive integer, not '0'"),
     (["--engine", "spark"], "invalid choice"),
 ])
 def test_bad_options_are_one_line_errors_and_nothing_is_written(tmp_path, capsys, extra, message):

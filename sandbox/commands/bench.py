@@ -12,12 +12,13 @@ import resource
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 from sandbox.grad.timing import bench_forward, bench_gradient
+from sandbox.options import add_threads_argument
 
 
 def add_arguments(parser) -> None:
     parser.add_argument("--population", type=int, default=30, help="creatures simulated together (default 30)")
     parser.add_argument("--steps", type=int, default=500, help="control steps per rollout (default 500)")
-    parser.add_argument("--threads", type=int, default=1, help="worker threads, each with a chunk of the population")
+    add_threads_argument(parser, 1)  # each thread simulates a chunk of the population
     parser.add_argument("--repeats", type=int, default=3, help="timed runs; the best is reported (default 3)")
     parser.add_argument("--grad", action="store_true", help="also time forward + backward of one genome's rollout")
     add_sim_arguments(parser)
@@ -25,7 +26,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    for name in ("population", "steps", "threads", "repeats"):
+    for name in ("population", "steps", "repeats"):
         if getattr(args, name) < 1:
             raise UsageError(f"--{name} must be at least 1, got {getattr(args, name)}")
     sim_cfg = sim_config_from_args(args)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import sys
 
 from sandbox.errors import UsageError
+from sandbox.options import add_threads_argument
 
 
 def add_arguments(parser) -> None:
@@ -60,7 +61,7 @@ def add_arguments(parser) -> None:
                        help=f"nsga2: weights lie in [-b, b] (default {d.nsga2.weight_bound:g})")
     parser.add_argument("--grad-cost", type=float, default=d.grad_cost,
                         help="cost of a differentiated step in forward steps (default: measure once per DIR)")
-    parser.add_argument("--threads", type=int, default=1, help="simulator threads per cell (default 1)")
+    add_threads_argument(parser, 1, each=" per cell")
     where = parser.add_argument_group("where the cells run (sandbox.studies.sweep.engines, as for sandbox sweep)")
     where.add_argument("--engine", choices=("serial", "local", "ray"), default="serial",
                        help="serial: one cell after another in this process (default); local: a process per "
@@ -77,8 +78,8 @@ def config_from_args(args):
     from sandbox.studies.compare import CompareConfig
 
     methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
-    if args.threads < 1 or args.horizon < 0 or args.clip < 0:
-        raise UsageError("--threads must be >= 1, --horizon and --clip >= 0")
+    if args.horizon < 0 or args.clip < 0:
+        raise UsageError("--horizon and --clip must be >= 0")
     default = CompareConfig().finetune
     estimator = dataclasses.replace(default.estimator, kind=args.estimator, samples=args.samples, sigma=args.sigma)
     finetune = dataclasses.replace(default, iterations=args.iterations, horizon=args.horizon or None, lr=args.lr,

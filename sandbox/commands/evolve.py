@@ -13,6 +13,7 @@ import sys
 from sandbox.evolution import pde
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.evolution.pareto import DUPLICATES, FILLS
+from sandbox.options import add_threads_argument
 
 PDE = pde.PDEConfig()  # the defaults
 
@@ -52,8 +53,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                          help="members with identical objectives: keep all (the paper) or drop all but the oldest "
                               f"(default {PDE.duplicates})")
     add_sim_arguments(parser)
-    parser.add_argument("--threads", metavar="K", type=int, default=run.threads,
-                        help=f"simulator CPU threads (default {run.threads})")
+    add_threads_argument(parser, run.threads)
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="run directory to create (new or empty); an interrupted run into DIR is resumed")
     parser.add_argument("--json", action="store_true", help="print the run's summary as JSON on stdout")

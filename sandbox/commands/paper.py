@@ -17,6 +17,7 @@ import shlex
 import sys
 
 from sandbox.errors import UsageError
+from sandbox.options import add_threads_argument
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -32,8 +33,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", metavar="N", type=int, default=None,
                         help="runs at once (default: the cores)")
     parser.add_argument("--address", metavar="auto|HOST:PORT", default=None, help="join this Ray cluster")
-    parser.add_argument("--threads", metavar="T", type=int, default=1,
-                        help="simulator threads of the analyses' simulations (default 1)")
+    add_threads_argument(parser, 1, each=" of the analyses' simulations")
     parser.add_argument("--json", action="store_true", help="print the verdicts as JSON on stdout")
 
 
@@ -48,8 +48,6 @@ def run(args: argparse.Namespace) -> int:
         if args.seeds < 1:
             raise UsageError(f"--seeds must be at least 1, got {args.seeds}")
         config = dataclasses.replace(config, seeds=args.seeds)
-    if args.threads < 1:
-        raise UsageError(f"--threads must be at least 1, got {args.threads}")
     engine = make_engine(args.engine, workers=args.workers, address=args.address)
     command = _command(args)
     data = run_paper(config, args.out, engine, sweep_dir=args.sweep, threads=args.threads, command=command)

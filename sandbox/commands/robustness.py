@@ -9,6 +9,7 @@ import pathlib
 
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
+from sandbox.options import add_threads_argument
 
 RECORD_COPIES = 4  # the device records, their float64 host copies and the torso paths
 
@@ -16,7 +17,7 @@ RECORD_COPIES = 4  # the device records, their float64 host copies and the torso
 def add_arguments(parser) -> None:
     parser.add_argument("genome", metavar="GENOME.npz", help="the controller (a genome file)")
     parser.add_argument("--steps", type=int, default=5000, help="control steps per condition (default 5000, the paper's)")
-    parser.add_argument("--threads", type=int, default=1, help="simulator threads (default 1)")
+    add_threads_argument(parser, 1)
     add_sim_arguments(parser)  # the base world that every condition changes
     parser.add_argument("--out", default=None, metavar="DIR",
                         help="write robustness.json, robustness.md, paths.npz and paths.png into this new directory")
@@ -32,8 +33,6 @@ def run(args) -> int:
     from sandbox.files import versions
     from sandbox.sim.rollout import check_steps
 
-    if args.threads < 1:
-        raise UsageError(f"--threads must be at least 1, got {args.threads}")
     if args.out is not None:
         check_output_dir(pathlib.Path(args.out))  # before the simulation, not after it
     steps = check_steps(args.steps)

@@ -16,6 +16,7 @@ import pathlib
 import sys
 
 from sandbox.errors import UsageError
+from sandbox.options import add_threads_argument
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -29,8 +30,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="runs at once (default: the cores divided by --threads-per-run)")
     parser.add_argument("--address", metavar="auto|HOST:PORT", default=None,
                         help="join this Ray cluster (default: start a local Ray instance)")
-    parser.add_argument("--threads-per-run", metavar="T", type=int, default=1,
-                        help="simulator threads of each run (default 1: measured fastest, docs/sweep.md)")
+    add_threads_argument(parser, 1, "--threads-per-run", each=" of each run (1 measured fastest: docs/sweep.md)")
     parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
 
 

@@ -47,7 +47,7 @@ import dataclasses
 
 import numpy as np
 
-from sandbox.errors import UsageError
+from sandbox.errors import check_all
 from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes
 from sandbox.evolution.pareto import DUPLICATES, FILLS, non_dominated, pde_survivors
 
@@ -72,7 +72,7 @@ class PDEConfig:
     duplicates: str = "keep"  # identical objective vectors: "keep" all (paper) | "drop" all but the first
 
     def __post_init__(self):
-        checks = [
+        check_all([
             (self.population >= 3, f"population must be >= 3, not {self.population}"),
             (self.generations >= 1, f"generations must be >= 1, not {self.generations}"),
             (0 <= self.crossover <= 1, f"crossover must be in [0, 1], not {self.crossover}"),
@@ -86,10 +86,7 @@ class PDEConfig:
              f"mutation_scope must be one of {MUTATION_SCOPES}, not {self.mutation_scope!r}"),
             (self.fill in FILLS, f"fill must be one of {FILLS}, not {self.fill!r}"),
             (self.duplicates in DUPLICATES, f"duplicates must be one of {DUPLICATES}, not {self.duplicates!r}"),
-        ]
-        for ok, message in checks:
-            if not ok:
-                raise UsageError(message)
+        ])
 
 
 @dataclasses.dataclass

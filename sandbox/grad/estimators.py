@@ -55,7 +55,7 @@ from typing import Protocol
 import numpy as np
 
 from sandbox.sim.config import SimConfig
-from sandbox.errors import UsageError
+from sandbox.errors import UsageError, check_all
 from sandbox.genome import INPUT_COUNT, OUTPUT_COUNT, Genomes
 
 KINDS = ("pathwise", "smoothed", "zeroth", "alpha")
@@ -69,17 +69,14 @@ class EstimatorConfig:
     bias_tolerance: float = 2.0  # alpha: the slack gamma - eps in standard errors of g0, >= 0
 
     def __post_init__(self):
-        checks = [
+        check_all([
             (self.kind in KINDS, f"estimator must be one of {KINDS}, not {self.kind!r}"),
             (self.samples >= (2 if self.kind == "alpha" else 1),
              f"samples must be >= {2 if self.kind == 'alpha' else 1} for {self.kind}, not {self.samples}"),
             (self.sigma > 0 and np.isfinite(self.sigma), f"sigma must be a positive number, not {self.sigma}"),
             (self.bias_tolerance >= 0 and np.isfinite(self.bias_tolerance),
              f"bias_tolerance must be >= 0, not {self.bias_tolerance}"),
-        ]
-        for ok, message in checks:
-            if not ok:
-                raise UsageError(message)
+        ])
 
 
 @dataclasses.dataclass

@@ -31,7 +31,7 @@ import dataclasses
 import numpy as np
 
 from sandbox.sim.config import SimConfig
-from sandbox.errors import UsageError
+from sandbox.errors import check_all
 from sandbox.grad.estimators import EstimatorConfig
 from sandbox.genome import Genomes
 
@@ -52,7 +52,7 @@ class FinetuneConfig:
     seed: int = 0  # draws of the stochastic estimators
 
     def __post_init__(self):
-        checks = [
+        check_all([
             (self.iterations >= 0, f"iterations must be >= 0, not {self.iterations}"),
             (self.horizon is None or self.horizon >= 1, f"horizon must be >= 1, not {self.horizon}"),
             (self.steps >= 1, f"steps must be >= 1, not {self.steps}"),
@@ -60,10 +60,7 @@ class FinetuneConfig:
             (self.optimizer in OPTIMIZERS, f"optimizer must be one of {OPTIMIZERS}, not {self.optimizer!r}"),
             (self.clip is None or self.clip > 0, f"clip must be positive, not {self.clip}"),
             (self.smoothing >= 0 and np.isfinite(self.smoothing), f"smoothing must be >= 0, not {self.smoothing}"),
-        ]
-        for ok, message in checks:
-            if not ok:
-                raise UsageError(message)
+        ])
 
 
 @dataclasses.dataclass

@@ -32,6 +32,7 @@ from sandbox.evolution import pde
 from sandbox.errors import UsageError
 from sandbox.evolution.methods.pde import PDE
 from sandbox.evolution.methods.random_search import RANDOM_SEARCH_KEY
+from sandbox.options import add_threads_argument
 
 RANDOM_COUNT = 600  # the "600 random genomes"
 
@@ -200,7 +201,7 @@ def add_evolve_vs_random_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steps", type=int, default=500, help="control steps per rollout (default 500)")
     parser.add_argument("--random-count", type=int, default=RANDOM_COUNT,
                         help="the second random-search budget (default 600, the issue's)")
-    parser.add_argument("--threads", type=int, default=2, help="simulator threads (default 2)")
+    add_threads_argument(parser, 2)
     parser.add_argument("--out", required=True, help="benchmark directory to create (new or empty)")
 
 

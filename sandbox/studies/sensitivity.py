@@ -37,6 +37,7 @@ from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
 from sandbox.genome import load_genome
 from sandbox.sim.morphology import ASSETS_DIR, load_morphology
+from sandbox.options import add_threads_argument
 
 
 @dataclasses.dataclass(frozen=True)
@@ -277,13 +278,11 @@ def main(argv: list[str] | None = None) -> int:
     parser = _Parser(prog="python -m sandbox.studies.sensitivity", description=__doc__.splitlines()[0])
     parser.add_argument("--out", required=True, metavar="DIR", help="the study's directory (resumed if it holds one)")
     parser.add_argument("--seeds", type=int, default=None, help="seeds per reading (default 10; --tiny: 2)")
-    parser.add_argument("--threads", type=int, default=2, help="simulator threads (default 2)")
+    add_threads_argument(parser, 2)
     parser.add_argument("--readings", default=None, help=f"comma-separated subset of {','.join(READING_NAMES)}")
     parser.add_argument("--tiny", action="store_true", help="population 6, 2 generations, 20 steps: a smoke test")
     try:
         args = parser.parse_args(argv)
-        if args.threads < 1:
-            raise UsageError(f"--threads must be at least 1, got {args.threads}")
         study = TINY if args.tiny else StudyConfig()
         changes = {}
         if args.seeds is not None:

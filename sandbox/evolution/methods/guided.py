@@ -37,7 +37,7 @@ import dataclasses
 import numpy as np
 
 from sandbox.evolution import pde
-from sandbox.errors import UsageError
+from sandbox.errors import check_all
 from sandbox.genome import INPUT_COUNT, OUTPUT_COUNT
 from sandbox.grad.tape import window_starts
 from sandbox.evolution.methods.base import Cost
@@ -53,16 +53,13 @@ class GuidedConfig:
     every: int = 1  # take a gradient every `every`-th generation (the initial population is 0), >= 1
 
     def __post_init__(self):
-        checks = [
+        check_all([
             (0 <= self.alpha <= 1, f"guided alpha must be in [0, 1], not {self.alpha}"),
             (self.sigma > 0 and np.isfinite(self.sigma), f"guided sigma must be a positive number, not {self.sigma}"),
             (self.k >= 1, f"guided k must be >= 1, not {self.k}"),
             (self.horizon is None or self.horizon >= 1, f"guided horizon must be >= 1, not {self.horizon}"),
             (self.every >= 1, f"guided every must be >= 1, not {self.every}"),
-        ]
-        for ok, message in checks:
-            if not ok:
-                raise UsageError(message)
+        ])
 
 
 @dataclasses.dataclass(frozen=True)

@@ -31,7 +31,7 @@ import dataclasses
 
 import numpy as np
 
-from sandbox.errors import UsageError
+from sandbox.errors import UsageError, check_all
 from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes
 from sandbox.evolution.methods.base import Cost, Method
 
@@ -44,16 +44,13 @@ class NSGA2Config:
     mutation_eta: float = 20.0  # polynomial mutation index, > 0 (pymoo's default; 1/n_var per variable)
 
     def __post_init__(self):
-        checks = [
+        check_all([
             (self.weight_bound > 0 and np.isfinite(self.weight_bound),
              f"nsga2 weight_bound must be a positive number, not {self.weight_bound}"),
             (self.crossover_eta > 0 and self.mutation_eta > 0,
              f"nsga2 crossover_eta and mutation_eta must be > 0, not {self.crossover_eta}, {self.mutation_eta}"),
             (0 <= self.crossover_prob <= 1, f"nsga2 crossover_prob must be in [0, 1], not {self.crossover_prob}"),
-        ]
-        for ok, message in checks:
-            if not ok:
-                raise UsageError(message)
+        ])
 
 
 @dataclasses.dataclass

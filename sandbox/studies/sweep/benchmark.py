@@ -30,6 +30,7 @@ from sandbox.studies.sweep import cells as cell_io
 from sandbox.studies.sweep.driver import run_sweep
 from sandbox.studies.sweep.engines import available_cores, make_engine
 from sandbox.studies.sweep.grid import load_grid
+from sandbox.options import add_threads_argument
 
 
 def _load() -> list[float]:
@@ -132,7 +133,7 @@ def main(argv=None) -> None:
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--engine", choices=("local", "ray"), default="local")
     parser.add_argument("--workers", type=int, default=None)
-    parser.add_argument("--threads", type=int, default=1)
+    add_threads_argument(parser, 1)
     parser.add_argument("--work", type=pathlib.Path, default=pathlib.Path(tempfile.gettempdir()))
     args = parser.parse_args(argv)
     args.work.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,27 @@
+"""Command-line options that the commands and the studies' own entry points share, defined once.
+
+Below both (no import but argparse), so a study's `main` needs no upward import and a command's
+parser no Warp. A bad value is argparse's one line naming the option, which `sandbox` and the
+studies turn into `...: error: argument --threads: must be a positive integer, not '0'`, exit 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+
+def positive_int(text: str) -> int:
+    """An argparse type: a positive integer, else argparse's one-line error naming the option."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, not {text!r}")
+    return value
+
+
+def add_threads_argument(parser, default: int, option: str = "--threads", each: str = "") -> None:
+    """The simulator's CPU threads, asked for alike by every command (`each`: " per cell", ...)."""
+    parser.add_argument(option, metavar="K", type=positive_int, default=default,
+                        help=f"simulator CPU threads{each} (default {default})")
