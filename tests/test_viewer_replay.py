@@ -114,3 +114,30 @@ def test_view_of_a_run_member_is_that_genomes_rollout(tmp_path, run_dir, capsys,
         return
     # A batched evaluation (one world per genome) and a lone rollout agree to the last bit.
     assert rollout_distance(capsys, ["--genome", str(genome), "--steps", str(STEPS)]) == front[member]["distance"]
+
+
+WORLD_OPTION_VALUES = {  # one valid value of every world option of `add_sim_arguments`
+    "--friction": "5", "--friction-model": "box", "--friction-reference-load": "10", "--gravity": "moon",
+    "--mass-scale": "torso=2", "--disable-leg": "FR", "--drop-height": "0.1", "--substeps": "4",
+    "--contact-smoothing": "0.001",
+}
+
+
+def test_every_world_option_given_with_a_trajectory_file_is_refused_by_name(tmp_path, capsys):
+    """A recorded trajectory is shown as recorded: any world option (or --steps) would be silently
+    ignored, so each is refused in one line that names it, and no page is written."""
+    import argparse
+
+    from sandbox.sim.config import add_sim_arguments
+
+    probe = argparse.ArgumentParser()
+    add_sim_arguments(probe)
+    assert set(WORLD_OPTION_VALUES) == {a.option_strings[0] for a in probe._actions if a.dest != "help"}
+    rollout_trajectory(tmp_path, ["--gait", "sine", "--steps", "5"])
+    page = tmp_path / "p.html"
+    for option, value in [*WORLD_OPTION_VALUES.items(), ("--steps", "5")]:
+        capsys.readouterr()
+        assert cli.main(["view", str(tmp_path / "traj.npz"), option, value, "--html", str(page)]) == 2, option
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "recorded trajectory" in err and f" {option} apply" in err, err
+    assert not page.exists()

@@ -53,10 +53,15 @@ def _is_trajectory_file(path: pathlib.Path) -> bool:
         return False
 
 
-def _sim_options_given(args) -> bool:
-    return any([args.friction is not None, args.gravity is not None, args.mass_scale, args.disable_leg,
-                args.drop_height is not None, args.substeps is not None,
-                getattr(args, "contact_smoothing", None) is not None, args.steps is not None])
+def _sim_options_given(args) -> list[str]:
+    """The world options given (whichever `add_sim_arguments` defines) and --steps, by name."""
+    from sandbox.sim.config import add_sim_arguments
+
+    probe = argparse.ArgumentParser(add_help=False)
+    add_sim_arguments(probe)
+    defaults = vars(probe.parse_args([]))
+    given = [f"--{dest.replace('_', '-')}" for dest, default in defaults.items() if getattr(args, dest) != default]
+    return given + ["--steps"] * (args.steps is not None)
 
 
 def front_member(run_dir: pathlib.Path, member: int) -> tuple[pathlib.Path, dict]:
@@ -99,8 +104,10 @@ def load_source(args) -> Trajectory | Replay:
     if args.member is not None and not source.is_dir():
         raise UsageError("--member needs a run directory")
     if source.is_file() and _is_trajectory_file(source):
-        if _sim_options_given(args):
-            raise UsageError(f"{source} is a recorded trajectory; simulator options and --steps apply to genomes only")
+        given = _sim_options_given(args)
+        if given:
+            raise UsageError(f"{source} is a recorded trajectory, shown as recorded; {', '.join(given)} "
+                             f"apply to genomes only")
         return Trajectory.load(source)
     steps, base = args.steps, None
     if source.is_dir():
