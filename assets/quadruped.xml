@@ -7,8 +7,9 @@
   standing pose with the feet resting on the ground plane z = 0.
   Hip range [-1.57, 0]: negative swings the foot forward. Knee range [0, 1.57]: positive folds the
   lower limb back. Motors are velocity servos, torque = clamp(kv (u - qd), -30, 30), |u| <= 3 rad/s.
-  The sandbox simulator reads sizes, masses, anchors, axes, ranges, kv, ctrlrange, forcerange,
-  the ground friction and the gravity from this file.
+  The sandbox simulator reads sizes, masses, anchors, axes, ranges, kv, ctrlrange and forcerange
+  from this file. Its world (ground friction, gravity) is the simulator's SimConfig; the friction
+  and gravity here are for MuJoCo users, equal to SimConfig's defaults (tests/test_mujoco.py).
 -->
 <mujoco model="teo_abbass_quadruped">
   <compiler angle="radian" inertiafromgeom="true"/>

@@ -30,3 +30,14 @@ def test_the_shipped_file_stands_in_mujoco_with_zero_controls():
     touch = np.array([data.sensor(f"{leg}_touch").data[0] for leg in LEG_NAMES])
     weight = float(model.body_subtreemass[torso]) * -model.opt.gravity[2]
     assert np.allclose(touch, weight / 4, rtol=0.05), touch
+
+
+def test_the_files_friction_and_gravity_are_the_simulators_defaults():
+    """The sandbox simulator takes its world from SimConfig, MuJoCo from the file: both engines
+    start from the same world only while the file's values are SimConfig's defaults."""
+    from sandbox.sim.config import SimConfig
+
+    model = mujoco.MjModel.from_xml_path(str(ASSETS_DIR / "quadruped.xml"))
+    default = SimConfig()
+    assert np.all(model.geom_friction[:, 0] == default.friction)  # MuJoCo mixes a contact's two geoms by max
+    np.testing.assert_allclose(model.opt.gravity, [0.0, 0.0, -default.gravity], rtol=0, atol=1e-12)

@@ -1,8 +1,10 @@
 """The quadruped's morphology, read from its MJCF file (`assets/quadruped.xml`).
 
 The simulator supports one topology, the paper's: a torso and four legs of two hinged limbs each.
-Everything else (box sizes, masses, anchors, hinge axes, ranges, motor gains, ground friction and
-gravity) comes from the file, so an edited MJCF gives an edited creature.
+Everything else about the creature (box sizes, masses, anchors, hinge axes, ranges, motor gains)
+comes from the file, so an edited MJCF gives an edited creature. The world (ground friction,
+gravity) is `SimConfig`'s: the file's values are for MuJoCo, and a test keeps them equal to
+SimConfig's defaults.
 
 Order conventions used everywhere in the sandbox:
   bodies: torso, FL_upper, FL_lower, FR_upper, FR_lower, BL_upper, BL_lower, BR_upper, BR_lower
@@ -63,8 +65,6 @@ class Morphology:
     motor_kv: np.ndarray  # [N m s / rad], (8,)
     motor_tau_max: np.ndarray  # [N m], (8,)
     motor_v_max: np.ndarray  # [rad / s], (8,)
-    ground_friction: float  # Coulomb coefficient of the ground
-    gravity: float  # [m / s^2], magnitude along -z
     source: str  # path of the MJCF file
 
     @property
@@ -160,13 +160,6 @@ def load_morphology(path: str | pathlib.Path = DEFAULT_MJCF) -> Morphology:
         tau_max.append(np.abs(_floats(_attr(act, root, "forcerange"), 2, f"{name} forcerange")).max())
         v_max.append(np.abs(_floats(_attr(act, root, "ctrlrange"), 2, f"{name} ctrlrange")).max())
 
-    ground = next((g for g in root.find("worldbody").iter("geom") if _attr(g, root, "type") == "plane"), None)
-    if ground is None:
-        raise MorphologyError(f"{path}: no ground plane geom")
-    friction = float(_floats(_attr(ground, root, "friction"), 3, "ground friction")[0])
-    option = root.find("option")
-    gravity_vec = _floats(option.get("gravity") if option is not None else "0 0 -9.81", 3, "gravity")
-
     half_arr = np.array(half)
     mass_arr = np.array(mass)
     if np.any(half_arr <= 0) or np.any(mass_arr <= 0):
@@ -183,7 +176,5 @@ def load_morphology(path: str | pathlib.Path = DEFAULT_MJCF) -> Morphology:
         motor_kv=np.array(kv),
         motor_tau_max=np.array(tau_max),
         motor_v_max=np.array(v_max),
-        ground_friction=friction,
-        gravity=float(-gravity_vec[2]),
         source=str(path),
     )
