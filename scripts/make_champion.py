@@ -28,6 +28,7 @@ import tempfile
 
 import numpy as np
 
+from sandbox.files import write_json
 from sandbox.options import add_threads_argument
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
@@ -169,7 +170,7 @@ def main() -> int:
         "versions": {**best["run"]["versions"], **check["versions"]},
         "wall_seconds": best["run"]["wall_seconds"],
     }
-    (args.assets / "champion.json").write_text(json.dumps(record, indent=2, sort_keys=True) + "\n")
+    write_json(args.assets / "champion.json", record)  # strict: a non-finite number is null
     print(f"champion: seed {best['seed']}, {record['hidden_units']} hidden units, {record['distance']:.4f} m in "
           f"{args.steps} steps, {record['distance_500_steps']:.3f} m in 500, {record['distance_5000_steps']:.3f} m "
           f"in {args.watch_steps} -> {genome}")

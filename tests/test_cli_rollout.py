@@ -84,3 +84,29 @@ def test_bench_reports_throughput(capsys):
     assert report["creature_seconds_per_second"] > 0
     assert report["creature_steps_per_second"] == pytest.approx(report["creature_seconds_per_second"] * 60, rel=1e-9)
     assert report["settings"]["population"] == 4
+
+
+def _strict(text: str):
+    def refuse(constant):
+        raise AssertionError(f"non-standard JSON constant {constant}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_json_output_is_strict_a_non_finite_number_is_null(monkeypatch, capsys):
+    """A diverged rollout's NaN distance (or any non-finite number a command prints) is null, as
+    strict parsers need; every command's --json goes through `sandbox.files.to_json`."""
+    import pathlib
+
+    from sandbox.sim import rollout as rollout_module
+    from sandbox.studies.sweep import driver
+
+    summary = rollout_module.RolloutResult.summary
+    monkeypatch.setattr(rollout_module.RolloutResult, "summary", lambda self: {**summary(self), "distance": float("nan")})
+    assert cli.main(["rollout", "--gait", "zero", "--steps", "3", "--json"]) == 0
+    assert _strict(capsys.readouterr().out)["distance"] is None
+    monkeypatch.setattr(driver, "report_sweep", lambda out_dir: {"wall_seconds": float("inf")})
+    assert cli.main(["sweep", "--report", "unused", "--json"]) == 0
+    assert _strict(capsys.readouterr().out) == {"wall_seconds": None}
+    commands = pathlib.Path(cli.__file__).parent / "commands"
+    assert not [p.name for p in commands.glob("*.py") if "json.dumps" in p.read_text()]

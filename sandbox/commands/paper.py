@@ -11,7 +11,6 @@ an interruption and it continues. Progress bars go to stderr; stdout gets the ve
 from __future__ import annotations
 
 import argparse
-import json
 import pathlib
 import shlex
 import sys
@@ -41,6 +40,7 @@ def run(args: argparse.Namespace) -> int:
     import dataclasses
 
     from sandbox.studies.paper import QUICK, PaperConfig, run_paper
+    from sandbox.files import to_json
     from sandbox.studies.sweep import make_engine
 
     config = QUICK if args.quick else PaperConfig()
@@ -53,7 +53,7 @@ def run(args: argparse.Namespace) -> int:
     data = run_paper(config, args.out, engine, sweep_dir=args.sweep, threads=args.threads, command=command)
     verdicts = {subject: {n: c["verdict"] for n, c in claims.items()} for subject, claims in data["claims"].items()}
     if args.json:
-        print(json.dumps(verdicts, indent=2, sort_keys=True))
+        print(to_json(verdicts))
     else:
         for n in range(1, 9):
             champion = data["claims"]["champion"].get(str(n))

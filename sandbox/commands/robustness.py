@@ -4,7 +4,6 @@ masses, disabled legs), all conditions in one batched simulation."""
 from __future__ import annotations
 
 import hashlib
-import json
 import pathlib
 
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
@@ -30,7 +29,7 @@ def run(args) -> int:
     from sandbox.files import check_output_dir
     from sandbox.sim.memory import check_fits, simulator_bytes
     from sandbox.studies.robustness import PAPER_CONDITIONS, robustness, robustness_markdown, write_results
-    from sandbox.files import versions
+    from sandbox.files import to_json, versions
     from sandbox.sim.rollout import check_steps
 
     if args.out is not None:
@@ -50,7 +49,7 @@ def run(args) -> int:
     if args.out is not None:
         write_results(args.out, result, record)
     if args.json:
-        print(json.dumps({**record, "rows": result.rows}, indent=2, sort_keys=True))
+        print(to_json({**record, "rows": result.rows}))
     else:
         print(robustness_markdown(result), end="")
     if args.out is not None:

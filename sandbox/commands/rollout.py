@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.sim.rollout import GAITS
@@ -23,6 +22,7 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     from sandbox.commands.output import make_place, output_file, wrote
+    from sandbox.files import to_json
     from sandbox.genome import load_genome
     from sandbox.sim.memory import check_fits, simulator_bytes
     from sandbox.sim.rollout import check_steps, rollout
@@ -40,7 +40,7 @@ def run(args) -> int:
     summary = result.summary()
     summary["controller"] = args.genome if args.genome is not None else controller
     if args.json:
-        print(json.dumps(summary, indent=2, sort_keys=True))
+        print(to_json(summary))
     else:
         x, y, z = result.final_torso
         print(f"{summary['controller']}: distance {result.distance:.4f} m after {result.steps} steps "

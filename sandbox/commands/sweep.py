@@ -11,11 +11,11 @@ summary, or with `--json` the summary as JSON. Exit status 1 when a cell failed 
 from __future__ import annotations
 
 import argparse
-import json
 import pathlib
 import sys
 
 from sandbox.errors import UsageError
+from sandbox.files import to_json
 from sandbox.options import add_threads_argument
 
 
@@ -46,7 +46,7 @@ def run(args: argparse.Namespace) -> int:
                          address=args.address)
     summary = run_sweep(grid, args.out, engine, threads_per_run=args.threads_per_run)
     if args.json:
-        print(json.dumps(summary, sort_keys=True, indent=2))
+        print(to_json(summary))
     else:
         print(f"{args.out}: {summary['finished']} of {summary['cells']} cells finished ({summary['ran']} now, "
               f"{summary['skipped']} before), {summary['failed']} failed, {summary['wall_seconds']:.1f} s; "
@@ -65,7 +65,7 @@ def _report(out_dir: pathlib.Path, args) -> int:
         raise UsageError("--report DIR takes no --out")
     summary = report_sweep(out_dir)
     if args.json:
-        print(json.dumps(summary, sort_keys=True, indent=2))
+        print(to_json(summary))
     else:
         print(f"{out_dir}: {summary['finished']} of {summary['cells']} cells finished; report {summary['report']}")
     return 0

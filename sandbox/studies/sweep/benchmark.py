@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import functools
-import json
 import os
 import pathlib
 import pickle
@@ -30,6 +29,7 @@ from sandbox.studies.sweep import cells as cell_io
 from sandbox.studies.sweep.driver import run_sweep
 from sandbox.studies.sweep.engines import available_cores, make_engine
 from sandbox.studies.sweep.grid import load_grid
+from sandbox.files import to_json
 from sandbox.options import add_threads_argument
 
 
@@ -137,7 +137,7 @@ def main(argv=None) -> None:
     parser.add_argument("--work", type=pathlib.Path, default=pathlib.Path(tempfile.gettempdir()))
     args = parser.parse_args(argv)
     args.work.mkdir(parents=True, exist_ok=True)
-    print(json.dumps({"split": split, "overhead": overhead, "paper": paper, "engines": engines}[args.benchmark](args), indent=2))
+    print(to_json({"split": split, "overhead": overhead, "paper": paper, "engines": engines}[args.benchmark](args)))
 
 
 if __name__ == "__main__":
