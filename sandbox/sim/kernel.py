@@ -8,23 +8,16 @@ is exact when every slot is kept, and a launch that resumes at step k continues 
 launch would have.
 """
 
-import os
-
 import warp as wp
 
 from sandbox.sim.control import ControllerKind, clamp_targets, network, sense, sine_gait
 from sandbox.sim.dynamics import leg_pose
+from sandbox.sim.flags import use_compiler_flags
 from sandbox.sim.model import Model, vec8
 from sandbox.sim.startup import announce_compile_if_cold
 from sandbox.sim.step import substep
 
-# Warp's default CPU flags raise LLVM's inlining threshold to 9000. On this kernel that inlines
-# the step into one very large function, and the forward pass takes 1.5 times as long as with a
-# threshold of 500, at which the backward pass is also a little faster (measured with `sandbox
-# bench --grad`; docs/performance.md). The flags change no result: both give bitwise the same
-# trajectories. SANDBOX_CPU_FLAGS replaces them, e.g. to try other values on another CPU.
-CPU_COMPILER_FLAGS = os.environ.get("SANDBOX_CPU_FLAGS", "-march=native -mllvm=-inline-threshold=500")
-wp.set_module_options({"cpu_compiler_flags": CPU_COMPILER_FLAGS})
+use_compiler_flags(__name__)  # the inlining threshold that makes this kernel fast: sandbox.sim.flags
 
 
 @wp.func

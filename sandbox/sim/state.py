@@ -20,11 +20,10 @@ import numpy as np
 import warp as wp
 
 from sandbox.sim.morphology import CORNER_COUNT
-from sandbox.sim.kernel import CPU_COMPILER_FLAGS
+from sandbox.sim.flags import use_compiler_flags
 from sandbox.sim.model import vec8
 
-# The same flags as the rollout's (SANDBOX_CPU_FLAGS), so that one setting targets every kernel.
-wp.set_module_options({"cpu_compiler_flags": CPU_COMPILER_FLAGS})
+use_compiler_flags(__name__)  # the rollout's flags, so that one setting targets every kernel
 
 
 @dataclasses.dataclass
