@@ -34,6 +34,7 @@ def verdict_rows(report: str) -> list[list[str]]:
 
 
 def test_the_report_has_every_claims_section_and_figure(quick):
+    assert not [p for p in quick.rglob(".*")]  # no lock left in a finished DIR or its sweep
     report = (quick / "REPORT.md").read_text()
     for n in range(1, 9):
         assert f"## Claim {n}: {markdown.TITLES[n]}" in report
@@ -99,7 +100,7 @@ def test_a_rerun_skips_finished_stages_redoes_a_lost_one_to_the_same_numbers_and
 
 @pytest.mark.parametrize("extra, message", [
     (["--seeds", "0"], "--seeds must be at least 1"),
-    (["--threads", "0"], "--threads must be at least 1"),
+    (["--threads", "0"], "argument --threads: must be a positive integer, not '0'"),
     (["--engine", "spark"], "invalid choice"),
 ])
 def test_bad_options_are_one_line_errors_and_nothing_is_written(tmp_path, capsys, extra, message):

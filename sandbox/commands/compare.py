@@ -10,6 +10,7 @@ from __future__ import annotations
 import sys
 
 from sandbox.errors import UsageError
+from sandbox.options import add_threads_argument
 
 
 def add_arguments(parser) -> None:
@@ -28,7 +29,7 @@ def add_arguments(parser) -> None:
                         help=f"cost of a differentiated step in forward steps (default {d.grad_cost}, as sandbox "
                              "bench --grad measured it); measure: measure it once for DIR (only if a method uses "
                              "gradients)")
-    parser.add_argument("--threads", type=int, default=1, help="simulator threads per cell (default 1)")
+    add_threads_argument(parser, 1, each=" per cell")
     where = parser.add_argument_group("where the cells run (sandbox.studies.sweep.engines, as for sandbox sweep)")
     where.add_argument("--engine", choices=("serial", "local", "ray"), default="serial",
                        help="serial: one cell after another in this process (default); local: a process per "
@@ -46,8 +47,6 @@ def config_from_args(args):
     from sandbox.studies.compare import CompareConfig, compare_config
 
     methods = tuple(m.strip() for m in args.methods.split(",") if m.strip())
-    if args.threads < 1:
-        raise UsageError("--threads must be >= 1")
     if not methods:
         return CompareConfig(methods=())  # refuses, naming the methods
     classes = [method_class(name) for name in methods]

@@ -14,6 +14,7 @@ import sys
 
 from sandbox.evolution import pde
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
+from sandbox.options import add_threads_argument
 
 PDE = pde.PDEConfig()  # the defaults
 
@@ -38,8 +39,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                        help=f"seed of every random draw (default {PDE.seed})")
     add_method_arguments(parser, METHODS.values())  # pde's are the paper's settings and its ambiguous choices
     add_sim_arguments(parser)
-    parser.add_argument("--threads", metavar="K", type=int, default=run.threads,
-                        help=f"simulator CPU threads (default {run.threads})")
+    add_threads_argument(parser, run.threads)
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="run directory to create (new or empty); an interrupted run into DIR is resumed")
     parser.add_argument("--json", action="store_true", help="print the run's summary as JSON on stdout")

@@ -11,12 +11,12 @@ an interruption and it continues. Progress bars go to stderr; stdout gets the ve
 from __future__ import annotations
 
 import argparse
-import json
 import pathlib
 import shlex
 import sys
 
 from sandbox.errors import UsageError
+from sandbox.options import add_threads_argument
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -32,8 +32,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--workers", metavar="N", type=int, default=None,
                         help="runs at once (default: the cores)")
     parser.add_argument("--address", metavar="auto|HOST:PORT", default=None, help="join this Ray cluster")
-    parser.add_argument("--threads", metavar="T", type=int, default=1,
-                        help="simulator threads of the analyses' simulations (default 1)")
+    add_threads_argument(parser, 1, each=" of the analyses' simulations")
     parser.add_argument("--json", action="store_true", help="print the verdicts as JSON on stdout")
 
 
@@ -41,6 +40,7 @@ def run(args: argparse.Namespace) -> int:
     import dataclasses
 
     from sandbox.studies.paper import QUICK, PaperConfig, run_paper
+    from sandbox.files import to_json
     from sandbox.studies.sweep import make_engine
 
     config = QUICK if args.quick else PaperConfig()
@@ -48,14 +48,12 @@ def run(args: argparse.Namespace) -> int:
         if args.seeds < 1:
             raise UsageError(f"--seeds must be at least 1, got {args.seeds}")
         config = dataclasses.replace(config, seeds=args.seeds)
-    if args.threads < 1:
-        raise UsageError(f"--threads must be at least 1, got {args.threads}")
     engine = make_engine(args.engine, workers=args.workers, address=args.address)
     command = _command(args)
     data = run_paper(config, args.out, engine, sweep_dir=args.sweep, threads=args.threads, command=command)
     verdicts = {subject: {n: c["verdict"] for n, c in claims.items()} for subject, claims in data["claims"].items()}
     if args.json:
-        print(json.dumps(verdicts, indent=2, sort_keys=True))
+        print(to_json(verdicts))
     else:
         for n in range(1, 9):
             champion = data["claims"]["champion"].get(str(n))

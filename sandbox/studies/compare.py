@@ -20,7 +20,7 @@ DIR/compare.json            the summary: per method median and IQR, hypervolume-
                             two-sided Mann-Whitney U of each method against pure PDE
 DIR/compare.md              the summary as a Markdown table
 DIR/hypervolume_vs_budget.png, DIR/final_metrics.png
-DIR is locked while a comparison runs in it (`sandbox.files.DirectoryLock`).
+DIR is locked while a comparison runs in it (`sandbox.files.study_directory`).
 """
 
 from __future__ import annotations
@@ -154,20 +154,19 @@ def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_co
     }
 
 
-def _settings(config: CompareConfig, out: pathlib.Path) -> dict:
-    """Load DIR/settings.json (checking it matches) or write it, measuring grad_cost if asked to."""
+def _settings(config: CompareConfig, out: pathlib.Path, saved: dict | None) -> dict:
+    """DIR/settings.json as `files.study_directory` found it (its result settings match; each method
+    already run there must keep its settings, methods may be added), or, for a new comparison,
+    measure grad_cost if asked to and write it."""
     path = out / "settings.json"
-    if path.exists():
-        saved = files.read_json(path, "comparison settings")
+    if saved is not None:
         if not isinstance(saved, dict) or not {"result_settings", "grad_cost", "method_settings"} <= set(saved):
             raise UsageError(f"comparison settings {path} are incomplete; use a new --out")
-        current = json.loads(files.to_json({"result_settings": config.result_settings(),
-                                            "method_settings": config.to_dict()["method_settings"]}))
+        current = json.loads(files.to_json({"method_settings": config.to_dict()["method_settings"]}))
         changed = [m for m in config.methods if m in saved["method_settings"]
                    and saved["method_settings"][m] != current["method_settings"][m]]
-        if saved["result_settings"] != current["result_settings"] or changed:
-            raise UsageError(f"{out} holds a comparison with other settings"
-                             f"{' of ' + changed[0] if changed else ''}; use a new --out")
+        if changed:
+            raise UsageError(f"{out} holds a comparison with other settings of {changed[0]}; use a new --out")
         if config.grad_cost is not None and config.grad_cost != saved["grad_cost"]:
             raise UsageError(f"{out} was run with grad_cost {saved['grad_cost']}, not {config.grad_cost}")
         saved["method_settings"] = {**saved["method_settings"], **current["method_settings"]}  # methods added
@@ -202,11 +201,9 @@ def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None, eng
     Either way this process alone writes the cell files, so remote workers need no shared disk.
     """
     out = pathlib.Path(out_dir)
-    files.check_output_dir(out, allow_existing=True)
-    if out.is_dir() and not (out / "settings.json").exists() and any(p.name != ".lock" for p in out.iterdir()):
-        raise UsageError(f"output {out} is not empty and holds no comparison (no settings.json)")
-    with files.DirectoryLock(out):
-        settings = _settings(config, out)
+    with files.study_directory(out, "settings.json", config.result_settings(), "a comparison",
+                               key="result_settings") as study:
+        settings = _settings(config, out, study.stored)
         if engine is None and config.uses_gradients:
             import torch  # noqa: F401  (imported before the cells, so no cell's wall time includes it)
         keys = [(method, seed) for seed in range(config.seeds) for method in config.methods]

@@ -37,7 +37,7 @@ import dataclasses
 import numpy as np
 
 from sandbox.evolution import pde
-from sandbox.evolution.methods.settings import raise_first
+from sandbox.errors import check_all
 from sandbox.genome import active_mask, flat_weights
 from sandbox.grad.tape import window_starts
 from sandbox.evolution.cost import Cost
@@ -54,7 +54,7 @@ class GuidedConfig:
     every: int = 1  # take a gradient every `every`-th generation (the initial population is 0), >= 1
 
     def __post_init__(self):
-        raise_first([
+        check_all([
             (0 <= self.alpha <= 1, f"guided alpha must be in [0, 1], not {self.alpha}"),
             (self.sigma > 0 and np.isfinite(self.sigma), f"guided sigma must be a positive number, not {self.sigma}"),
             (self.k >= 1, f"guided k must be >= 1, not {self.k}"),

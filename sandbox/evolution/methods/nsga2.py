@@ -31,11 +31,11 @@ import dataclasses
 
 import numpy as np
 
-from sandbox.errors import UsageError
+from sandbox.errors import UsageError, check_all
 from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes, flat_weights, unflatten
 from sandbox.evolution.cost import Cost
 from sandbox.evolution.methods.base import Method
-from sandbox.evolution.methods.settings import MethodConfig, raise_first
+from sandbox.evolution.methods.settings import MethodConfig
 
 
 @dataclasses.dataclass(frozen=True)
@@ -47,7 +47,7 @@ class NSGA2Config:
     mutation_eta: float = 20.0  # polynomial mutation index, > 0 (pymoo's default; 1/n_var per variable)
 
     def __post_init__(self):
-        raise_first([
+        check_all([
             (self.weight_bound > 0 and np.isfinite(self.weight_bound),
              f"nsga2 weight_bound must be a positive number, not {self.weight_bound}"),
             (self.crossover_eta > 0 and self.mutation_eta > 0,

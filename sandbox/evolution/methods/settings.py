@@ -20,7 +20,7 @@ import math
 import re
 import textwrap
 
-from sandbox.errors import UsageError
+from sandbox.errors import UsageError, check_all
 from sandbox.genome import HIDDEN_MAX
 
 
@@ -41,19 +41,12 @@ def check_method_config(config: MethodConfig) -> None:
         (_is_int(config.hidden_max) and 1 <= config.hidden_max <= HIDDEN_MAX,
          f"hidden_max must be in [1, {HIDDEN_MAX}], not {config.hidden_max}"),
     ]
-    raise_first(checks)
+    check_all(checks)
 
 
 def choice(default: str, choices: tuple[str, ...]):
     """A text field that takes one of `choices` (its option gets them as argparse choices)."""
     return dataclasses.field(default=default, metadata={"choices": tuple(choices)})
-
-
-def raise_first(checks) -> None:
-    """Raise `UsageError` with the message of the first failed (ok, message) check."""
-    for ok, message in checks:
-        if not ok:
-            raise UsageError(message)
 
 
 def _is_int(value) -> bool:

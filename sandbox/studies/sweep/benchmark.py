@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import functools
-import json
 import os
 import pathlib
 import pickle
@@ -30,6 +29,8 @@ from sandbox.studies.sweep import cells as cell_io
 from sandbox.studies.sweep.driver import run_sweep
 from sandbox.studies.sweep.engines import available_cores, make_engine
 from sandbox.studies.sweep.grid import load_grid
+from sandbox.files import to_json
+from sandbox.options import add_threads_argument
 
 
 def _load() -> list[float]:
@@ -132,11 +133,11 @@ def main(argv=None) -> None:
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--engine", choices=("local", "ray"), default="local")
     parser.add_argument("--workers", type=int, default=None)
-    parser.add_argument("--threads", type=int, default=1)
+    add_threads_argument(parser, 1)
     parser.add_argument("--work", type=pathlib.Path, default=pathlib.Path(tempfile.gettempdir()))
     args = parser.parse_args(argv)
     args.work.mkdir(parents=True, exist_ok=True)
-    print(json.dumps({"split": split, "overhead": overhead, "paper": paper, "engines": engines}[args.benchmark](args), indent=2))
+    print(to_json({"split": split, "overhead": overhead, "paper": paper, "engines": engines}[args.benchmark](args)))
 
 
 if __name__ == "__main__":
