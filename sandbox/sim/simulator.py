@@ -87,9 +87,13 @@ class RolloutBatch:
 class Simulator:
     def __init__(self, sim: SimConfig | list[SimConfig], world_count: int, steps: int,
                  differentiable: bool = False, record: bool = False, gravity_vectors=None,
-                 steps_per_launch: int | None = None):
+                 steps_per_launch: int | None = None, checkpoints=()):
         """`steps_per_launch` (None: LAUNCH_CREATURE_STEPS shared among a launch's worlds) bounds
-        the control steps of one kernel launch; it changes no result, only how soon Ctrl-C acts."""
+        the control steps of one kernel launch; it changes no result, only how soon Ctrl-C acts.
+
+        `checkpoints` (control steps in [1, steps]) end a launch there and keep only the torso's
+        position and distance at that step (`checkpoint_torso`, `checkpoint_distance`): a long
+        episode measured at a few steps without recording every step."""
         configs = [sim] * world_count if isinstance(sim, SimConfig) else list(sim)
         if len(configs) != world_count:
             raise ValueError("need one SimConfig per world")
@@ -114,6 +118,13 @@ class Simulator:
         self.rec_body_quat = wp.zeros(rec + (BODY_COUNT,), dtype=wp.quat)
         self.rec_joint = wp.zeros(rec, dtype=vec8)
         self.rec_touch = wp.zeros(rec, dtype=wp.vec4)
+        self.checkpoints = tuple(sorted({int(c) for c in checkpoints}))
+        if any(not 1 <= c <= steps for c in self.checkpoints):
+            raise ValueError(f"checkpoints must lie in [1, {steps}], got {checkpoints}")
+        self.checkpoint_torso = np.zeros((world_count, len(self.checkpoints), 3))  # [m] (W, K, 3)
+        # The same kernel as the final distance, so a checkpoint's distance is bitwise the distance
+        # of an episode that ends there.
+        self._checkpoint_distance = [wp.zeros(world_count, dtype=float) for _ in self.checkpoints]
         self.reset()  # run() resets again; this makes a fresh simulator usable by simulate()
 
     # -- state ---------------------------------------------------------------------------
@@ -194,12 +205,27 @@ class Simulator:
         records = [self.rec_body_pos, self.rec_body_quat, self.rec_joint, self.rec_touch]
         outputs = [*state.arrays(), state.base_vel, self.motor_u[lo:hi],
                    *(r[lo:hi] if self.recording else r for r in records)]
-        for begin in range(0, self.steps, launch_steps):
+        bounds = sorted({*range(0, self.steps, launch_steps), *self.checkpoints, self.steps})
+        for begin, end in zip(bounds[:-1], bounds[1:]):
             if stopped():
                 raise RolloutCancelled("the rollout was cancelled")
-            end = min(begin + launch_steps, self.steps)
             wp.launch(rollout_kernel, dim=hi - lo, outputs=outputs, inputs=[
                 self.model, lo, begin, end, self.slot_count, int(controller.kind), int(self.recording), *control_in])
+            if end in self.checkpoints:
+                self._keep_checkpoint(state, lo, hi, self.checkpoints.index(end), end)
+
+    def _keep_checkpoint(self, state: State, lo: int, hi: int, k: int, step: int) -> None:
+        slot = (step * self.config.substeps) % self.slot_count
+        wp.launch(horizontal_distance_kernel, dim=hi - lo, inputs=[state.base_pos, state.alive, self.start[lo:hi], slot],
+                  outputs=[self._checkpoint_distance[k][lo:hi]])
+        self.checkpoint_torso[lo:hi, k] = self.state.base_pos.numpy()[lo:hi, slot]
+
+    @property
+    def checkpoint_distance(self) -> np.ndarray:
+        """[m] (W, K) the fitness an episode ending at each checkpoint would have scored."""
+        if not self.checkpoints:
+            return np.zeros((self.world_count, 0))
+        return np.stack([d.numpy().astype(np.float64) for d in self._checkpoint_distance], axis=1)
 
     @property
     def final_slot(self) -> int:
