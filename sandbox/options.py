@@ -25,3 +25,24 @@ def add_threads_argument(parser, default: int, option: str = "--threads", each: 
     """The simulator's CPU threads, asked for alike by every command (`each`: " per cell", ...)."""
     parser.add_argument(option, metavar="K", type=positive_int, default=default,
                         help=f"simulator CPU threads{each} (default {default})")
+
+
+def objective_spec(text: str) -> str:
+    """An argparse type: an objective of `sandbox.sim.objectives` (NAME or NAME:N), checked there."""
+    from sandbox.errors import UsageError
+    from sandbox.sim.objectives import Objective  # numpy only: no Warp
+
+    try:
+        return Objective.parse(text).spec
+    except UsageError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def add_objective_argument(parser) -> None:
+    """What a rollout scores, asked for alike by evolve and compare."""
+    parser.add_argument("--objective", metavar="NAME[:N]", type=objective_spec, default="distance",
+                        help="what a rollout scores: distance (default: the paper's), last_window[:L] (displacement "
+                             "over the last L steps, default 100), weighted_windows[:K] (K windows, later ones weighted "
+                             "more, default 5), min_windows[:K] (K times the smallest of K windows' displacements), "
+                             "long_episode[:S] (distance over S steps, default 2500; costs S creature-steps); formulas "
+                             "in docs/evolution.md")

@@ -14,7 +14,7 @@ import sys
 
 from sandbox.evolution import pde
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
-from sandbox.options import add_threads_argument
+from sandbox.options import add_objective_argument, add_threads_argument
 
 PDE = pde.PDEConfig()  # the defaults
 
@@ -37,6 +37,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                        help=f"control steps per rollout (default {run.steps})")
     paper.add_argument("--seed", metavar="N", type=int, default=PDE.seed,
                        help=f"seed of every random draw (default {PDE.seed})")
+    add_objective_argument(paper)
+    paper.add_argument("--motion", choices=("front", "best", "none"), default="front",
+                       help="re-simulate every final front member (front, the default), the farthest (best) or none "
+                            "for 5000 steps and record its 5000-step distance and whether it still moves over steps "
+                            "4000-5000 (about a third of a paper-setting run for the whole front)")
     add_method_arguments(parser, METHODS.values())  # pde's are the paper's settings and its ambiguous choices
     add_sim_arguments(parser)
     add_threads_argument(parser, run.threads)
@@ -52,13 +57,14 @@ def config_from_args(args: argparse.Namespace):
 
     given = given_settings(args, METHODS.values())
     return evolve_config(args.method, given, generations=args.generations, seed=args.seed, steps=args.steps,
-                         threads=args.threads, sim=sim_config_from_args(args), where=f"--method {args.method}")
+                         threads=args.threads, sim=sim_config_from_args(args), where=f"--method {args.method}",
+                         objective=args.objective, motion=args.motion)
 
 
 def run(args: argparse.Namespace) -> int:
     from sandbox import files
     from sandbox.commands.progress import Progress
-    from sandbox.evolution.evolve import evolve, summary
+    from sandbox.evolution.evolve import evolve, still_moving_count, summary
 
     config = config_from_args(args)
     with Progress(config.pde.generations, "evolve", unit="gen") as bar:
@@ -73,10 +79,18 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(files.to_json({**summary(run), "out": str(result.out_dir)}))
     else:
-        print("hidden_units  distance [m]  genome")
+        print("hidden_units  distance [m]  5000 steps [m]  steps 4000-5000 [m]  genome")
         for member in run["front"]:
-            print(f"{member['hidden_units']:12d}  {member['distance']:12.4f}  {result.out_dir / member['genome']}")
+            long = (f"{member['distance_5000']:14.4f}  {member['last_fifth']:19.4f}" if "last_fifth" in member
+                    else f"{'-':>14}  {'-':>19}")
+            print(f"{member['hidden_units']:12d}  {member['distance']:12.4f}  {long}  {result.out_dir / member['genome']}")
     best = max(range(len(run["front"])), key=lambda k: run["front"][k]["distance"])
+    moving = still_moving_count(run)
+    if moving is not None:
+        from sandbox.sim.motion import STILL_MOVING_M
+
+        print(f"{moving[0]} of {moving[1]} front members measured still move over steps 4000-5000 of a 5000-step "
+              f"re-simulation (more than {STILL_MOVING_M} m)", file=sys.stderr)
     print(f"wrote {result.out_dir} ({run['evaluations']} simulations in {run['wall_seconds']:.1f} s; front.png "
           f"shows the front); watch the farthest walker: sandbox view {result.out_dir} --member {best}",
           file=sys.stderr)

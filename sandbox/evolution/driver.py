@@ -36,6 +36,10 @@ class Evaluator:
     sim: object = None  # sandbox.sim.config.SimConfig; None: the simulator's defaults
     threads: int = 1  # simulator CPU threads; changes the speed, never the result
     evaluate: Callable | None = None  # a fake for tests; None: the batched simulator
+    # sandbox.sim.objectives.Objective, what the simulator scores; None: the paper's distance. Its
+    # episode (long_episode's S steps) is built into `steps` by `evaluator_for`, so every cost
+    # count (creature-steps) and every hybrid's own simulation use the episode actually simulated.
+    objective: object = None
 
     def __call__(self, X: Genomes):
         if len(X) == 0:  # nothing bred: nothing to simulate
@@ -46,10 +50,20 @@ class Evaluator:
             from sandbox.sim.config import SimConfig
             from sandbox.sim.rollout import evaluate_genomes
 
-            scores = evaluate_genomes(X, steps=self.steps, sim=self.sim or SimConfig(), threads=self.threads)
+            scores = evaluate_genomes(X, steps=self.steps, sim=self.sim or SimConfig(), threads=self.threads,
+                                      objective=self.objective)
         if np.shape(scores.distance) != (len(X),) or np.shape(scores.valid) != (len(X),):
             raise ValueError(f"the evaluator must return distance and valid of shape ({len(X)},)")
         return scores
+
+
+def evaluator_for(steps: int, sim=None, threads: int = 1, objective=None) -> Evaluator:
+    """The simulator's evaluator of `objective` (None or distance: the paper's) on `steps`-step episodes."""
+    if objective is None or objective.name == "distance":
+        return Evaluator(steps=steps, sim=sim, threads=threads)
+    if objective.is_distance:  # long_episode: the distance of a longer episode, costed as such
+        return Evaluator(steps=objective.episode_steps(steps), sim=sim, threads=threads)
+    return Evaluator(steps=steps, sim=sim, threads=threads, objective=objective.check(steps))
 
 
 @dataclasses.dataclass

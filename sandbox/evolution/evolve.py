@@ -12,7 +12,15 @@ DIR/evaluations.csv one row per simulated individual: generation, id, parent_ids
                     next generation; for the last one: would survive); written by the methods
                     built on PDE, which keep these records (not random_search or nsga2, whose
                     genomes are numbered in the final population's order)
-DIR/front.png       the final front and the best distance over generations
+DIR/front.png       the final front (still-moving members filled) and the best distance over
+                    generations
+
+Sustained motion (`motion`, `sandbox.sim.motion`): "front" re-simulates every final front member
+for 5000 steps and adds to its run.json entry `distance_500`, `distance_5000`, `last_fifth` (the
+torso's displacement between steps 4000 and 5000) and `still_moving`; "best" does so for the
+farthest member only (a sweep's cells), "none" (the library default) skips it. The objective
+(`objective`, `sandbox.sim.objectives`) is recorded in the config only when it is not the paper's
+distance, so a default run's run.json keeps its form.
 
 Nothing is lost to an interruption. DIR is built in a hidden sibling, `.DIR.partial`, locked
 while a process works on it (a second command on the same DIR fails at once, naming the holder),
@@ -59,6 +67,7 @@ from sandbox.evolution.termination import MaxGenerations
 CSV_FIELDS = ("generation", "id", "parent_ids", "hidden_units", "distance", "valid", "survived")
 HISTORY_FIELDS = ("generation", "front_size", "best_distance", "hypervolume", "evaluations")  # run.json's
 CHECKPOINT = "checkpoint.pkl"
+MOTION = ("front", "best", "none")  # whose 5000-step motion a run measures: every front member, the farthest, nobody
 
 
 @dataclasses.dataclass(frozen=True)
@@ -69,8 +78,15 @@ class EvolveConfig:
     sim: object = None  # sandbox.sim.config.SimConfig; None: the simulator's defaults
     method: str = "pde"  # a key of sandbox.evolution.methods.METHODS
     settings: object = None  # another method's settings, its `Config` (None: its defaults); pde's are `pde`
+    objective: str = "distance"  # what a rollout scores: a spec of sandbox.sim.objectives (NAME or NAME:N)
+    motion: str = "none"  # which front members' sustained motion to measure: one of MOTION
 
     def __post_init__(self):
+        from sandbox.sim.objectives import Objective
+
+        Objective.parse(self.objective).check(self.steps)
+        if self.motion not in MOTION:
+            raise UsageError(f"motion must be one of {', '.join(MOTION)}, not {self.motion!r}")
         if self.steps < 1:
             raise UsageError(f"steps must be >= 1, not {self.steps}")
         if self.threads < 1:
@@ -90,15 +106,17 @@ class EvolveConfig:
 
 
 def evolve_config(method: str = PDE.name, settings: dict | None = None, generations: int = pde.PDEConfig.generations,
-                  seed: int = 0, steps: int = 500, threads: int = 1, sim=None, where: str = "settings") -> EvolveConfig:
+                  seed: int = 0, steps: int = 500, threads: int = 1, sim=None, where: str = "settings",
+                  objective: str = "distance", motion: str = "none") -> EvolveConfig:
     """An EvolveConfig from a method's name and its settings (option key -> value, as `sandbox evolve`
     and a sweep grid spell them), each checked; what is not given takes the method's default."""
     cls = method_class(method)
     config = make_config(cls, settings or {}, where)
     if method == PDE.name:
-        return EvolveConfig(pde=config.pde_config(seed, generations), steps=steps, threads=threads, sim=sim)
+        return EvolveConfig(pde=config.pde_config(seed, generations), steps=steps, threads=threads, sim=sim,
+                            objective=objective, motion=motion)
     return EvolveConfig(pde=pde.PDEConfig(generations=generations, seed=seed), steps=steps, threads=threads, sim=sim,
-                        method=method, settings=config)
+                        method=method, settings=config, objective=objective, motion=motion)
 
 
 @dataclasses.dataclass
@@ -122,8 +140,11 @@ def simulator_evaluator(config: EvolveConfig) -> tuple[Callable, dict]:
     """The batched simulator as an evaluator, and its settings for run.json."""
     from sandbox.sim.config import SimConfig
 
+    from sandbox.evolution.driver import evaluator_for
+    from sandbox.sim.objectives import Objective
+
     sim = config.sim if config.sim is not None else SimConfig()
-    return Evaluator(steps=config.steps, sim=sim, threads=config.threads), sim.to_dict()
+    return evaluator_for(config.steps, sim, config.threads, Objective.parse(config.objective)), sim.to_dict()
 
 
 def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = None,
@@ -134,6 +155,7 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
     state (benchmarks time one)."""
     if isinstance(config, pde.PDEConfig):
         config = EvolveConfig(pde=config)
+    simulated = evaluator is None  # only then is sustained motion measured (a fake has no physics)
     if evaluator is None:
         evaluator, sim_dict = simulator_evaluator(config)
     else:
@@ -142,9 +164,14 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
         evaluator = Evaluator(steps=config.steps, sim=config.sim, threads=config.threads, evaluate=evaluator)
     run_config = {"method": config.method, **method_record(config), "steps": config.steps,
                   "threads": config.threads, "sim": sim_dict}
+    if config.objective != "distance":
+        from sandbox.sim.objectives import Objective
+
+        run_config["objective"] = Objective.parse(config.objective).spec
+    motion = config.motion if simulated else "none"
     method = method or build_method(config)
     if out_dir is None:
-        return _evolve(config, method, evaluator, run_config, progress, None, None)
+        return _evolve(config, method, evaluator, run_config, progress, None, None, motion)
     out_dir = pathlib.Path(out_dir)
     files.check_output_dir(out_dir)  # before the run, not after minutes of simulation
     partial = partial_dir(out_dir)
@@ -153,7 +180,7 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
     with files.study_directory(partial, CHECKPOINT, run_config, "an interrupted run", key="config",
                                load=_read_checkpoint, scratch=True) as build:
         resume = build.stored["run"] if build.stored is not None else None
-        result = _evolve(config, method, evaluator, run_config, progress, partial, resume)
+        result = _evolve(config, method, evaluator, run_config, progress, partial, resume, motion)
         _write_files(partial, result.run, result.population, figure=True)
         files.check_output_dir(out_dir)
         (partial / CHECKPOINT).unlink(missing_ok=True)
@@ -180,7 +207,7 @@ def partial_dir(out_dir: pathlib.Path) -> pathlib.Path:
     return out_dir.parent / f".{out_dir.name}.partial"
 
 
-def _evolve(config, method, evaluator, run_config, progress, partial, resume) -> RunResult:
+def _evolve(config, method, evaluator, run_config, progress, partial, resume, motion="none") -> RunResult:
     def report(state: RunState):
         if progress is not None:
             survivors = _pde_state(state.method_state)
@@ -196,7 +223,7 @@ def _evolve(config, method, evaluator, run_config, progress, partial, resume) ->
     population = _population(method, state)
     run = {
         "config": run_config,
-        "front": _front(method, state, population),
+        "front": _with_motion(_front(method, state, population), population, motion, config),
         "history": [_run_history(h) for h in final.history],
         "evaluations": final.evaluations,
         "wall_seconds": final.wall_seconds,
@@ -252,6 +279,28 @@ def _front(method: Method, state, population: Population) -> list[dict]:
     ]
 
 
+def _with_motion(front: list[dict], population: Population, which: str, config: EvolveConfig) -> list[dict]:
+    """The front, its members (`which`: "front" all, "best" the farthest) with their sustained motion."""
+    if which == "none" or not front:
+        return front
+    from sandbox.sim.config import SimConfig
+    from sandbox.sim.motion import measure_motion
+
+    members = front if which == "front" else [max(front, key=lambda m: m["distance"])]
+    row = {int(genome_id): k for k, genome_id in enumerate(population.ids)}
+    motion = measure_motion(population.X[np.array([row[m["id"]] for m in members])],
+                            config.sim if config.sim is not None else SimConfig(), config.threads)
+    for k, member in enumerate(members):
+        member.update(motion.member(k))
+    return front
+
+
+def still_moving_count(run: dict) -> tuple[int, int] | None:
+    """(still moving, measured) over the front members whose motion was measured; None if none was."""
+    measured = [m for m in run["front"] if "still_moving" in m]
+    return (sum(m["still_moving"] for m in measured), len(measured)) if measured else None
+
+
 def summary(run: dict) -> dict:
     """What `sandbox evolve --json` prints: the front and the last generation's figures."""
     last = run["history"][-1]
@@ -297,8 +346,17 @@ def evolution_figure(run: dict):
     fig = matplotlib.figure.Figure(figsize=(9, 3.5))  # no pyplot: leaves a notebook's backend alone
     front, history = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
     members = sorted(run["front"], key=lambda m: m["hidden_units"])
-    front.step([m["hidden_units"] for m in members], [m["distance"] for m in members], "o-", where="post")
-    front.set(xlabel="active hidden units", ylabel=f"distance in {run['config']['steps']} steps [m]",
+    front.step([m["hidden_units"] for m in members], [m["distance"] for m in members], "-", where="post")
+    for moving, face, label in ((True, "C0", "still moving at steps 4000-5000"), (False, "white", "stopped"),
+                                (None, "C0", None)):
+        shown = [m for m in members if m.get("still_moving") is moving]
+        if shown:
+            front.plot([m["hidden_units"] for m in shown], [m["distance"] for m in shown], "o", color="C0",
+                       markerfacecolor=face, label=label)
+    if any("still_moving" in m for m in members):
+        front.legend(fontsize="small")
+    scored = run["config"].get("objective", "distance")
+    front.set(xlabel="active hidden units", ylabel=f"{scored} in {run['config']['steps']} steps [m]",
               title=f"final front ({len(members)} members)")
     front.xaxis.set_major_locator(MaxNLocator(integer=True))  # hidden units are counts
     history.plot([h["generation"] for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")

@@ -92,25 +92,36 @@ def rollout(controller, steps: int = 500, sim: SimConfig | None = None, record: 
                          cfg.control_dt, cfg, trajectory, motor_u)
 
 
-def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None = None, threads: int = 1) -> Scores:
-    """Distance and validity of every genome, each in its own world of one batched simulation."""
+def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None = None, threads: int = 1,
+                     objective=None) -> Scores:
+    """Distance and validity of every genome, each in its own world of one batched simulation.
+
+    `objective` (`sandbox.sim.objectives.Objective`; None: the paper's distance) replaces the
+    distance by what it scores; long_episode simulates its own episode length instead of `steps`."""
     from sandbox.sim.simulator import Controller, Simulator
 
     steps = check_steps(steps)
+    if objective is not None and objective.is_distance:
+        steps, objective = check_steps(objective.episode_steps(steps)), None
     if not genomes.finite.all():
-        return _scored_where_finite(genomes, steps, sim, threads)
+        return _scored_where_finite(genomes, steps, sim, threads, objective)
     if len(genomes) == 0:
         return Scores(np.zeros(0), np.zeros(0, dtype=bool))
-    simulator = Simulator(sim or SimConfig(), world_count=len(genomes), steps=steps)
+    path = () if objective is None else objective.check(steps).path_steps(steps)
+    simulator = Simulator(sim or SimConfig(), world_count=len(genomes), steps=steps, checkpoints=path[1:-1])
     batch = simulator.run(Controller.network(genomes), threads=threads)
-    return Scores(batch.distance, batch.valid)
+    if objective is None:
+        return Scores(batch.distance, batch.valid)
+    start = simulator.start.numpy().astype(np.float64)[:, None]
+    xy = np.concatenate([start, simulator.checkpoint_torso, batch.final_torso[:, None]], axis=1)[..., :2]
+    return Scores(np.where(batch.valid, objective.score(xy), 0.0), batch.valid)
 
 
-def _scored_where_finite(genomes: Genomes, steps: int, sim: SimConfig | None, threads: int) -> Scores:
+def _scored_where_finite(genomes: Genomes, steps: int, sim: SimConfig | None, threads: int, objective=None) -> Scores:
     """A genome with a non-finite weight is invalid (distance 0) and never simulated: its network's
     outputs would be NaN, which the servos turn into a plausible-looking walk."""
     finite = genomes.finite
     distance, valid = np.zeros(len(genomes)), np.zeros(len(genomes), dtype=bool)
-    part = evaluate_genomes(genomes[np.flatnonzero(finite)], steps, sim, threads)
+    part = evaluate_genomes(genomes[np.flatnonzero(finite)], steps, sim, threads, objective)
     distance[finite], valid[finite] = part.distance, part.valid
     return Scores(distance, valid)
