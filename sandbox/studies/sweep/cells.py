@@ -25,15 +25,20 @@ from sandbox.studies.sweep.grid import (METHOD_SETTINGS, PDE_SETTINGS, SETTINGS,
                                         jsonable)
 
 RESULTS = ("front_size", "spread", "quality", "best_distance", "hypervolume", "simulations")
+# the best member's 5000-step re-simulation (sandbox.sim.motion); empty where not measured (older cells)
+MOTION = ("best_distance_5000", "best_last_fifth", "best_still_moving")
 PLACEMENT = ("wall_seconds", "host", "worker", "engine", "threads")  # differ between engines and runs
-COLUMNS = ("cell", *SETTINGS, "seed", *RESULTS, *PLACEMENT)  # a method setting only when some cell has it
+COLUMNS = ("cell", *SETTINGS, "seed", *RESULTS, *MOTION, *PLACEMENT)  # a method setting only when some cell has it
 
 
 def run_sweep_cell(cell: Cell, threads: int) -> dict:
-    """The worker's job: one `evolve` run, nothing written (the driver writes what comes back)."""
+    """The worker's job: one `evolve` run, its farthest member re-simulated for 5000 steps, nothing
+    written (the driver writes what comes back)."""
+    import dataclasses
+
     from sandbox.evolution.evolve import evolve
 
-    result = evolve(evolve_config(cell, threads))
+    result = evolve(dataclasses.replace(evolve_config(cell, threads), motion="best"))
     return {"run": result.run, "population": result.population, "host": socket.gethostname(), "worker": os.getpid()}
 
 
@@ -95,13 +100,24 @@ def row(run: dict, placement: dict) -> dict:
     own = config[method]  # the method's settings with the run's generations and seed
     settings = {"method": method, **{k: own.get(k, "") for k in PDE_SETTINGS},
                 **{k: own[k] for k in METHOD_SETTINGS if k in own}, "steps": config["steps"],
+                "objective": config.get("objective", "distance"),
                 **{k: _cell_text(config["sim"][k]) for k in SIM_SETTINGS}}
     results = {"front_size": len(front), "spread": len({m["hidden_units"] for m in front}),
                "quality": sum(m["distance"] for m in front) / len(front), "best_distance": last["best_distance"],
                "hypervolume": last["hypervolume"], "simulations": run["evaluations"]}
+    results.update(best_motion(front))
     where = {"wall_seconds": run["wall_seconds"], "host": placement["host"], "worker": placement["worker"],
              "engine": placement["engine"], "threads": config["threads"]}
     return {"cell": placement["cell"], **settings, "seed": own["seed"], **results, **where}
+
+
+def best_motion(front: list[dict]) -> dict:
+    """MOTION's columns from the farthest member's re-simulation; empty text if it was not measured."""
+    best = max(front, key=lambda m: m["distance"]) if front else {}
+    if "last_fifth" not in best:
+        return {k: "" for k in MOTION}
+    return {"best_distance_5000": best["distance_5000"], "best_last_fifth": best["last_fifth"],
+            "best_still_moving": int(best["still_moving"])}
 
 
 def _cell_text(value):

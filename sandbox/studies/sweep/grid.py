@@ -13,7 +13,9 @@ A grid file is TOML (stdlib `tomllib`); `PAPER_TOML`, the built-in `paper` grid,
 
 A key that names a setting is an axis of that setting. Any other key is a linked axis: its values
 are tables of settings that change together (population with its generations). Settings: every
-field of `sandbox.evolution.pde.PDEConfig` but the seed, `steps`, and every field of `sandbox.sim.config.SimConfig`
+field of `sandbox.evolution.pde.PDEConfig` but the seed, `steps`, `objective` (a spec of
+`sandbox.sim.objectives`, NAME or NAME:N, as `sandbox evolve --objective` takes it), and every
+field of `sandbox.sim.config.SimConfig`
 (the world options: friction, gravity (a number or moon|mars|earth|jupiter), mass_scale (a table
 {front_legs = 2}), disabled_legs (a list of legs), drop_height, substeps, contact_smoothing, ...),
 `method` (a key of `sandbox.evolution.methods.METHODS`, default pde) and every method's settings,
@@ -57,9 +59,9 @@ SIM_SETTINGS = tuple(f.name for f in dataclasses.fields(SimConfig))
 # the other methods' own settings, as their options spell them (tune_count, lr, guided_alpha, ...)
 METHOD_SETTINGS = tuple(sorted({k for m in METHODS.values() for k in method_settings.options(m.Config)}
                                - set(PDE_SETTINGS)))
-SETTINGS = ("method", *PDE_SETTINGS, *METHOD_SETTINGS, "steps", *SIM_SETTINGS)  # sweep.csv's setting columns
+SETTINGS = ("method", *PDE_SETTINGS, *METHOD_SETTINGS, "steps", "objective", *SIM_SETTINGS)  # sweep.csv's columns
 DEFAULTS = {"method": "pde", **{name: getattr(PDEConfig(), name) for name in PDE_SETTINGS}, "steps": 500,
-            **{name: getattr(SimConfig(), name) for name in SIM_SETTINGS}}
+            "objective": "distance", **{name: getattr(SimConfig(), name) for name in SIM_SETTINGS}}
 
 PAPER_TOML = """\
 # Teo & Abbass (2002), "Experimental Setup": 480 runs of 500 steps, at most 15 hidden units.
@@ -191,6 +193,13 @@ def coerce(name: str, value):
                       if name in method_settings.options(m.Config))
         return method_settings.coerce(option, value, "the grid")
     default = DEFAULTS[name]
+    if name == "objective":
+        from sandbox.sim.objectives import Objective
+
+        if not isinstance(value, str):
+            raise UsageError(f"objective must be text such as \"min_windows:5\", not {value!r}")
+        Objective.parse(value)
+        return value
     if name == "gravity" and isinstance(value, str):
         return parse_gravity(value)
     if name == "mass_scale":
@@ -302,13 +311,14 @@ def evolve_config(cell: Cell, threads: int):
     """The cell's `EvolveConfig`: `sandbox evolve`'s defaults with the cell's settings."""
     from sandbox.evolution.evolve import evolve_config as build
 
-    run_keys = ("method", "generations", "steps", *SIM_SETTINGS)
+    run_keys = ("method", "generations", "steps", "objective", *SIM_SETTINGS)
     method = cell.settings.get("method", DEFAULTS["method"])
     sim_changes = {k: v for k, v in cell.settings.items() if k in SIM_SETTINGS}
     try:
         return build(method, {k: v for k, v in cell.settings.items() if k not in run_keys},
                      generations=cell.settings.get("generations", DEFAULTS["generations"]), seed=cell.seed,
                      steps=cell.settings.get("steps", DEFAULTS["steps"]), threads=threads,
-                     sim=SimConfig().replace(**sim_changes), where=f"cell {cell.name}")
+                     sim=SimConfig().replace(**sim_changes), where=f"cell {cell.name}",
+                     objective=cell.settings.get("objective", DEFAULTS["objective"]))
     except TypeError as exc:  # e.g. comparing a number with a string the coercion let through
         raise UsageError(f"bad value in cell {cell.name}: {exc}") from None

@@ -4,6 +4,10 @@ heatmap_quality.png, heatmap_spread.png  per population size, the median over se
                                          (mean front distance, m) and of spread (distinct
                                          hidden-unit counts on the final front) over
                                          (crossover, mutation)
+heatmap_walkers.png                      per population size, the share of runs whose farthest
+                                         member still moves over steps 4000-5000 of a 5000-step
+                                         re-simulation (`sandbox.sim.motion`); runs without that
+                                         measurement (older cells) are left out and counted
 quality_vs_spread.png                    every run, coloured by mutation rate
 report.md                                the same medians as tables, the claim-2 and claim-3 tests
                                          (`sandbox.studies.sweep.claims`) and one verdict line per claim
@@ -21,7 +25,9 @@ from sandbox.files import read_json, save_figure, write_text
 from sandbox.studies.sweep import claims
 
 FIGURES = ("heatmap_quality.png", "heatmap_spread.png", "quality_vs_spread.png")
-LABELS = {"quality": "median quality [m]", "spread": "median spread [hidden-unit counts]"}
+WALKER_FIGURE = "heatmap_walkers.png"  # only when some run's sustained motion was measured
+LABELS = {"quality": "median quality [m]", "spread": "median spread [hidden-unit counts]",
+          "walkers": "share of runs with a sustained walker"}
 
 
 def load_table(out_dir):
@@ -37,9 +43,24 @@ def populations(df) -> list[tuple[int, int]]:
 
 
 def median_grid(df, value: str, population: int, generations: int):
-    """Median of `value` over seeds: a DataFrame indexed by crossover, columns mutation (NaN: no run)."""
+    """Median of `value` over seeds: a DataFrame indexed by crossover, columns mutation (NaN: no run);
+    for "walkers", the share of measured runs whose best member still moves."""
     part = df[(df["population"] == population) & (df["generations"] == generations)]
+    if value == "walkers":
+        part = part.assign(walkers=walker_flags(part)).dropna(subset=["walkers"])
+        return part.pivot_table(index="crossover", columns="mutation", values="walkers", aggfunc="mean",
+                                dropna=False).reindex(index=sorted(set(df["crossover"])),
+                                                      columns=sorted(set(df["mutation"])))
     return part.pivot_table(index="crossover", columns="mutation", values=value, aggfunc="median")
+
+
+def walker_flags(df):
+    """1.0 / 0.0 per run for whether its best member still moves; NaN where not measured (or no column)."""
+    import pandas as pd
+
+    if "best_still_moving" not in df:
+        return pd.Series(np.nan, index=df.index)
+    return pd.to_numeric(df["best_still_moving"], errors="coerce")
 
 
 def heatmap_figure(df, value: str):
@@ -49,6 +70,8 @@ def heatmap_figure(df, value: str):
     grids = [median_grid(df, value, p, g) for p, g in pops]
     low = min(np.nanmin(g.to_numpy(np.float64)) for g in grids)  # one colour scale: panels compare
     high = max(np.nanmax(g.to_numpy(np.float64)) for g in grids)
+    if value == "walkers":  # a share: the full scale, so 0 everywhere reads as 0
+        low, high = 0.0, 1.0
     fig = matplotlib.figure.Figure(figsize=(4.6 * len(pops), 4.0), layout="constrained")
     axes = fig.subplots(1, len(pops), squeeze=False)[0]
     for ax, (population, generations), grid in zip(axes, pops, grids):
@@ -56,7 +79,7 @@ def heatmap_figure(df, value: str):
         for (i, j), v in np.ndenumerate(grid.to_numpy(np.float64)):
             if math.isfinite(v):
                 light = high > low and (v - low) / (high - low) > 0.6  # viridis is light at the top
-                ax.text(j, i, f"{v:.2f}" if value == "quality" else f"{v:g}", ha="center", va="center",
+                ax.text(j, i, f"{v:.2f}" if value in ("quality", "walkers") else f"{v:g}", ha="center", va="center",
                         color="black" if light else "white", fontsize=8)
         ax.set_xticks(range(grid.shape[1]), [f"{m:g}" for m in grid.columns])
         ax.set_yticks(range(grid.shape[0]), [f"{c:g}" for c in grid.index])
@@ -99,6 +122,26 @@ def _p(value: float) -> str:
     return "n/a" if not math.isfinite(value) else f"{value:.3g}"
 
 
+def walker_lines(df) -> list[str]:
+    """The sustained-walker tables, or one line saying no run was measured."""
+    from sandbox.sim.motion import STILL_MOVING_M
+
+    flags = walker_flags(df)
+    measured = int(flags.notna().sum())
+    head = (f"A sustained walker: the run's farthest member, re-simulated for 5000 steps, moves its torso more "
+            f"than {STILL_MOVING_M} m over steps 4000-5000 (`sandbox.sim.motion`).")
+    if measured == 0:
+        return ["## Sustained walkers", "", head + f" Not measured in any of the {len(df)} runs (cells written "
+                "before the measurement existed).", ""]
+    lines = ["## Sustained walkers", "", head + f" {int(flags.sum())} of {measured} measured runs have one" +
+             (f"; {len(df) - measured} runs were not measured (older cells) and are left out." if measured < len(df)
+              else "."), ""]
+    for population, generations in populations(df):
+        lines += [f"### Share of runs with a sustained walker, population {population}, {generations} generations",
+                  "", markdown_grid(median_grid(df, "walkers", population, generations), 2), ""]
+    return lines
+
+
 def report_markdown(df, total_cells: int | None, failures: int) -> str:
     c2, c3 = claims.claim_2(df), claims.claim_3(df)
     t2 = c2["test"]
@@ -110,7 +153,9 @@ def report_markdown(df, total_cells: int | None, failures: int) -> str:
         for value, digits in (("quality", 3), ("spread", 1)):
             lines += [f"## Median {value}, population {population}, {generations} generations", "",
                       markdown_grid(median_grid(df, value, population, generations), digits), ""]
+    lines += walker_lines(df)
     lines += ["![median quality](heatmap_quality.png)", "![median spread](heatmap_spread.png)",
+              *(["![sustained walkers](heatmap_walkers.png)"] if walker_flags(df).notna().any() else []),
               "![quality against spread](quality_vs_spread.png)", "",
               "## Claim 2: population 20 against 30", "",
               f"Two-sided Wilcoxon signed-rank on quality, {t2['n']} pairs (same other settings and seed): "
@@ -140,6 +185,8 @@ def write_report(out_dir) -> pathlib.Path:
     if len(df):
         for value, name in (("quality", FIGURES[0]), ("spread", FIGURES[1])):
             save_figure(heatmap_figure(df, value), out_dir / name)
+        if walker_flags(df).notna().any():
+            save_figure(heatmap_figure(df, "walkers"), out_dir / WALKER_FIGURE)
         save_figure(scatter_figure(df), out_dir / FIGURES[2])
         text = report_markdown(df, total, failures)
     else:
