@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 
 from sandbox.errors import UsageError
-from sandbox.options import add_threads_argument
+from sandbox.options import add_objective_argument, add_threads_argument
 
 
 def add_arguments(parser) -> None:
@@ -29,6 +29,10 @@ def add_arguments(parser) -> None:
                         help=f"cost of a differentiated step in forward steps (default {d.grad_cost}, as sandbox "
                              "bench --grad measured it); measure: measure it once for DIR (only if a method uses "
                              "gradients)")
+    add_objective_argument(parser)
+    parser.add_argument("--no-motion", action="store_true",
+                        help="skip re-simulating each run's farthest controller for 5000 steps (whether it still "
+                             "moves over steps 4000-5000; under 2 %% of a paper-setting run)")
     add_threads_argument(parser, 1, each=" per cell")
     where = parser.add_argument_group("where the cells run (sandbox.studies.sweep.engines, as for sandbox sweep)")
     where.add_argument("--engine", choices=("serial", "local", "ray"), default="serial",
@@ -56,7 +60,8 @@ def config_from_args(args):
         raise UsageError(f"--{unused[0].replace('_', '-')} is a setting of none of the methods compared "
                          f"({', '.join(methods)})")
     return compare_config(methods, seeds=args.seeds, budget=args.budget, steps=args.steps,
-                          grad_cost=_grad_cost(args.grad_cost), **given)
+                          grad_cost=_grad_cost(args.grad_cost), objective=args.objective,
+                          motion=not args.no_motion, **given)
 
 
 def _grad_cost(text: str | None) -> float | None:

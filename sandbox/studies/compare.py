@@ -10,7 +10,10 @@ plain forward one: `sandbox.grad.timing.GRAD_COST` as `sandbox bench --grad` mea
 grad_cost None, measured once per DIR; recorded either way). Each method takes its own settings
 (`method_settings`: its `Config`, defaults where not given). Its
 final controllers are then re-scored in the same unsmoothed `steps`-step forward simulation (this
-scoring is not charged to the budget: every method gets it alike).
+scoring is not charged to the budget: every method gets it alike). The farthest of them is then
+re-simulated for 5000 steps (`sandbox.sim.motion`, not charged either; `motion=False` skips it):
+its 5000-step distance and whether it still moves over steps 4000-5000. `objective` (a spec of
+`sandbox.sim.objectives`) is what evolution scores; the re-scoring is always the paper's distance.
 
 DIR/settings.json           the CompareConfig, each method's settings, grad_cost and versions; a
                             re-run must match it (it may add methods)
@@ -61,6 +64,8 @@ class CompareConfig:
     sim: SimConfig = SimConfig()
     # method -> its Config (sandbox.evolution.methods.settings); a method not named takes its defaults
     method_settings: dict = dataclasses.field(default_factory=dict)
+    objective: str = "distance"  # what evolution scores: NAME or NAME:N of sandbox.sim.objectives
+    motion: bool = True  # re-simulate each cell's farthest controller for 5000 steps
 
     def __post_init__(self):
         if not self.methods:
@@ -80,6 +85,9 @@ class CompareConfig:
         if not 1 <= self.steps <= MAX_STEPS:
             raise UsageError(f"steps must be in [1, {MAX_STEPS}], not {self.steps}")
         CreatureStepBudget(self.budget, 1.0 if self.grad_cost is None else self.grad_cost)  # checks both
+        from sandbox.sim.objectives import Objective
+
+        Objective.parse(self.objective).check(self.steps)
 
     @property
     def uses_gradients(self) -> bool:
@@ -88,13 +96,16 @@ class CompareConfig:
     def to_dict(self) -> dict:
         return {"methods": list(self.methods), "seeds": self.seeds, "budget": self.budget, "steps": self.steps,
                 "grad_cost": self.grad_cost, "sim": self.sim.to_dict(),
-                "method_settings": {m: config_dict(c) for m, c in self.method_settings.items()}}
+                "method_settings": {m: config_dict(c) for m, c in self.method_settings.items()},
+                # only when not the defaults, so a comparison directory of earlier versions still resumes
+                **({"objective": self.objective} if self.objective != "distance" else {}),
+                **({} if self.motion else {"motion": False})}
 
     def result_settings(self) -> dict:
         """The settings a cell's result depends on, but its method's (not which methods or how many seeds)."""
         data = self.to_dict()
-        for key in ("methods", "seeds", "grad_cost", "method_settings"):
-            data.pop(key)
+        for key in ("methods", "seeds", "grad_cost", "method_settings", "motion"):
+            data.pop(key, None)  # motion only adds figures; a re-run may switch it
         return data
 
 
@@ -118,12 +129,15 @@ def measure_grad_cost(sim: SimConfig, steps: int) -> dict:
 
 def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_cost: float, threads: int = 1) -> dict:
     """One method and seed: run under the budget, re-score the final controllers, summarize."""
+    from sandbox.evolution.driver import evaluator_for
+    from sandbox.sim.objectives import Objective
     from sandbox.sim.rollout import evaluate_genomes
 
     start = time.perf_counter()
     method = method_class(method_name).build(config.method_settings[method_name], seed)
     budget = CreatureStepBudget(config.budget, grad_cost)
-    final = drive(method, Evaluator(steps=config.steps, sim=config.sim, threads=threads), budget, seed)
+    evaluator = evaluator_for(config.steps, config.sim, threads, Objective.parse(config.objective))
+    final = drive(method, evaluator, budget, seed)
     wall = time.perf_counter() - start
     X = method.controllers(final.method_state)
     ordinary = config.sim.replace(contact_smoothing=0.0)
@@ -151,7 +165,16 @@ def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_co
         "forward_steps": final.spent.forward_steps, "differentiated_steps": final.spent.differentiated_steps,
         "wall_seconds": wall,
         "history": [{k: h[k] for k in HISTORY_FIELDS} for h in history],
+        **(_best_motion(X, distance, ordinary, threads) if config.motion else {}),
     }
+
+
+def _best_motion(X, distance: np.ndarray, sim: SimConfig, threads: int) -> dict:
+    """The farthest controller's 5000-step re-simulation: best_distance_5000, best_last_fifth, best_still_moving."""
+    from sandbox.sim.motion import measure_motion
+
+    figures = measure_motion(X[np.array([int(np.argmax(distance))])], sim, threads).member(0)
+    return {f"best_{k}": figures[k] for k in ("distance_5000", "last_fifth", "still_moving")}
 
 
 def _settings(config: CompareConfig, out: pathlib.Path, saved: dict | None) -> dict:
@@ -290,9 +313,22 @@ def summarize_cells(cells: list[dict], config: CompareConfig, settings: dict) ->
         "summary": table, "mann_whitney_vs_pde": tests,
         "hypervolume_vs_budget": {m: budget_curve(g, grid) for m, g in by_method.items()},
         "cells": [{k: c.get(k) for k in ("method", "seed", "hypervolume", "best_distance", "front_spread",
-                                         "simulations", "wall_seconds", "generations", "tuned", "improved", "non_finite", "front")}
+                                         "simulations", "wall_seconds", "generations", "tuned", "improved", "non_finite", "front",
+                                         *MOTION_FIELDS)}
                   for c in cells],
+        "walkers": {m: walkers(g) for m, g in by_method.items()},
     }
+
+
+MOTION_FIELDS = ("best_distance_5000", "best_last_fifth", "best_still_moving")
+
+
+def walkers(cells: list[dict]) -> dict:
+    """How many of a method's runs ended with a sustained walker, over those measured."""
+    measured = [c for c in cells if c.get("best_still_moving") is not None]
+    long = [c["best_distance_5000"] for c in measured]
+    return {"still_moving": sum(bool(c["best_still_moving"]) for c in measured), "measured": len(measured),
+            "runs": len(cells), "median_distance_5000": float(np.median(long)) if long else None}
 
 
 def compare_markdown(summary: dict) -> str:
@@ -304,6 +340,7 @@ def compare_markdown(summary: dict) -> str:
         row = summary["summary"][m]
         cells = [f"{row[k]['median']:.3g} [{row[k]['q1']:.3g}, {row[k]['q3']:.3g}]" for k in METRICS]
         lines.append(f"| {m} | " + " | ".join(cells) + " |")
+    lines += _walker_lines(summary)
     tuned = {m: [c for c in summary["cells"] if c["method"] == m and c["tuned"]] for m in summary["methods"]}
     counts = [f"{m} {sum(c['improved'] for c in g)} of {sum(c['tuned'] for c in g)}"
               for m, g in tuned.items() if g and all(c["improved"] is not None for c in g)]
@@ -322,6 +359,25 @@ def compare_markdown(summary: dict) -> str:
                    if t[k]["p"] is not None else "n/a" for k in TESTED]
             lines.append(f"| {m} | " + " | ".join(fmt) + " |")
     return "\n".join(lines) + "\n"
+
+
+def _walker_lines(summary: dict) -> list[str]:
+    """Which methods produce walkers: the farthest controller of each run re-simulated for 5000 steps."""
+    from sandbox.sim.motion import STILL_MOVING_M
+
+    table = summary.get("walkers") or {}
+    lines = ["", f"Sustained walkers: runs whose farthest controller, re-simulated for 5000 steps, still moves "
+             f"more than {STILL_MOVING_M} m over steps 4000-5000, and that controller's median 5000-step distance:", "",
+             "| method | runs with a walker | median 5000-step distance [m] |", "|---|---|---|"]
+    for m in summary["methods"]:
+        w = table.get(m)
+        if not w or not w["measured"]:
+            lines.append(f"| {m} | not measured | not measured |")
+            continue
+        lines.append(f"| {m} | {w['still_moving']} of {w['measured']}" +
+                     (f" ({w['runs'] - w['measured']} not measured)" if w["measured"] < w["runs"] else "") +
+                     f" | {w['median_distance_5000']:.3g} |")
+    return lines
 
 
 def plot(summary: dict, cells: list[dict], out: pathlib.Path) -> None:
