@@ -140,3 +140,14 @@ def test_the_runs_are_checked_against_the_sweeps_cells_of_the_same_settings_and_
                        {**paper, "mutation": 0.5, "seed": 2, "best_distance": 3.0},  # other settings: not the run
                        {**paper, "seed": 7, "best_distance": 8.0}])  # a seed the runs lack
     assert same_runs_in_sweep(config, runs, df) == {"found": 2, "identical": 1}
+
+
+def test_the_report_says_which_runs_produce_walkers_over_the_typical_runs_whole_front(quick):
+    typical = json.loads((quick / "typical" / "typical.json").read_text())
+    run = json.loads((quick / typical["run"] / "run.json").read_text())
+    assert [m["id"] for m in typical["front_motion"]] == [m["id"] for m in run["front"]]
+    assert all(isinstance(m["still_moving"], bool) and m["distance_5000"] >= 0 for m in typical["front_motion"])
+    report = (quick / "REPORT.md").read_text()
+    moving = sum(m["still_moving"] for m in typical["front_motion"])
+    assert f"| the typical run's final front | {moving} of {len(run['front'])} |" in report
+    assert "| each paper-setting seed's best member | " in report and "| each sweep run's best member | " in report

@@ -172,6 +172,30 @@ def _same_runs(same: dict) -> str:
             f"gave the same best distance to the last bit.")
 
 
+def walker_lines(data: dict) -> list[str]:
+    """Which runs produce walkers, not only distance at the episode's end (`sandbox.sim.motion`)."""
+    from sandbox.sim.motion import STILL_MOVING_M
+
+    walkers = data.get("walkers") or {}
+    rows = (("the typical run's final front", "typical_front"), ("each paper-setting seed's best member", "seeds"),
+            ("each sweep run's best member", "sweep"))
+    lines = ["### Sustained walkers", "",
+             f"Re-simulated for 5000 steps; still moving: the torso moves more than {STILL_MOVING_M} m over steps "
+             "4000-5000 (`sandbox.sim.motion`).", "", "| controllers | still moving |", "|---|---|"]
+    for label, key in rows:
+        moving, measured, of = walkers.get(key, (0, 0, 0))
+        text = "not measured" if measured == 0 else f"{moving} of {measured}" + (
+            f" ({of - measured} not measured)" if measured < of else "")
+        lines.append(f"| {label} | {text} |")
+    front = (data.get("typical") or {}).get("front_motion")
+    if front:
+        lines += ["", "| typical run's member | distance in the run [m] | 5000-step distance [m] | "
+                  "steps 4000-5000 [m] | still moving |", "|---:|---:|---:|---:|---|"]
+        lines += [f"| {m['hidden_units']} hidden units | {m['distance']:.2f} | {m['distance_5000']:.2f} | "
+                  f"{m['last_fifth']:.3f} | {'yes' if m['still_moving'] else 'no'} |" for m in front]
+    return lines
+
+
 def report_markdown(data: dict, results: dict, runs: dict, subjects: dict) -> str:
     made, config = data["made"], data["config"]
     typical = data["typical"]
@@ -191,7 +215,7 @@ def report_markdown(data: dict, results: dict, runs: dict, subjects: dict) -> st
              f"{config['pde']['population']}, {config['pde']['generations']} generations, crossover "
              f"{config['pde']['crossover']}, mutation {config['pde']['mutation']}, {config['steps']}-step episodes; "
              f"every analysis over {config['long_steps']} steps", "",
-             "## Verdicts", "", *verdict_table(results), "",
+             "## Verdicts", "", *verdict_table(results), "", *walker_lines(data), "",
              "## How the words are measured", "",
              "Thresholds chosen before any typical-run number was seen (the champion's robustness table in "
              "docs/analyses.md was known), as named constants in `sandbox/studies/paper/claims.py` and "

@@ -72,12 +72,28 @@ def write_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, sweep_sour
     del made["start"]
     sweep_source = {**sweep_source, "same_runs": same_runs_in_sweep(config, runs, sweep_df)}
     data = {"made": made, "config": config.to_dict(), "sweep": sweep_source, "typical": typical_info,
+            "walkers": walkers(typical_info, runs, sweep_df),
             "members": [_strip(m) for m in members], "champion": _strip(champion[0]),
             "worlds": worlds, "claims": {s: {str(k): v for k, v in r.items()} for s, r in results.items()},
             "versions": versions()}
     write_json(out_dir / "paper.json", _jsonable(data))
     write_text(out_dir / "REPORT.md", report_markdown(data, results, runs, SUBJECTS))
     return data
+
+
+def walkers(typical_info: dict, runs: dict, df) -> dict:
+    """Who still moves over steps 4000-5000 of a 5000-step re-simulation (`sandbox.sim.motion`): the
+    typical run's front, each paper-setting seed's best member, the sweep's runs' best members; each
+    (still moving, measured, of), with measured 0 where older directories lack the measurement."""
+    from sandbox.studies.sweep.report import walker_flags
+
+    front = typical_info.get("front_motion") or []
+    bests = [max(r["front"], key=lambda m: m["distance"]) for r in runs.values()]
+    bests = [m for m in bests if "still_moving" in m]
+    flags = walker_flags(df).dropna() if len(df) else []
+    return {"typical_front": [int(sum(m["still_moving"] for m in front)), len(front), len(front)],
+            "seeds": [int(sum(m["still_moving"] for m in bests)), len(bests), len(runs)],
+            "sweep": [int(sum(flags)), len(flags), len(df)]}
 
 
 def same_runs_in_sweep(config, runs: dict, df) -> dict:

@@ -4,8 +4,10 @@ DIR/sweep/                 the parameter study (`sandbox.studies.sweep`, resumab
                            an existing sweep directory is given
 DIR/seeds/                 `seeds` runs at the paper's settings, a sweep of one cell per seed
 DIR/typical/               the typical run's front members, one per size, simulated `long_steps`:
-                           typical.json (the rule, every seed's best distance, the members) and
-                           records.npz (torso paths, joint angles, touch sensors)
+                           typical.json (the rule, every seed's best distance, the members, and
+                           `front_motion`: every front member's 5000-step re-simulation,
+                           `sandbox.sim.motion`) and records.npz (torso paths, joint angles, touch
+                           sensors)
 DIR/champion/              the same for the shipped champion
 DIR/robustness/<subject>/  the robustness study of the typical run's best member and of the
                            champion: robustness.json (rows, worlds) and paths.npz (torso paths)
@@ -142,6 +144,7 @@ def typical_stage(config, out_dir: pathlib.Path, runs: dict[int, dict], threads:
     members = one_per_size(runs[seed]["front"])
     genomes = Genomes.concatenate([load_genome(run_dir(out_dir, seed) / m["genome"]) for m in members])
     records = simulate(genomes, config.long_steps, threads)
+    front_motion = _front_motion(out_dir, seed, runs[seed]["front"], threads)
     with atomic_dir(stage) as tmp:
         _save_records(tmp / "records.npz", records)
         write_json(tmp / "typical.json", {
@@ -151,8 +154,19 @@ def typical_stage(config, out_dir: pathlib.Path, runs: dict[int, dict], threads:
             "best_distances": {str(s): runs[s]["history"][-1]["best_distance"] for s in sorted(runs)},
             "members": [{**m, f"distance_{config.long_steps}": float(d), "valid": bool(v)}
                         for m, d, v in zip(members, records["distance"], records["valid"])],
-            "steps": config.long_steps, "seconds": time.perf_counter() - start})
+            "steps": config.long_steps, "front_motion": front_motion, "seconds": time.perf_counter() - start})
     return stage
+
+
+def _front_motion(out_dir: pathlib.Path, seed: int, front: list[dict], threads: int) -> list[dict]:
+    """Every front member of the typical run, re-simulated for 5000 steps: is it still moving?"""
+    from sandbox.genome import Genomes, load_genome
+    from sandbox.sim.motion import measure_motion
+
+    genomes = Genomes.concatenate([load_genome(run_dir(out_dir, seed) / m["genome"]) for m in front])
+    motion = measure_motion(genomes, threads=threads)
+    return [{"id": m["id"], "hidden_units": m["hidden_units"], "distance": m["distance"], **motion.member(k)}
+            for k, m in enumerate(front)]
 
 
 def champion_stage(config, out_dir: pathlib.Path, threads: int) -> pathlib.Path:
@@ -172,6 +186,17 @@ def champion_stage(config, out_dir: pathlib.Path, threads: int) -> pathlib.Path:
             "hidden_units": int(genome.hidden_units[0]), f"distance_{config.long_steps}": float(records["distance"][0]),
             "steps": config.long_steps, "seconds": time.perf_counter() - start})
     return stage
+
+
+def _front_motion(out_dir: pathlib.Path, seed: int, front: list[dict], threads: int) -> list[dict]:
+    """Every front member of the typical run, re-simulated for 5000 steps: is it still moving?"""
+    from sandbox.genome import Genomes, load_genome
+    from sandbox.sim.motion import measure_motion
+
+    genomes = Genomes.concatenate([load_genome(run_dir(out_dir, seed) / m["genome"]) for m in front])
+    motion = measure_motion(genomes, threads=threads)
+    return [{"id": m["id"], "hidden_units": m["hidden_units"], "distance": m["distance"], **motion.member(k)}
+            for k, m in enumerate(front)]
 
 
 def robustness_stage(subject: str, genome_path, config, out_dir: pathlib.Path, threads: int,
