@@ -146,17 +146,16 @@ def test_long_episode_is_costed_at_its_own_length():
 def test_a_bad_objective_is_a_one_line_error_and_nothing_is_written(tmp_path, capsys, command):
     from sandbox.cli import main
 
-    with pytest.raises(SystemExit) as exit_info:
-        main([*command, "--objective", "walking", "--out", str(tmp_path / "out")])
-    assert exit_info.value.code == 2
-    assert "unknown objective 'walking'" in capsys.readouterr().err
+    assert main([*command, "--objective", "walking", "--out", str(tmp_path / "out")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("sandbox: error: ") and "unknown objective 'walking'" in err[0]
     assert not (tmp_path / "out").exists()
 
 
 def test_compare_records_the_objective_and_each_cells_walker(tmp_path):
     from sandbox.studies.compare import compare, compare_config
 
-    config = compare_config(("pde",), seeds=1, budget=400, steps=20, objective="weighted_windows:4")
+    config = compare_config(("pde",), seeds=1, budget=1200, steps=20, objective="weighted_windows:4")
     summary = compare(config, tmp_path / "cmp")
     cell = json.loads((tmp_path / "cmp" / "cells" / "pde-0.json").read_text())
     assert {"best_distance_5000", "best_last_fifth", "best_still_moving"} <= set(cell)
