@@ -41,7 +41,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     paper.add_argument("--motion", choices=("front", "best", "none"), default="front",
                        help="re-simulate every final front member (front, the default), the farthest (best) or none "
                             "for 5000 steps and record its 5000-step distance and whether it still moves over steps "
-                            "4000-5000 (about a third of a paper-setting run for the whole front)")
+                            "4000-5000 (about 2 %% of a paper-setting run per member)")
     add_method_arguments(parser, METHODS.values())  # pde's are the paper's settings and its ambiguous choices
     add_sim_arguments(parser)
     add_threads_argument(parser, run.threads)
