@@ -347,17 +347,19 @@ def evolution_figure(run: dict):
     front, history = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
     members = sorted(run["front"], key=lambda m: m["hidden_units"])
     front.step([m["hidden_units"] for m in members], [m["distance"] for m in members], "-", where="post")
+    measured = any("still_moving" in m for m in members)
     for moving, face, label in ((True, "C0", "still moving at steps 4000-5000"), (False, "white", "stopped"),
-                                (None, "C0", None)):
+                                (None, "C0" if not measured else "lightgray", "not measured" if measured else None)):
         shown = [m for m in members if m.get("still_moving") is moving]
         if shown:
             front.plot([m["hidden_units"] for m in shown], [m["distance"] for m in shown], "o", color="C0",
                        markerfacecolor=face, label=label)
-    if any("still_moving" in m for m in members):
+    if measured:
         front.legend(fontsize="small")
     scored = run["config"].get("objective", "distance")
     front.set(xlabel="active hidden units", ylabel=f"{scored} in {run['config']['steps']} steps [m]",
-              title=f"final front ({len(members)} members)")
+              title=f"final front ({len(members)} members" + (
+                  f", {sum(bool(m.get('still_moving')) for m in members)} still moving)" if measured else ")"))
     front.xaxis.set_major_locator(MaxNLocator(integer=True))  # hidden units are counts
     history.plot([h["generation"] for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")
     history.set(xlabel="generation", ylabel="best distance [m]", title="best distance")
