@@ -162,3 +162,17 @@ def test_compare_records_the_objective_and_each_cells_walker(tmp_path):
     assert summary["settings"]["config"]["objective"] == "weighted_windows:4"
     assert summary["walkers"]["pde"]["measured"] == 1
     assert "| pde | " in (tmp_path / "cmp" / "compare.md").read_text().split("Sustained walkers", 1)[1]
+
+
+def test_the_paper_walker_counts_mark_older_directories_as_not_measured():
+    """A paper report over a sweep and runs written before the measurement: counts of 0 measured."""
+    import pandas as pd
+
+    from sandbox.studies.paper import markdown
+    from sandbox.studies.paper.report import walkers
+
+    old_runs = {0: {"front": [{"distance": 1.0, "hidden_units": 2}]}}
+    counts = walkers({}, old_runs, pd.DataFrame({"quality": [1.0, 2.0]}))
+    assert counts == {"typical_front": [0, 0, 0], "seeds": [0, 1, 1], "sweep": [0, 0, 2]}
+    text = "\n".join(markdown.walker_lines({"walkers": counts, "typical": {}}))
+    assert text.count("not measured") == 3
