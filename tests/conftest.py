@@ -5,6 +5,9 @@
 
 from __future__ import annotations
 
+import os
+import tempfile
+
 FAST = "not slow and not browser and not root and not wheel"
 
 
@@ -14,6 +17,9 @@ def pytest_addoption(parser):
 
 
 def pytest_configure(config):
+    # checkpoints are signed with a per-user key (sandbox.checkpoint); the tests, and the commands
+    # they start, use one of their own rather than create one in the user's home
+    os.environ["SANDBOX_CHECKPOINT_KEY"] = os.path.join(tempfile.mkdtemp(prefix="sandbox-tests-"), "checkpoint.key")
     if config.getoption("fast"):
         given = config.option.markexpr
         config.option.markexpr = f"({given}) and {FAST}" if given else FAST

@@ -108,18 +108,35 @@ def test_same_seed_same_run_apart_from_wall_clock(tmp_path):
     assert other["front"] != a.run["front"]
 
 
-def test_interrupted_run_leaves_no_directory_and_the_same_command_resumes_it(tmp_path):
+class TickingClock:
+    """time.perf_counter that advances one second per reading, so wall times are exact."""
+
+    def __init__(self):
+        self.now = 1000.0
+
+    def perf_counter(self):
+        self.now += 1.0
+        return self.now
+
+
+def test_interrupted_run_leaves_no_directory_and_the_same_command_resumes_it(tmp_path, monkeypatch):
+    """The resumed files equal the uninterrupted run's byte for byte, wall_seconds included: with a
+    clock that ticks once per generation, a resumed run counts its earlier invocation's time."""
+    from sandbox.evolution import driver
+
+    monkeypatch.setattr(driver, "time", TickingClock())
     with pytest.raises(KeyboardInterrupt):
         evolve(TINY, FakeEvaluator(interrupt_at=3), out_dir=tmp_path / "run")
     assert [p.name for p in tmp_path.iterdir()] == [".run.partial"]  # no DIR, only its checkpointed build
     evaluator = FakeEvaluator()
+    monkeypatch.setattr(driver, "time", TickingClock())
     resumed = evolve(TINY, evaluator, out_dir=tmp_path / "run")
     assert evaluator.calls == TINY.generations - 2  # the two checkpointed generations are not redone
+    monkeypatch.setattr(driver, "time", TickingClock())
     whole = evolve(TINY, FakeEvaluator(), out_dir=tmp_path / "whole")
+    assert whole.run["wall_seconds"] == TINY.generations  # one tick per generation
     for name in ("evaluations.csv", "run.json"):
-        a, b = ((d / name).read_text() for d in (resumed.out_dir, whole.out_dir))
-        strip = lambda text: [line for line in text.splitlines() if "wall_seconds" not in line]
-        assert strip(a) == strip(b)
+        assert (resumed.out_dir / name).read_bytes() == (whole.out_dir / name).read_bytes()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run", "whole"]
 
 

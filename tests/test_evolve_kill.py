@@ -2,13 +2,14 @@
 uninterrupted run (apart from wall times), and a second process on the same DIR is refused."""
 
 import os
-import pickle
 import signal
 import subprocess
 import sys
 import time
 
 import pytest
+
+from sandbox import checkpoint
 
 pytestmark = pytest.mark.slow
 
@@ -32,10 +33,10 @@ def test_a_killed_run_resumes_to_the_uninterrupted_files(tmp_path):
     deadline = time.monotonic() + 300
     generation = 0
     while time.monotonic() < deadline and proc.poll() is None:
-        checkpoint = partial / "checkpoint.pkl"
-        if checkpoint.exists():
+        path = partial / "checkpoint.pkl"
+        if path.exists():
             try:
-                generation = pickle.loads(checkpoint.read_bytes())["run"].generation
+                generation = checkpoint.loads(path.read_bytes(), path, "")["run"].generation
             except Exception:  # replaced while we read it: try again
                 generation = 0
             if generation >= 5:

@@ -16,7 +16,8 @@ DIR/front.png       the final front and the best distance over generations
 
 Nothing is lost to an interruption. DIR is built in a hidden sibling, `.DIR.partial`, locked
 while a process works on it (a second command on the same DIR fails at once, naming the holder),
-with a checkpoint after every generation (the whole run state, random generator included). Run
+with a checkpoint after every generation (the whole run state, random generator included; signed,
+so that a planted or damaged one is refused unread: `sandbox.checkpoint`). Run
 the same command again after Ctrl-C or kill -9 and it continues from the last checkpoint to the
 same files, byte for byte apart from `wall_seconds`; when complete, the sibling is renamed to DIR.
 The simulator is imported only when no evaluator is given, so tests can drive a fake one.
@@ -39,12 +40,11 @@ import dataclasses
 import io as text_io
 import os
 import pathlib
-import pickle
 from collections.abc import Callable
 
 import numpy as np
 
-from sandbox import files
+from sandbox import checkpoint as signed, files
 from sandbox.evolution import pde
 from sandbox.evolution.driver import Evaluator, RunState, run as drive
 from sandbox.errors import UsageError
@@ -147,6 +147,7 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
         return _evolve(config, method, evaluator, run_config, progress, None, None)
     out_dir = pathlib.Path(out_dir)
     files.check_output_dir(out_dir)  # before the run, not after minutes of simulation
+    signed.key()  # and the checkpoint key: created now, or refused before any work
     partial = partial_dir(out_dir)
     # the partial build is evolve's own: without a checkpoint, what it holds was left by a kill
     # during the final write (scratch), and is removed
@@ -188,7 +189,7 @@ def _evolve(config, method, evaluator, run_config, progress, partial, resume) ->
                       **({} if survivors is None else {"survivors": int(survivors.survived.sum())})})
 
     def checkpoint(state: RunState):
-        files.write_bytes(partial / CHECKPOINT, pickle.dumps({"config": run_config, "run": state}))
+        files.write_bytes(partial / CHECKPOINT, signed.dumps({"config": run_config, "run": state}))
 
     final = drive(method, evaluator, MaxGenerations(config.pde.generations), config.pde.seed,
                   progress=report, checkpoint=checkpoint if partial is not None else None, resume=resume)
@@ -224,10 +225,16 @@ def _run_history(entry: dict) -> dict:
 
 
 def _read_checkpoint(path: pathlib.Path) -> dict:
+    start_over = f"remove {path.parent} to start afresh"
     try:
-        return pickle.loads(path.read_bytes())
-    except Exception as exc:  # a checkpoint is written atomically, so this is someone else's file
-        raise UsageError(f"cannot resume from {path}: {exc}; remove {path.parent} to start afresh") from None
+        data = path.read_bytes()
+    except OSError as exc:
+        raise UsageError(f"cannot read {path}: {exc.strerror}; {start_over}") from None
+    stored = signed.loads(data, path, start_over)
+    if not (isinstance(stored, dict) and set(stored) == {"config", "run"} and isinstance(stored["run"], RunState)
+            and isinstance(stored["config"], dict)):
+        raise UsageError(f"cannot resume from {path}: it holds no run state this version can read; {start_over}")
+    return stored
 
 
 def genome_path(genome_id: int) -> str:
