@@ -74,3 +74,11 @@ def paper_like_quality(p, cr, mr):
 
 def paper_like_spread(cr, mr):
     return 6 if mr == 1.0 else 2
+
+
+def sleep_busy(started_dir):
+    """A long task that first says it has started (a file named by its worker's pid)."""
+    import time
+
+    (pathlib.Path(started_dir) / str(os.getpid())).touch()
+    time.sleep(120)

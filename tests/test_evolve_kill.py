@@ -1,6 +1,7 @@
 """A real `sandbox evolve` killed with SIGKILL mid-way resumes, when run again, to the files of an
 uninterrupted run (apart from wall times), and a second process on the same DIR is refused."""
 
+import json
 import os
 import signal
 import subprocess
@@ -13,7 +14,7 @@ from sandbox import checkpoint
 
 pytestmark = pytest.mark.slow
 
-ARGS = ["evolve", "--population", "6", "--generations", "40", "--steps", "60", "--seed", "5"]
+ARGS = ["evolve", "--population", "6", "--generations", "150", "--steps", "60", "--seed", "5"]
 
 
 def sandbox(*argv, **kwargs):
@@ -41,17 +42,19 @@ def test_a_killed_run_resumes_to_the_uninterrupted_files(tmp_path):
                 generation = 0
             if generation >= 5:
                 break
-        time.sleep(0.05)
+        time.sleep(0.01)
     assert proc.poll() is None, "the run finished before it could be killed; make it longer"
     busy = sandbox(*ARGS, "--out", str(out))  # while the first one holds the lock
     assert busy.returncode == 2 and f"in use by process {proc.pid}" in busy.stderr
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
     assert not out.exists() and (partial / "checkpoint.pkl").exists()
+    earlier = checkpoint.loads((partial / "checkpoint.pkl").read_bytes(), partial, "")["run"].wall_seconds
     resumed = sandbox(*ARGS, "--out", str(out))
     assert resumed.returncode == 0, resumed.stderr
     whole = sandbox(*ARGS, "--out", str(tmp_path / "whole"))
     assert whole.returncode == 0, whole.stderr
     assert without_wall(out / "run.json") == without_wall(tmp_path / "whole" / "run.json")
+    assert json.loads((out / "run.json").read_text())["wall_seconds"] > earlier  # the killed part counts
     assert (out / "evaluations.csv").read_bytes() == (tmp_path / "whole" / "evaluations.csv").read_bytes()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run", "whole"]  # no partial, no temporary left

@@ -63,3 +63,30 @@ def test_engine_options_are_checked():
                 dict(name="local", address="auto")):
         with pytest.raises(UsageError):
             make_engine(**bad)
+
+
+@pytest.mark.slow
+def test_ctrl_c_stops_four_busy_workers_at_once(tmp_path):
+    """Every worker is stopped at once with one shared deadline, not one 5 s join after another:
+    the bound is 2 s whatever the worker count (asserted at 4 s, for a loaded machine)."""
+    import signal
+    import threading
+    import time
+
+    engine, stopped = LocalEngine(workers=4), {}
+
+    def interrupt_when_all_are_busy():
+        while len(list(tmp_path.iterdir())) < 4:
+            time.sleep(0.05)
+        stopped["at"] = time.monotonic()
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=interrupt_when_all_are_busy, daemon=True).start()
+    with pytest.raises(KeyboardInterrupt):
+        engine.run([Task(str(k), sweep_helpers.sleep_busy, (str(tmp_path),)) for k in range(4)], lambda r: None)
+    seconds = time.monotonic() - stopped["at"]
+    print(f"4 busy workers stopped in {seconds:.2f} s")
+    assert seconds < 4
+    for pid in (int(p.name) for p in tmp_path.iterdir()):
+        with pytest.raises(ProcessLookupError):  # gone, and reaped
+            os.kill(pid, 0)

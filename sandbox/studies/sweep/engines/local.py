@@ -5,7 +5,10 @@ A hand-kept pool rather than `concurrent.futures`: when a worker dies (a crash, 
 ("worker died") and a fresh worker takes its place. Workers are spawned, not forked (the parent's
 threads and any Warp state stay out of them), and live for the whole `run`, so Warp's kernels are
 loaded once per worker. A worker asks the kernel to kill it when the driver dies (Linux
-PR_SET_PDEATHSIG), so a `kill -9` of the command leaves no orphan computing.
+PR_SET_PDEATHSIG), so a `kill -9` of the command leaves no orphan computing. When `run` ends,
+idle workers are asked to exit and busy ones (an interruption, an error) are terminated, all at
+once and then awaited with one shared deadline (`STOP_SECONDS`), so Ctrl-C stops the pool in about
+a second whatever the worker count.
 """
 
 from __future__ import annotations
@@ -15,9 +18,12 @@ import ctypes
 import multiprocessing
 import signal
 import sys
+import time
 from multiprocessing.connection import wait
 
 from sandbox.studies.sweep.engines import Task, TaskResult, execute
+
+STOP_SECONDS = 1.0  # how long the stopped workers get, together, before they are killed
 
 
 def _die_with_parent() -> None:
@@ -55,15 +61,31 @@ class _Worker:
         self.task: Task | None = None
 
     def stop(self) -> None:
+        _stop_all([self])
+
+    def _ask_to_stop(self) -> None:
+        """An idle worker exits when told; a busy one's task is abandoned, so it is terminated."""
+        if self.task is not None:
+            self.process.terminate()
+            return
         try:
             self.conn.send(None)
         except OSError:
             pass
-        self.process.join(timeout=5)
-        if self.process.is_alive():
-            self.process.kill()
-            self.process.join()
-        self.conn.close()
+
+
+def _stop_all(workers: list[_Worker]) -> None:
+    """Stop every worker at once, then wait for them with one deadline; kill what is left."""
+    for worker in workers:
+        worker._ask_to_stop()
+    deadline = time.monotonic() + STOP_SECONDS
+    for worker in workers:
+        worker.process.join(timeout=max(0.0, deadline - time.monotonic()))
+    for worker in workers:
+        if worker.process.is_alive():
+            worker.process.kill()
+            worker.process.join()
+        worker.conn.close()
 
 
 class LocalEngine:
@@ -86,8 +108,7 @@ class LocalEngine:
                         replacement = _assign(_collect(worker, on_result), pending, context)
                         pool[pool.index(worker)] = replacement
         finally:
-            for worker in pool:
-                worker.stop()
+            _stop_all(pool)
 
 
 def _collect(worker: _Worker, on_result) -> _Worker:
