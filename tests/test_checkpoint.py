@@ -22,11 +22,12 @@ def fake_simulator(monkeypatch):
 
 
 @pytest.fixture
-def interrupted(tmp_path, monkeypatch, fake_simulator):
-    """A run of ARGS interrupted in its third generation: its checkpoint's path."""
+def interrupted(tmp_path, monkeypatch, capsys, fake_simulator):
+    """A run of ARGS interrupted (Ctrl-C) in its third generation: its checkpoint's path."""
     monkeypatch.setattr(evolve_module, "simulator_evaluator",
                         lambda config: (FakeEvaluator(interrupt_at=3), {"fake": True}))
     assert cli.main([*ARGS, "--out", str(tmp_path / "run")]) == 130
+    assert capsys.readouterr().err.splitlines()[-1] == "sandbox: interrupted"  # as every command says it
     monkeypatch.setattr(evolve_module, "simulator_evaluator", lambda config: (FakeEvaluator(), {"fake": True}))
     return tmp_path / ".run.partial" / "checkpoint.pkl"
 

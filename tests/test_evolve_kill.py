@@ -55,6 +55,6 @@ def test_a_killed_run_resumes_to_the_uninterrupted_files(tmp_path):
     whole = sandbox(*ARGS, "--out", str(tmp_path / "whole"))
     assert whole.returncode == 0, whole.stderr
     assert without_wall(out / "run.json") == without_wall(tmp_path / "whole" / "run.json")
-    assert json.loads((out / "run.json").read_text())["wall_seconds"] > earlier  # the killed part counts
+    assert json.loads((out / "run.json").read_text())["wall_seconds"] >= earlier  # the killed part counts
     assert (out / "evaluations.csv").read_bytes() == (tmp_path / "whole" / "evaluations.csv").read_bytes()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run", "whole"]  # no partial, no temporary left

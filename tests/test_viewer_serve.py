@@ -1,5 +1,6 @@
-"""`sandbox view --serve`: the printed URL answers with meshcat's page, and after Ctrl-C (SIGINT)
-the command exits cleanly with no server process left behind. Also the view command's input checks.
+"""`sandbox view --serve`: the printed URL answers with meshcat's page, its servers listen on the
+loopback only, and after Ctrl-C (SIGINT) the command says so and exits 130, as every command does,
+with no server process left behind. Also the view command's input checks.
 """
 
 import json
@@ -28,9 +29,13 @@ def test_serve_answers_and_leaves_no_process_after_ctrl_c(tmp_path):
         assert children, "meshcat's server should run as a child process"
         with urllib.request.urlopen(url, timeout=10) as response:
             assert response.status == 200 and "MeshCat.Viewer" in response.read().decode()
+        listening = [c.laddr for p in children for c in p.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN]
+        assert len(listening) >= 2, listening  # the web server and the ZeroMQ socket
+        assert all(address.ip in ("127.0.0.1", "::1") for address in listening), listening
         proc.send_signal(signal.SIGINT)
         rest, err = proc.communicate(timeout=15)
-        assert proc.returncode == 0
+        assert proc.returncode == 130
+        assert err.splitlines()[-2:] == ["stopping the meshcat server", "sandbox: interrupted"], err
         assert (line + rest + err).count("http://") == 1, "the URL is printed once (meshcat's own print is kept)"
     finally:
         if proc.poll() is None:

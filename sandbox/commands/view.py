@@ -1,7 +1,7 @@
 """`sandbox view`: replay a genome in meshcat, as one offline HTML file or on a live server.
 
     sandbox view (GENOME.npz | RUN_DIR [--member K] | TRAJ.npz) [--steps N] [--friction ...]
-                 [--gravity ...] [--mass-scale PART=K ...] [--disable-leg LEG ...] (--html OUT.html | --serve)
+                 [--gravity ...] [--mass-scale PART=K ...] [--disable-leg LEG ...] (--html OUT.html | --serve [--host H])
 
 A genome is re-simulated deterministically under the given options (the frames are those of
 `sandbox rollout --genome GENOME.npz --out` with the same options). RUN_DIR is a `sandbox evolve`
@@ -41,6 +41,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     out = parser.add_mutually_exclusive_group(required=True)
     out.add_argument("--html", metavar="OUT.html", help="write one self-contained page that plays offline")
     out.add_argument("--serve", action="store_true", help="serve the replay on a meshcat server until Ctrl-C")
+    parser.add_argument("--host", default=None,
+                        help="with --serve: the address to listen on (default 127.0.0.1, this machine only; "
+                             "0.0.0.0 for every interface)")
     parser.add_argument("--duration", type=float, default=None, help=argparse.SUPPRESS)  # --serve for N s (tests)
 
 
@@ -133,6 +136,8 @@ def run(args) -> int:
     from sandbox.viewer.scene import creature_views
 
     html = output_file(args.html, "--html", ".html") if args.html is not None else None
+    if args.host is not None and not args.serve:
+        raise UsageError("--host is an option of --serve (an HTML page is a file, served by nothing)")
     source = load_source(args)
     check_page_size(len(source.t) if isinstance(source, Trajectory) else source.steps + 1)
     if html is not None:
@@ -145,7 +150,7 @@ def run(args) -> int:
     if args.serve:
         from sandbox.viewer.serve import serve
 
-        serve(views, duration=args.duration)
+        serve(views, duration=args.duration, host=args.host or "127.0.0.1")
         return 0
     from sandbox.viewer.html import views_html, write_html
 
