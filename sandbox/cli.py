@@ -3,7 +3,8 @@
 Each command module defines `add_arguments(parser)` and `run(args) -> int`. Modules are imported
 only when their command runs, so `sandbox --help` stays fast and heavy imports (warp, torch,
 meshcat) happen at their boundary. Bad input raises `UsageError`, which becomes one line on stderr
-and exit status 2, never a traceback.
+and exit status 2, never a traceback; so does a disk that cannot take a write (`files.NO_ROOM`).
+Ctrl-C is `sandbox: interrupted` and exit status 130, for every command.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import argparse
 import importlib
 import sys
 
-from sandbox.errors import UsageError
+from sandbox.errors import NO_ROOM, UsageError
 
 COMMANDS = {
     "rollout": ("sandbox.commands.rollout", "simulate one creature with a built-in gait or a genome"),
@@ -60,6 +61,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("sandbox: interrupted", file=sys.stderr)
         return 130
+    except OSError as exc:  # a write outside sandbox.files (a lock file, a directory) on a full disk
+        if exc.errno not in NO_ROOM:
+            raise
+        print(f"sandbox: error: cannot write {exc.filename or 'an output'}: {exc.strerror}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

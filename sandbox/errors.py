@@ -1,5 +1,10 @@
 """The one error type that the command line turns into a one-line message and a non-zero exit."""
 
+import errno
+
+# the errors of a disk that cannot take a write, whatever is written: one line, not a traceback
+NO_ROOM = frozenset({errno.ENOSPC, errno.EDQUOT, errno.EFBIG, errno.EROFS, errno.EIO})
+
 
 class UsageError(ValueError):
     """Bad input from the user: an unknown name, a value out of range, an unreadable file."""

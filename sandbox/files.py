@@ -11,6 +11,8 @@ Everything the sandbox writes goes through here, so that
   so a long run never ends in a lost result;
 - two commands never write one directory at once (`DirectoryLock`), and a study's directory is
   new, empty or holds that very study (`study_directory`: create or resume, settings must match);
+- a file that cannot be written for want of room (a full disk, a quota) or on a read-only or
+  failing disk is a one-line UsageError naming it (`NO_ROOM`), the target left as it was;
 - JSON is strict: non-finite floats become null (`to_json`), since strict parsers reject NaN;
 - every result records the same `versions()`, and studies the code's commit (`source_state()`).
 """
@@ -29,9 +31,24 @@ import tempfile
 import typing
 from importlib import metadata
 
-from sandbox.errors import UsageError
+from sandbox.errors import NO_ROOM, UsageError
 
 TEMP_MARK = ".tmp-"  # temporaries are hidden siblings: .NAME.tmp-PID-RANDOM
+
+
+def cannot_write(path, exc: OSError) -> UsageError:
+    return UsageError(f"cannot write {path}: {exc.strerror or exc}; what was there before is kept")
+
+
+@contextlib.contextmanager
+def _no_room_as_usage_error(path):
+    """A write failing for want of room (NO_ROOM) becomes one line naming `path`."""
+    try:
+        yield
+    except OSError as exc:
+        if exc.errno in NO_ROOM:
+            raise cannot_write(path, exc) from None
+        raise
 
 
 def _umask() -> int:
@@ -73,17 +90,18 @@ def remove_orphans(path: pathlib.Path) -> None:
 def atomic_file(path: str | os.PathLike, mode: str = "w"):
     """Open a temporary sibling of `path` for writing; rename it over `path` on success."""
     path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    remove_orphans(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_temp_prefix(path), suffix=path.suffix)
-    try:
-        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as handle:
-            yield handle
-        _ordinary(pathlib.Path(tmp), directory=False)
-        os.replace(tmp, path)
-    except BaseException:  # Ctrl-C included: no temporary left behind
-        pathlib.Path(tmp).unlink(missing_ok=True)
-        raise
+    with _no_room_as_usage_error(path):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        remove_orphans(path)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_temp_prefix(path), suffix=path.suffix)
+        try:
+            with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as handle:
+                yield handle
+            _ordinary(pathlib.Path(tmp), directory=False)
+            os.replace(tmp, path)
+        except BaseException:  # Ctrl-C included: no temporary left behind
+            pathlib.Path(tmp).unlink(missing_ok=True)
+            raise
 
 
 def write_text(path: str | os.PathLike, text: str) -> None:
@@ -138,16 +156,17 @@ def atomic_dir(path: str | os.PathLike):
     """
     path = pathlib.Path(path)
     check_output_dir(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    remove_orphans(path)
-    tmp = pathlib.Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path)))
-    try:
-        _ordinary(tmp, directory=True)
-        yield tmp
-        os.rename(tmp, path)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    with _no_room_as_usage_error(path):  # the body's writes into the temporary (np.savez) included
+        path.parent.mkdir(parents=True, exist_ok=True)
+        remove_orphans(path)
+        tmp = pathlib.Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path)))
+        try:
+            _ordinary(tmp, directory=True)
+            yield tmp
+            os.rename(tmp, path)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
 
 
 def _nearest_existing(path: pathlib.Path) -> pathlib.Path:

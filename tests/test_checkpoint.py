@@ -41,9 +41,10 @@ class Payload:
 
 
 def one_error_line(capsys) -> str:
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1 and err.startswith("sandbox: error: "), err
-    return err
+    """The one line of stderr besides evolve's progress lines: an error, no traceback."""
+    lines = [line for line in capsys.readouterr().err.splitlines() if not line.startswith("evolve ")]
+    assert len(lines) == 1 and lines[0].startswith("sandbox: error: "), lines
+    return lines[0]
 
 
 def test_a_planted_payload_is_refused_and_never_runs(tmp_path, capsys, fake_simulator):
