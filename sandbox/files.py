@@ -133,14 +133,58 @@ def write_json(path: str | os.PathLike, data) -> None:
     write_text(path, to_json(data) + "\n")
 
 
-def read_json(path: str | os.PathLike, what: str = "file"):
-    """Parse a JSON file the sandbox wrote; a missing or corrupt one is a one-line UsageError."""
+NUMBER = (int, float)
+MAYBE_NUMBER = (int, float, type(None))  # a non-finite float is written as null
+
+
+class Items(typing.NamedTuple):
+    """A shape: a JSON array of at least `least` items, each of shape `item`."""
+
+    item: typing.Any
+    least: int = 0
+
+
+def shape_problem(value, shape, where: str = "") -> str | None:
+    """What in `value` does not have `shape` (None if all does). A shape is a type or a tuple of
+    types (`isinstance`), a dict (an object with at least those keys, each of its shape), or
+    `Items`; a bool is not an int here."""
+    if isinstance(shape, dict):
+        if not isinstance(value, dict):
+            return f"{where or 'the whole'} is {type(value).__name__}, not an object"
+        missing = [key for key in shape if key not in value]
+        if missing:
+            return f"{where or 'the whole'} has no {missing[0]}"
+        problems = (shape_problem(value[key], sub, f"{where}.{key}" if where else key) for key, sub in shape.items())
+        return next((p for p in problems if p is not None), None)
+    if isinstance(shape, Items):
+        if not isinstance(value, list) or len(value) < shape.least:
+            return f"{where or 'the whole'} is not an array of at least {shape.least} items"
+        problems = (shape_problem(item, shape.item, f"{where}[{k}]") for k, item in enumerate(value))
+        return next((p for p in problems if p is not None), None)
+    types = shape if isinstance(shape, tuple) else (shape,)
+    if not isinstance(value, types) or (isinstance(value, bool) and int in types and bool not in types):
+        return f"{where or 'the whole'} is {type(value).__name__}, not {' or '.join(t.__name__ for t in types)}"
+    return None
+
+
+def read_json(path: str | os.PathLike, what: str = "file", shape=None):
+    """Parse a JSON file the sandbox wrote; a missing or corrupt one, or one not of `shape`
+    (`shape_problem`), is a one-line UsageError naming it."""
     try:
-        return json.loads(pathlib.Path(path).read_text(encoding="utf-8"))
+        data = json.loads(pathlib.Path(path).read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise UsageError(f"{what} {path} not found") from None
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise UsageError(f"{what} {path} is unreadable or corrupt: {exc}") from None
+    return data if shape is None else check_shape(data, shape, path, what)
+
+
+def check_shape(data, shape, path, what: str = "file"):
+    """`data` (read from `path`) if it has `shape`, else a one-line UsageError naming the file."""
+    problem = shape_problem(data, shape)
+    if problem is not None:
+        raise UsageError(f"{what} {path} is not one the sandbox wrote: {problem}")
+    return data
 
 
 def save_figure(fig, path: str | os.PathLike, dpi: int = 100) -> None:

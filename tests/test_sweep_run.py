@@ -134,3 +134,32 @@ def test_a_sweep_killed_with_sigkill_resumes_to_the_uninterrupted_table(referenc
     assert len(table) == CELLS and table["cell"].is_unique
     pd.testing.assert_frame_equal(results_table(target), results_table(out))
     assert not [p for p in (target / "runs").iterdir() if p.name.startswith(".")]
+
+
+CELL = "population=4_generations=2_crossover=0.5_mutation=0_seed=0"
+DAMAGE = [  # file in the sweep directory, what it is made to hold
+    ("sweep.json", []),
+    ("sweep.json", {"grid": None}),
+    (f"runs/{CELL}/run.json", {}),
+    (f"runs/{CELL}/run.json", {"config": {}, "front": [], "history": [], "evaluations": 1, "wall_seconds": 1}),
+    (f"runs/{CELL}/cell.json", [1]),
+    (f"runs/{CELL}/cell.json", {"cell": CELL, "engine": "local", "host": "h", "worker": [1]}),
+]
+
+
+@pytest.mark.parametrize("command", ["run", "report"])
+@pytest.mark.parametrize("name,content", DAMAGE)
+def test_a_damaged_file_of_a_sweep_is_one_line_naming_it(reference, tmp_path, capsys, command, name, content):
+    import shutil
+
+    grid, out = reference
+    copy = tmp_path / "sweep"
+    shutil.copytree(out, copy)
+    (copy / name).write_text(json.dumps(content))
+    capsys.readouterr()
+    argv = ["sweep", "--grid", str(grid), "--out", str(copy)] if command == "run" else ["sweep", "--report", str(copy)]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("sandbox: error: "), err
+    named = str(copy / name) in err[0] or (name == "sweep.json" and f"{copy} holds a sweep of other settings" in err[0])
+    assert named, err  # a grid that is not this one: the directory holds another sweep

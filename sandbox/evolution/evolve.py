@@ -59,6 +59,11 @@ from sandbox.evolution.termination import MaxGenerations
 CSV_FIELDS = ("generation", "id", "parent_ids", "hidden_units", "distance", "valid", "survived")
 HISTORY_FIELDS = ("generation", "front_size", "best_distance", "hypervolume", "evaluations")  # run.json's
 CHECKPOINT = "checkpoint.pkl"
+# what a reader of run.json relies on (a sweep's table, the paper's stages): `files.read_json`'s check
+RUN_SHAPE = {"config": {"steps": int, "threads": int, "method": str},
+             "front": files.Items({"hidden_units": int, "distance": files.NUMBER, "genome": str}, least=1),
+             "history": files.Items({"best_distance": files.MAYBE_NUMBER, "hypervolume": files.MAYBE_NUMBER}, least=1),
+             "evaluations": int, "wall_seconds": files.MAYBE_NUMBER}
 
 
 @dataclasses.dataclass(frozen=True)

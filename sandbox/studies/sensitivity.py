@@ -99,6 +99,9 @@ class StudyConfig:
 
 
 TINY = StudyConfig(seeds=2, population=6, generations=2, steps=20, watch_steps=300)
+# what the study reads back from a cell.json (files.read_json's check)
+CELL_SHAPE = {"seed": int, "best_distance": files.NUMBER, "zero_unit_distance": files.MAYBE_NUMBER,
+              "wall_seconds": files.MAYBE_NUMBER}
 
 
 def reading(name: str) -> Reading:
@@ -226,7 +229,7 @@ def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), thread
                 if not (directory / "cell.json").exists():
                     cell, genome = run_sensitivity_cell(study, name, seed, threads)
                     _write_cell(directory, cell, genome)
-                cell = files.read_json(directory / "cell.json", "cell")
+                cell = files.read_json(directory / "cell.json", "cell", CELL_SHAPE)
                 cells[name].append(cell)
                 done += 1
                 zero = cell["zero_unit_distance"]

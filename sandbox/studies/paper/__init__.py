@@ -51,12 +51,12 @@ def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int
 
 def _stage_seconds(out_dir: pathlib.Path, df, runs: dict) -> dict:
     """Each stage's own time when it was computed: for the runs, the sum of their wall times."""
-    from sandbox.files import read_json
+    from sandbox.files import MAYBE_NUMBER, read_json
 
     seconds = {"sweep (sum of its runs)": float(df["wall_seconds"].sum()) if len(df) else 0.0,
                "runs at the paper's settings (sum)": sum(r["wall_seconds"] for r in runs.values())}
     for name, path in (("typical run's members", "typical/typical.json"), ("champion", "champion/champion.json"),
                        ("robustness, typical", "robustness/typical/robustness.json"),
                        ("robustness, champion", "robustness/champion/robustness.json")):
-        seconds[name] = read_json(out_dir / path, "stage file")["seconds"]
+        seconds[name] = read_json(out_dir / path, "stage file", {"seconds": MAYBE_NUMBER})["seconds"]
     return seconds

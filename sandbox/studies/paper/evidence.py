@@ -14,7 +14,7 @@ import types
 
 import numpy as np
 
-from sandbox.files import read_json
+from sandbox.files import MAYBE_NUMBER, Items, check_shape, read_json
 from sandbox.studies.paper import claims, measures
 from sandbox.studies.paper.stages import load_records
 
@@ -29,9 +29,13 @@ def coordination(joint_angle: np.ndarray, touch: np.ndarray) -> dict:
 
 def members(stage: pathlib.Path, kind: str) -> list[dict]:
     """Each simulated member of DIR/typical (`kind` "typical") or DIR/champion (`kind` "champion")."""
-    info = read_json(stage / f"{kind}.json", f"{kind} file")
-    records = load_records(stage / "records.npz")
+    path = stage / f"{kind}.json"
+    info = read_json(path, f"{kind} file", {"steps": int})
     steps = info["steps"]
+    member = {"hidden_units": int, f"distance_{steps}": MAYBE_NUMBER}
+    check_shape(info, {"members": Items({**member, "distance": MAYBE_NUMBER}, least=1)} if kind == "typical" else member,
+                path, f"{kind} file")
+    records = load_records(stage / "records.npz")
     rows = info["members"] if kind == "typical" else [{"hidden_units": info["hidden_units"], "distance": None,
                                                          f"distance_{steps}": info[f"distance_{steps}"]}]
     out = []

@@ -38,7 +38,7 @@ def write_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, sweep_sour
     from sandbox.studies.robustness import PAPER_CONDITIONS
     from sandbox.studies.sweep import claims as sweep_claims
 
-    typical_info = read_json(out_dir / "typical" / "typical.json", "typical-run file")
+    typical_info = read_json(out_dir / "typical" / "typical.json", "typical-run file", dict)
     members = evidence.members(out_dir / "typical", "typical")
     champion = evidence.members(out_dir / "champion", "champion")
     best = max(members, key=lambda m: m["distance"])

@@ -84,7 +84,9 @@ def seed_runs(config, out_dir: pathlib.Path, engine, progress: bool) -> dict[int
     if summary["failed"]:
         raise UsageError(f"{summary['failed']} runs at the paper's settings failed (see {out_dir}/seeds/failures/); "
                          f"run the command again to retry them")
-    return {seed: read_json(run_dir(out_dir, seed) / "run.json", "run file") for seed in range(config.seeds)}
+    from sandbox.evolution.evolve import RUN_SHAPE
+
+    return {seed: read_json(run_dir(out_dir, seed) / "run.json", "run file", RUN_SHAPE) for seed in range(config.seeds)}
 
 
 def run_dir(out_dir: pathlib.Path, seed: int) -> pathlib.Path:

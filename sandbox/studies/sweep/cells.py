@@ -20,13 +20,14 @@ import shutil
 import socket
 import time
 
-from sandbox.files import atomic_dir, atomic_file, read_json, write_json
+from sandbox.files import atomic_dir, atomic_file, check_shape, read_json, write_json
 from sandbox.studies.sweep.grid import (METHOD_SETTINGS, PDE_SETTINGS, SETTINGS, SIM_SETTINGS, Cell, evolve_config,
                                         jsonable)
 
 RESULTS = ("front_size", "spread", "quality", "best_distance", "hypervolume", "simulations")
 PLACEMENT = ("wall_seconds", "host", "worker", "engine", "threads")  # differ between engines and runs
 COLUMNS = ("cell", *SETTINGS, "seed", *RESULTS, *PLACEMENT)  # a method setting only when some cell has it
+CELL_SHAPE = {"cell": str, "engine": str, "host": (str, type(None)), "worker": (int, str, type(None))}  # cell.json
 
 
 def run_sweep_cell(cell: Cell, threads: int) -> dict:
@@ -81,8 +82,18 @@ def finished_rows(out_dir: pathlib.Path) -> dict[str, dict]:
     for path in sorted(runs.iterdir()):
         if path.name.startswith(".") or not (path / "cell.json").is_file():
             continue
-        rows[path.name] = row(read_json(path / "run.json", "run file"), read_json(path / "cell.json", "cell file"))
+        rows[path.name] = row(_read_run(path / "run.json"), read_json(path / "cell.json", "cell file", CELL_SHAPE))
     return rows
+
+
+def _read_run(path: pathlib.Path) -> dict:
+    """A cell's run.json, checked for what `row` reads (the method's own settings and the world's)."""
+    from sandbox.evolution.evolve import RUN_SHAPE
+
+    run = read_json(path, "run file", RUN_SHAPE)
+    method = run["config"]["method"]
+    return check_shape(run, {"config": {method: {"seed": int}, "sim": {k: object for k in SIM_SETTINGS}}}, path,
+                       "run file")
 
 
 def row(run: dict, placement: dict) -> dict:

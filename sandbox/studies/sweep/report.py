@@ -135,7 +135,7 @@ def write_report(out_dir) -> pathlib.Path:
     out_dir = pathlib.Path(out_dir)
     df = load_table(out_dir)
     manifest = out_dir / "sweep.json"
-    total = read_json(manifest, "sweep file").get("cells") if manifest.is_file() else None
+    total = read_json(manifest, "sweep file", {"cells": int})["cells"] if manifest.is_file() else None
     failures = len(list((out_dir / "failures").glob("*.json"))) if (out_dir / "failures").is_dir() else 0
     if len(df):
         for value, name in (("quality", FIGURES[0]), ("spread", FIGURES[1])):
