@@ -33,11 +33,19 @@ def one_generation(method_class, evaluator=EVALUATOR):
 
 
 def test_lamarckian_writes_the_tuned_weights_into_the_genome():
+    """Both weight matrices of each tuned child equal finetune's result for it, bit for bit."""
+    from sandbox.grad.finetune import finetune
+
     X, final, _ = one_generation(Lamarckian)
     state = final.method_state
     changed = np.any(state.pde.X.w_ih != X.w_ih, axis=(1, 2)) | np.any(state.pde.X.w_ho != X.w_ho, axis=(1, 2))
     assert changed.sum() == 2 and state.tuned == 2 and state.phenotypes == {}
     assert np.array_equal(state.pde.X.rho, X.rho)
+    untuned = EVALUATOR(X).distance
+    pick = np.argsort(-untuned, kind="stable")[:2]
+    tuned = finetune(X[pick], dataclasses.replace(TUNE, steps=STEPS), EVALUATOR.sim, before=untuned[pick]).genomes
+    assert np.array_equal(state.pde.X.w_ih[pick], tuned.w_ih) and np.array_equal(state.pde.X.w_ho[pick], tuned.w_ho)
+    assert not np.array_equal(tuned.w_ho, X.w_ho[pick])  # w_ho is tuned too, so dropping it would show
 
 
 def test_the_hybrids_tune_the_farthest_valid_children():

@@ -83,6 +83,14 @@ def test_a_generation_takes_one_tape_gradient_at_the_farthest_child_and_charges_
     best = max(range(6), key=lambda k: (first[k]["distance"], -k))  # argmax: the first of ties
     X0 = pde.ask(np.random.default_rng(2), pde.init(method.config))
     assert (state.gradients[0][active_mask(X0.rho[best:best + 1])[0] == 0] == 0).all()
+    # the gradient is the farthest child's, and no other child's: each one's own normalised gradient
+    simulator = method._gradient_simulator(Evaluator(steps=25))
+    own = []
+    for k in range(6):
+        result = simulator(X0[[k]])
+        g = np.nan_to_num(flat_weights(result.d_w_ih, result.d_w_ho)[0], nan=0.0, posinf=0.0, neginf=0.0)
+        own.append(g / np.linalg.norm(g))
+    assert [k for k in range(6) if np.array_equal(own[k], state.gradients[0])] == [best]
 
 
 def test_bad_guided_settings_are_usage_errors():

@@ -110,3 +110,71 @@ def test_sweep_verdict_lines_map_onto_the_four_verdicts(line, verdict):
 def test_an_unknown_sweep_verdict_is_an_error_not_a_guess():
     with pytest.raises(ValueError):
         claims.from_sweep(3, {"verdict": "maybe"})
+
+
+def _part(result: dict, words: str) -> bool:
+    (part,) = [p for p in result["parts"] if p["words"].startswith(words)]
+    return part["holds"]
+
+
+def _robust(condition: str, **changes):
+    """Claim inputs: the paper-like worlds with one condition changed."""
+    def build(value):
+        worlds = paper_like_worlds()
+        worlds[condition] = {**worlds[condition], **{k: f(value) for k, f in changes.items()}}
+        return worlds
+    return build
+
+
+REF = paper_like_worlds()["unchanged"]
+EPS = 1e-6
+# (threshold's name, claim, inputs from a value, the part's words, the threshold, whether the part
+# holds just above it); each is tried at threshold + EPS and threshold - EPS
+THRESHOLDS = [
+    ("ALMOST_10_M", claims.claim_1, lambda v: [{"hidden_units": 3, "distance": v}, {"hidden_units": 0, "distance": 0.5},
+                                               {"hidden_units": 1, "distance": 1.0}],
+     "the best member walks", claims.ALMOST_10_M, True),
+    ("ABOUT_HALF_M low", claims.claim_1, lambda v: [{"hidden_units": 3, "distance": 9.0},
+                                                     {"hidden_units": 0, "distance": v}],
+     "the 0-hidden-unit member", claims.ABOUT_HALF_M[0], True),
+    ("ABOUT_HALF_M high", claims.claim_1, lambda v: [{"hidden_units": 3, "distance": 9.0},
+                                                      {"hidden_units": 0, "distance": v}],
+     "the 0-hidden-unit member", claims.ABOUT_HALF_M[1], False),
+    ("MEMBERS_BETWEEN", claims.claim_1, lambda v: [{"hidden_units": k, "distance": 1.0 + k} for k in range(round(v))],
+     "members between", claims.MEMBERS_BETWEEN - 0.5, True),  # counts: 3 sizes hold, 2 do not
+    ("FAR_MORE_BY", claims.claim_4, lambda v: ({"strong_positive": round(v)}, [{"strong_positive": 1}]),
+     "far more strongly", 1 + claims.FAR_MORE_BY - 0.5, True),  # 1 + 2 = 3 pairs hold, 2 do not
+    ("FAR_MORE_BY twice", claims.claim_4, lambda v: ({"strong_positive": round(v)}, [{"strong_positive": 3}]),
+     "far more strongly", 2 * 3 - 0.5, True),  # max(3 + 2, 2 x 3) = 6
+    ("STRONG_POSITIVE_NEAR", claims.claim_4, lambda v: ({"strong_positive": round(v)}, []),
+     "about the paper's", claims.PAPER_STRONG_POSITIVE + claims.STRONG_POSITIVE_NEAR + 0.5, False),
+    ("LESS", claims.claim_5, _robust("friction 5", distance=lambda v: v * REF["distance"]),
+     "friction 5: less distance", claims.LESS, False),
+    ("MORE", claims.claim_6, _robust("moon", height_std=lambda v: v * REF["height_std"]),
+     "Moon: more vertical", claims.MORE, True),
+    ("STRAIGHTER_BY", claims.claim_5, _robust("friction 5", straightness=lambda v: REF["straightness"] + v),
+     "friction 5: a straighter path", claims.STRAIGHTER_BY, True),
+    ("STRAIGHTER_BY torso", claims.claim_7, _robust("torso mass x2", second_half_straightness=lambda v:
+                                                    REF["second_half_straightness"] + v),
+     "torso: more directly", claims.STRAIGHTER_BY, True),
+    ("NO_HORIZONTAL_MOTION_M", claims.claim_5, _robust("friction 0", distance=lambda v: v),
+     "friction 0: no horizontal motion", claims.NO_HORIZONTAL_MOTION_M, False),
+    ("LITTLE_MOTION", claims.claim_6, _robust("jupiter", distance=lambda v: v * REF["distance"]),
+     "Jupiter: little motion", claims.LITTLE_MOTION, False),
+    ("NEARLY_FULL_CIRCLE_DEG", claims.claim_7, _robust("back legs mass x2", turn_deg=lambda v: v),
+     "back legs: nearly a full circle", claims.NEARLY_FULL_CIRCLE_DEG, True),
+    ("BACK_TOWARDS_START", claims.claim_7, _robust("back legs mass x2", distance=lambda v: v * 12.0),
+     "back legs: nearly a full circle", claims.BACK_TOWARDS_START, False),
+    ("PATTERN_KEPT", claims.claim_6, _robust("mars", similarity=lambda v: v),
+     "Mars: the unchanged path's pattern", claims.PATTERN_KEPT, True),
+]
+
+
+@pytest.mark.parametrize("name,claim,inputs,words,threshold,holds_above", THRESHOLDS, ids=[t[0] for t in THRESHOLDS])
+def test_every_named_threshold_decides_just_above_and_just_below(name, claim, inputs, words, threshold, holds_above):
+    def holds(value):
+        given = inputs(value)
+        return _part(claim(*given) if isinstance(given, tuple) else claim(given), words)
+
+    step = 0.5 if name in ("MEMBERS_BETWEEN", "FAR_MORE_BY", "FAR_MORE_BY twice", "STRONG_POSITIVE_NEAR") else EPS
+    assert holds(threshold + step) is holds_above and holds(threshold - step) is (not holds_above)

@@ -110,3 +110,19 @@ def test_still_moving_is_the_displacement_over_the_last_fifth():
     walking = line(n=5001)  # 5000 steps
     assert measures.describe(lunge_then_stop)["late_distance"] == 0.0
     assert measures.describe(walking)["late_distance"] == pytest.approx(1000 * 0.01, rel=1e-9)
+
+
+def _runs(best: dict) -> dict:
+    return {seed: {"history": [{"best_distance": d}]} for seed, d in best.items()}
+
+
+@pytest.mark.parametrize("best,typical", [
+    ({0: 3.0, 1: 1.0, 2: 4.0, 3: 2.0}, 3),  # an even count: the lower middle (2.0 m), not the upper (3.0 m)
+    ({0: 2.0, 1: 1.0, 2: 2.0}, 0),  # a tie at the median: the smaller seed
+    ({5: 2.0, 1: 2.0, 7: 1.0, 3: 9.0}, 1),  # both: lower middle of 4, tied with seed 5
+    ({4: 7.0}, 4),
+])
+def test_the_typical_run_is_the_lower_median_and_the_smaller_seed_on_a_tie(best, typical):
+    from sandbox.studies.paper.stages import typical_seed
+
+    assert typical_seed(_runs(best)) == typical

@@ -79,3 +79,19 @@ def test_claims_say_when_a_table_cannot_test_them():
     df = synthetic_table(paper_like_quality, paper_like_spread)
     assert claims.claim_2(df[df["population"] == 20])["verdict"].startswith("cannot be tested")
     assert claims.claim_3(df[df["mutation"] < 1])["verdict"].startswith("cannot be tested")
+
+
+def test_wilcoxon_drops_tied_pairs_and_gives_the_exact_p_of_the_rest():
+    """zero_method "wilcox": tied pairs are dropped, and the p is the exact two-sided one of the
+    signed ranks of the other differences (enumerated here over every sign assignment)."""
+    import itertools
+
+    x = np.array([5.0, 7.0, 1.0, 2.0, 3.0, 0.0, 5.0])
+    y = np.array([5.0, 7.0, 0.0, 0.0, 0.0, 4.0, 0.0])  # differences 0, 0, 1, 2, 3, -4, 5
+    ranks = np.arange(1, 6)
+    observed = 1 + 2 + 3 + 5  # the positive differences' ranks
+    null = [sum(r for r, s in zip(ranks, signs) if s) for signs in itertools.product([0, 1], repeat=5)]
+    expected = min(1.0, 2 * min(np.mean([t <= observed for t in null]), np.mean([t >= observed for t in null])))
+    test = claims.wilcoxon_paired(x, y)
+    assert test["n"] == 7 and test["p"] == pytest.approx(expected, rel=1e-12)
+    assert test["effect_size"] == pytest.approx((11 - 4) / 15)
