@@ -29,7 +29,8 @@ def test_serve_answers_and_leaves_no_process_after_ctrl_c(tmp_path):
         assert children, "meshcat's server should run as a child process"
         with urllib.request.urlopen(url, timeout=10) as response:
             assert response.status == 200 and "MeshCat.Viewer" in response.read().decode()
-        listening = [c.laddr for p in children for c in p.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN]
+        listening = [c.laddr for p in children for c in p.net_connections(kind="inet")
+                     if c.status == psutil.CONN_LISTEN]
         assert len(listening) >= 2, listening  # the web server and the ZeroMQ socket
         assert all(address.ip in ("127.0.0.1", "::1") for address in listening), listening
         proc.send_signal(signal.SIGINT)

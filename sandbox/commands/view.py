@@ -1,7 +1,8 @@
 """`sandbox view`: replay a genome in meshcat, as one offline HTML file or on a live server.
 
     sandbox view (GENOME.npz | RUN_DIR [--member K] | TRAJ.npz) [--steps N] [--friction ...]
-                 [--gravity ...] [--mass-scale PART=K ...] [--disable-leg LEG ...] (--html OUT.html | --serve [--host H])
+                 [--gravity ...] [--mass-scale PART=K ...] [--disable-leg LEG ...]
+                 (--html OUT.html | --serve [--host H])
 
 A genome is re-simulated deterministically under the given options (the frames are those of
 `sandbox rollout --genome GENOME.npz --out` with the same options). RUN_DIR is a `sandbox evolve`

@@ -33,8 +33,8 @@ def members(stage: pathlib.Path, kind: str) -> list[dict]:
     info = read_json(path, f"{kind} file", {"steps": int})
     steps = info["steps"]
     member = {"hidden_units": int, f"distance_{steps}": MAYBE_NUMBER}
-    check_shape(info, {"members": Items({**member, "distance": MAYBE_NUMBER}, least=1)} if kind == "typical" else member,
-                path, f"{kind} file")
+    shape = {"members": Items({**member, "distance": MAYBE_NUMBER}, least=1)} if kind == "typical" else member
+    check_shape(info, shape, path, f"{kind} file")
     records = load_records(stage / "records.npz")
     rows = info["members"] if kind == "typical" else [{"hidden_units": info["hidden_units"], "distance": None,
                                                          f"distance_{steps}": info[f"distance_{steps}"]}]
