@@ -11,6 +11,8 @@ Everything the sandbox writes goes through here, so that
   so a long run never ends in a lost result;
 - two commands never write one directory at once (`DirectoryLock`), and a study's directory is
   new, empty or holds that very study (`study_directory`: create or resume, settings must match);
+- a file that cannot be written for want of room (a full disk, a quota) or on a read-only or
+  failing disk is a one-line UsageError naming it (`NO_ROOM`), the target left as it was;
 - JSON is strict: non-finite floats become null (`to_json`), since strict parsers reject NaN;
 - every result records the same `versions()`, and studies the code's commit (`source_state()`).
 """
@@ -29,9 +31,24 @@ import tempfile
 import typing
 from importlib import metadata
 
-from sandbox.errors import UsageError
+from sandbox.errors import NO_ROOM, UsageError
 
 TEMP_MARK = ".tmp-"  # temporaries are hidden siblings: .NAME.tmp-PID-RANDOM
+
+
+def cannot_write(path, exc: OSError) -> UsageError:
+    return UsageError(f"cannot write {path}: {exc.strerror or exc}; what was there before is kept")
+
+
+@contextlib.contextmanager
+def _no_room_as_usage_error(path):
+    """A write failing for want of room (NO_ROOM) becomes one line naming `path`."""
+    try:
+        yield
+    except OSError as exc:
+        if exc.errno in NO_ROOM:
+            raise cannot_write(path, exc) from None
+        raise
 
 
 def _umask() -> int:
@@ -73,17 +90,18 @@ def remove_orphans(path: pathlib.Path) -> None:
 def atomic_file(path: str | os.PathLike, mode: str = "w"):
     """Open a temporary sibling of `path` for writing; rename it over `path` on success."""
     path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    remove_orphans(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_temp_prefix(path), suffix=path.suffix)
-    try:
-        with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as handle:
-            yield handle
-        _ordinary(pathlib.Path(tmp), directory=False)
-        os.replace(tmp, path)
-    except BaseException:  # Ctrl-C included: no temporary left behind
-        pathlib.Path(tmp).unlink(missing_ok=True)
-        raise
+    with _no_room_as_usage_error(path):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        remove_orphans(path)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=_temp_prefix(path), suffix=path.suffix)
+        try:
+            with os.fdopen(fd, mode, **({} if "b" in mode else {"encoding": "utf-8"})) as handle:
+                yield handle
+            _ordinary(pathlib.Path(tmp), directory=False)
+            os.replace(tmp, path)
+        except BaseException:  # Ctrl-C included: no temporary left behind
+            pathlib.Path(tmp).unlink(missing_ok=True)
+            raise
 
 
 def write_text(path: str | os.PathLike, text: str) -> None:
@@ -115,14 +133,58 @@ def write_json(path: str | os.PathLike, data) -> None:
     write_text(path, to_json(data) + "\n")
 
 
-def read_json(path: str | os.PathLike, what: str = "file"):
-    """Parse a JSON file the sandbox wrote; a missing or corrupt one is a one-line UsageError."""
+NUMBER = (int, float)
+MAYBE_NUMBER = (int, float, type(None))  # a non-finite float is written as null
+
+
+class Items(typing.NamedTuple):
+    """A shape: a JSON array of at least `least` items, each of shape `item`."""
+
+    item: typing.Any
+    least: int = 0
+
+
+def shape_problem(value, shape, where: str = "") -> str | None:
+    """What in `value` does not have `shape` (None if all does). A shape is a type or a tuple of
+    types (`isinstance`), a dict (an object with at least those keys, each of its shape), or
+    `Items`; a bool is not an int here."""
+    if isinstance(shape, dict):
+        if not isinstance(value, dict):
+            return f"{where or 'the whole'} is {type(value).__name__}, not an object"
+        missing = [key for key in shape if key not in value]
+        if missing:
+            return f"{where or 'the whole'} has no {missing[0]}"
+        problems = (shape_problem(value[key], sub, f"{where}.{key}" if where else key) for key, sub in shape.items())
+        return next((p for p in problems if p is not None), None)
+    if isinstance(shape, Items):
+        if not isinstance(value, list) or len(value) < shape.least:
+            return f"{where or 'the whole'} is not an array of at least {shape.least} items"
+        problems = (shape_problem(item, shape.item, f"{where}[{k}]") for k, item in enumerate(value))
+        return next((p for p in problems if p is not None), None)
+    types = shape if isinstance(shape, tuple) else (shape,)
+    if not isinstance(value, types) or (isinstance(value, bool) and int in types and bool not in types):
+        return f"{where or 'the whole'} is {type(value).__name__}, not {' or '.join(t.__name__ for t in types)}"
+    return None
+
+
+def read_json(path: str | os.PathLike, what: str = "file", shape=None):
+    """Parse a JSON file the sandbox wrote; a missing or corrupt one, or one not of `shape`
+    (`shape_problem`), is a one-line UsageError naming it."""
     try:
-        return json.loads(pathlib.Path(path).read_text(encoding="utf-8"))
+        data = json.loads(pathlib.Path(path).read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise UsageError(f"{what} {path} not found") from None
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise UsageError(f"{what} {path} is unreadable or corrupt: {exc}") from None
+    return data if shape is None else check_shape(data, shape, path, what)
+
+
+def check_shape(data, shape, path, what: str = "file"):
+    """`data` (read from `path`) if it has `shape`, else a one-line UsageError naming the file."""
+    problem = shape_problem(data, shape)
+    if problem is not None:
+        raise UsageError(f"{what} {path} is not one the sandbox wrote: {problem}")
+    return data
 
 
 def save_figure(fig, path: str | os.PathLike, dpi: int = 100) -> None:
@@ -138,16 +200,17 @@ def atomic_dir(path: str | os.PathLike):
     """
     path = pathlib.Path(path)
     check_output_dir(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    remove_orphans(path)
-    tmp = pathlib.Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path)))
-    try:
-        _ordinary(tmp, directory=True)
-        yield tmp
-        os.rename(tmp, path)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
+    with _no_room_as_usage_error(path):  # the body's writes into the temporary (np.savez) included
+        path.parent.mkdir(parents=True, exist_ok=True)
+        remove_orphans(path)
+        tmp = pathlib.Path(tempfile.mkdtemp(dir=path.parent, prefix=_temp_prefix(path)))
+        try:
+            _ordinary(tmp, directory=True)
+            yield tmp
+            os.rename(tmp, path)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
 
 
 def _nearest_existing(path: pathlib.Path) -> pathlib.Path:
