@@ -4,8 +4,17 @@ A genome file is an `.npz` with
   w_ih  float32 (13, 15): input-to-hidden weights; rows 0..11 are the 12 sensors, row 12 the bias
   w_ho  float32 (16, 8):  hidden-to-output weights; rows 0..14 are the hidden units, row 15 the bias
   rho   int8    (15,):    1 if the hidden unit exists, 0 if it is switched off
+and, optionally (absent: the paper's layered network; files without them load as before):
+  w_io  float32 (12, 8):  direct sensor-to-output weights, not gated by rho (connectivity "direct")
+  w_ch  float32 (2, 15):  clock-to-hidden weights: rows sin, cos of the clock (SimConfig.clock_frequency,
+                          beyond the paper), gated by rho like w_ih's columns
+  w_co  float32 (2, 8):   clock-to-output weights, only with both w_io and w_ch
+The clock's weights are separate arrays rather than more rows of w_ih and w_io, so the paper's three
+arrays keep their shapes and meaning whatever else a genome carries. Output o computes
+  b_o + sum_h rho_h act(a_h) w_ho[h, o] + sum_i w_io[i, o] s_i + sum_c w_co[c, o] clock_c,
+hidden unit h  a_h = w_ih[12, h] + sum_i w_ih[i, h] s_i + sum_c w_ch[c, h] clock_c.
 Weights are float32 because that is what the simulator computes with: a saved genome re-simulates
-bit for bit. A batch of n genomes is the same three arrays with a leading axis n.
+bit for bit. A batch of n genomes is the same arrays with a leading axis n.
 
 Validity: a file is rejected on load (one line naming the file and the entry) when a weight is not
 finite or overflows float32, a switch is not exactly 0 or 1, an array holds no real numbers, or it
@@ -28,6 +37,9 @@ SENSOR_COUNT = 12
 INPUT_COUNT = SENSOR_COUNT + 1  # with the bias input
 HIDDEN_MAX = 15
 OUTPUT_COUNT = 8
+CLOCK_COUNT = 2  # sin, cos
+EXTRAS = ("w_io", "w_ch", "w_co")  # the optional arrays, in their flat-vector and random-draw order
+CONNECTIVITIES = ("layered", "direct")  # without and with w_io
 FLOAT32_MAX = float(np.finfo(np.float32).max)
 _REAL_KINDS = "biuf"  # bool, signed and unsigned integers, floats: no strings, complex or objects
 
@@ -51,6 +63,10 @@ class Genomes:
     w_ih: np.ndarray  # float32 (n, 13, H)
     w_ho: np.ndarray  # float32 (n, H + 1, 8)
     rho: np.ndarray  # int8 (n, H)
+    # Optional (None: absent), see the module docstring.
+    w_io: np.ndarray | None = dataclasses.field(default=None, kw_only=True)  # float32 (n, 12, 8)
+    w_ch: np.ndarray | None = dataclasses.field(default=None, kw_only=True)  # float32 (n, 2, H)
+    w_co: np.ndarray | None = dataclasses.field(default=None, kw_only=True)  # float32 (n, 2, 8)
 
     def __post_init__(self):
         w_ih, w_ho, rho = _real("w_ih", self.w_ih), _real("w_ho", self.w_ho), _real("rho", self.rho)
@@ -67,6 +83,24 @@ class Genomes:
             raise UsageError("genome rho must hold only 0 and 1")
         self.w_ih, self.w_ho = _float32(w_ih), _float32(w_ho)
         self.rho = np.ascontiguousarray(rho, dtype=np.int8)
+        shapes = extra_shapes(hidden)
+        for name in EXTRAS:
+            value = getattr(self, name)
+            if value is not None:
+                value = _real(name, value)
+                if value.shape != (n,) + shapes[name]:
+                    raise UsageError(f"genome {name} has shape {value.shape}, not {(n,) + shapes[name]}")
+                setattr(self, name, _float32(value))
+        if self.w_co is not None and (self.w_io is None or self.w_ch is None):
+            raise UsageError("genome w_co (clock to output) needs both w_io and w_ch")
+
+    def extras(self) -> dict[str, np.ndarray]:
+        """The optional arrays this batch has, name -> array, in EXTRAS order."""
+        return {name: getattr(self, name) for name in EXTRAS if getattr(self, name) is not None}
+
+    @property
+    def connectivity(self) -> str:
+        return "direct" if self.w_io is not None else "layered"
 
     def __len__(self) -> int:
         return self.w_ih.shape[0]
@@ -83,27 +117,50 @@ class Genomes:
     @property
     def finite(self) -> np.ndarray:
         """(n,) bool: every weight of the genome is finite; the others are invalid, never simulated."""
-        return np.isfinite(self.w_ih).all(axis=(1, 2)) & np.isfinite(self.w_ho).all(axis=(1, 2))
+        finite = np.isfinite(self.w_ih).all(axis=(1, 2)) & np.isfinite(self.w_ho).all(axis=(1, 2))
+        for values in self.extras().values():
+            finite &= np.isfinite(values).all(axis=(1, 2))
+        return finite
 
     def __getitem__(self, index) -> "Genomes":
         index = np.atleast_1d(np.arange(len(self))[index])
-        return Genomes(self.w_ih[index], self.w_ho[index], self.rho[index])
+        return Genomes(self.w_ih[index], self.w_ho[index], self.rho[index],
+                       **{name: values[index] for name, values in self.extras().items()})
 
     @staticmethod
     def concatenate(parts: list["Genomes"]) -> "Genomes":
+        names = list(parts[0].extras())
+        if any(list(p.extras()) != names for p in parts):
+            raise ValueError("cannot concatenate genomes with different optional weights")
         return Genomes(
             np.concatenate([p.w_ih for p in parts]),
             np.concatenate([p.w_ho for p in parts]),
             np.concatenate([p.rho for p in parts]),
+            **{name: np.concatenate([getattr(p, name) for p in parts]) for name in names},
         )
 
     @staticmethod
-    def random(rng: np.random.Generator, n: int, hidden_max: int = HIDDEN_MAX) -> "Genomes":
-        """The paper's initial population: weights N(0, 1), each rho_h = 1 with probability 0.5."""
-        w_ih = rng.standard_normal((n, INPUT_COUNT, hidden_max))
-        w_ho = rng.standard_normal((n, hidden_max + 1, OUTPUT_COUNT))
+    def random(rng: np.random.Generator, n: int, hidden_max: int = HIDDEN_MAX, connectivity: str = "layered",
+               init_scale: float = 1.0, clock: bool = False) -> "Genomes":
+        """The paper's initial population: weights N(0, init_scale) (the paper's N(0, 1) at the default),
+        each rho_h = 1 with probability 0.5. Direct connections (w_io) and clock weights (w_ch, and
+        w_co with both) are drawn after the paper's arrays, so the paper's stream is unchanged."""
+        def normal(shape):
+            x = rng.standard_normal(shape)
+            return x if init_scale == 1.0 else init_scale * x
+
+        w_ih = normal((n, INPUT_COUNT, hidden_max))
+        w_ho = normal((n, hidden_max + 1, OUTPUT_COUNT))
         rho = (rng.uniform(size=(n, hidden_max)) < 0.5).astype(np.int8)
-        return Genomes(w_ih, w_ho, rho)
+        wanted = {"w_io": connectivity == "direct", "w_ch": clock, "w_co": clock and connectivity == "direct"}
+        shapes = extra_shapes(hidden_max)
+        extras = {name: normal((n,) + shapes[name]) for name in EXTRAS if wanted[name]}
+        return Genomes(w_ih, w_ho, rho, **extras)
+
+
+def extra_shapes(hidden: int) -> dict[str, tuple]:
+    """The shape of one genome's optional arrays, name -> shape."""
+    return {"w_io": (SENSOR_COUNT, OUTPUT_COUNT), "w_ch": (CLOCK_COUNT, hidden), "w_co": (CLOCK_COUNT, OUTPUT_COUNT)}
 
 
 def acting_weights(genomes: Genomes) -> tuple[np.ndarray, np.ndarray]:
@@ -132,18 +189,37 @@ class Scores:
     valid: np.ndarray  # bool (n,): False when the simulation blew up; such creatures score 0
 
 
-# -- flat weight vectors: w_ih (13, H) then w_ho (H + 1, 8), row-major; the order of every gradient,
-# estimator perturbation, Guided ES subspace and NSGA-II encoding.
+# -- flat weight vectors: w_ih (13, H) then w_ho (H + 1, 8), row-major, then the optional arrays a
+# genome has (w_io, w_ch, w_co, in that order); the order of every gradient, estimator perturbation,
+# Guided ES subspace and NSGA-II encoding.
 
 
-def flat_weights(w_ih: np.ndarray, w_ho: np.ndarray) -> np.ndarray:
-    """(m, 13 H + 8 (H + 1)): each genome's w_ih then w_ho, row-major, in their dtype."""
-    return np.concatenate([w_ih.reshape(len(w_ih), -1), w_ho.reshape(len(w_ho), -1)], axis=1)
+def flat_weights(w_ih: np.ndarray, w_ho: np.ndarray, *extras: np.ndarray) -> np.ndarray:
+    """(m, 13 H + 8 (H + 1) [+ extras]): each genome's w_ih, w_ho, then `extras`, row-major, in their dtype."""
+    return np.concatenate([a.reshape(len(a), -1) for a in (w_ih, w_ho, *extras)], axis=1)
 
 
 def flatten(genomes: Genomes) -> np.ndarray:
-    """(m, 13 H + 8 (H + 1)) float64: the genomes' weights in `flat_weights` order."""
-    return flat_weights(genomes.w_ih, genomes.w_ho).astype(np.float64)
+    """(m, weights) float64: the genomes' weights, optional arrays included, in `flat_weights` order."""
+    return flat_weights(genomes.w_ih, genomes.w_ho, *genomes.extras().values()).astype(np.float64)
+
+
+def unflatten_like(flat: np.ndarray, like: Genomes, rho: np.ndarray | None = None) -> Genomes:
+    """Genomes of weights in `flatten` order, with the optional arrays of `like` and its rho (or `rho`)."""
+    hidden, shapes = like.hidden_max, extra_shapes(like.hidden_max)
+    n, cut = len(flat), weight_count(hidden)
+    w_ih, w_ho = unflatten(flat[:, :cut], hidden)
+    extras = {}
+    for name in like.extras():
+        size = int(np.prod(shapes[name]))
+        extras[name] = flat[:, cut:cut + size].reshape((n,) + shapes[name])
+        cut += size
+    return Genomes(w_ih, w_ho, like.rho if rho is None else rho, **extras)
+
+
+def weight_count(hidden: int) -> int:
+    """Weights of the paper's arrays w_ih, w_ho for `hidden` units."""
+    return INPUT_COUNT * hidden + (hidden + 1) * OUTPUT_COUNT
 
 
 def unflatten(flat: np.ndarray, hidden: int) -> tuple[np.ndarray, np.ndarray]:
@@ -152,15 +228,19 @@ def unflatten(flat: np.ndarray, hidden: int) -> tuple[np.ndarray, np.ndarray]:
     return flat[:, :cut].reshape(n, INPUT_COUNT, hidden), flat[:, cut:].reshape(n, hidden + 1, OUTPUT_COUNT)
 
 
-def active_mask(rho: np.ndarray) -> np.ndarray:
-    """(m, 13 H + 8 (H + 1)) bool in `flat_weights` order: the weights that act (those of switched-on
-    units, and the output biases)."""
+def active_mask(rho: np.ndarray, extras: tuple[str, ...] = ()) -> np.ndarray:
+    """(m, weights) bool in `flat_weights` order: the weights that act (those of switched-on units,
+    the output biases, and of the optional arrays `extras` (names, EXTRAS order) w_io and w_co all,
+    w_ch those of switched-on units)."""
     n, hidden = rho.shape
     on = rho.astype(bool)
     ih = np.broadcast_to(on[:, None, :], (n, INPUT_COUNT, hidden))
     ho = np.concatenate([np.broadcast_to(on[:, :, None], (n, hidden, OUTPUT_COUNT)),
                          np.ones((n, 1, OUTPUT_COUNT), bool)], axis=1)
-    return flat_weights(ih, ho)
+    shapes = extra_shapes(hidden)
+    masks = [np.broadcast_to(on[:, None, :], (n,) + shapes[name]) if name == "w_ch" else np.ones((n,) + shapes[name], bool)
+             for name in extras]
+    return flat_weights(ih, ho, *masks)
 
 
 def save_genome(path: str | os.PathLike, genomes: Genomes, index: int = 0) -> None:
@@ -168,7 +248,8 @@ def save_genome(path: str | os.PathLike, genomes: Genomes, index: int = 0) -> No
     from sandbox.files import atomic_file
 
     with atomic_file(path, "wb") as handle:
-        np.savez(handle, w_ih=genomes.w_ih[index], w_ho=genomes.w_ho[index], rho=genomes.rho[index])
+        np.savez(handle, w_ih=genomes.w_ih[index], w_ho=genomes.w_ho[index], rho=genomes.rho[index],
+                 **{name: values[index] for name, values in genomes.extras().items()})
 
 
 def _entry(name: str, array: np.ndarray, bad: np.ndarray) -> str:
@@ -190,7 +271,7 @@ def check_genome_arrays(arrays: dict, where: str) -> None:
     rho = arrays["rho"]
     if not np.all((rho == 0) | (rho == 1)):
         raise UsageError(f"{where}: {_entry('rho', rho, ~((rho == 0) | (rho == 1)))}, not 0 or 1")
-    for name in ("w_ih", "w_ho"):
+    for name in ("w_ih", "w_ho", *(e for e in EXTRAS if e in arrays)):
         weights = arrays[name]
         if not np.isfinite(weights).all():
             raise UsageError(f"{where}: {_entry(name, weights, ~np.isfinite(weights))}; weights must be finite")
@@ -204,7 +285,7 @@ def load_genome(path: str | os.PathLike) -> Genomes:
     try:
         with np.load(path) as data:
             missing = [key for key in ("w_ih", "w_ho", "rho") if key not in data.files]
-            arrays = {key: data[key] for key in ("w_ih", "w_ho", "rho") if key not in missing}
+            arrays = {key: data[key] for key in ("w_ih", "w_ho", "rho", *EXTRAS) if key in data.files}
     except FileNotFoundError:
         raise UsageError(f"genome file not found: {path}") from None
     except Exception as exc:  # zipfile/pickle errors on a corrupt file, a directory
@@ -213,6 +294,7 @@ def load_genome(path: str | os.PathLike) -> Genomes:
         raise UsageError(f"genome file {path} lacks array {', '.join(missing)}")
     check_genome_arrays(arrays, f"genome file {path}")
     try:
-        return Genomes(arrays["w_ih"][None], arrays["w_ho"][None], arrays["rho"][None])
+        return Genomes(arrays["w_ih"][None], arrays["w_ho"][None], arrays["rho"][None],
+                       **{name: arrays[name][None] for name in EXTRAS if name in arrays})
     except UsageError as exc:
         raise UsageError(f"genome file {path}: {exc}") from None

@@ -36,6 +36,12 @@ The paper leaves four things open; each is a `PDEConfig` setting (docs/evolution
   that probability and the standard deviation of the noise N(0, MR), and lies in [0, 1].
 - `fill`: step 2(b) labels one non-dominated member of the rest at a time ("one", the paper's
   wording) or the whole next front ("front"); see `sandbox.evolution.pareto.pde_survivors`.
+- `connectivity`, `init_scale`, `clock_inputs`: the network's reading (docs/paper-choices.md).
+  "direct" genomes carry input-to-output weights w_io: crossover treats column w_io[:, o] as part
+  of output unit o's incoming vector (the mask and ratio of eq 5), mutation adds N(0, MR) per weight
+  as eq 8. Clock weights (`clock_inputs` "on", beyond the paper) belong to the unit they feed: w_ch's
+  column h to hidden unit h (eqs 1, 7), w_co's column o to output unit o (eqs 5, 8). Every draw for
+  them comes after the paper's, so the layered network's random stream is unchanged.
 - `duplicates`: members with identical objectives are all non-dominated and all kept ("keep", the
   paper's rule) or only the first (oldest) of them is labelled in step 2(a) ("drop"), which stops
   copies that differ only in unused weights from flooding long runs.
@@ -48,12 +54,13 @@ import dataclasses
 import numpy as np
 
 from sandbox.errors import check_all
-from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes, Scores  # noqa: F401 (pde.Scores)
+from sandbox.genome import CONNECTIVITIES, HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes, Scores  # noqa: F401 (pde.Scores)
 from sandbox.evolution.pareto import DUPLICATES, FILLS, non_dominated, pde_survivors
 
 STEPS = ("unit", "child", "weight")
 FORCES = ("nonzero_cr", "always", "never")
 MUTATION_SCOPES = ("weight", "unit", "child")
+CLOCK_INPUTS = ("off", "on")
 SURVIVOR_COUNT = 3  # step 2(b): at least three parents, so alpha_1..3 can be distinct
 
 
@@ -70,6 +77,9 @@ class PDEConfig:
     mutation_scope: str = "weight"  # MR applies per: "weight" | "unit" | "child"
     fill: str = "one"  # step 2(b) labels: "one" at a time | the whole next "front"
     duplicates: str = "keep"  # identical objective vectors: "keep" all (paper) | "drop" all but the first
+    connectivity: str = "layered"  # "layered" (paper) | "direct": input-to-output weights too
+    init_scale: float = 1.0  # std of the initial weights, > 0 (paper: N(0, 1))
+    clock_inputs: str = "off"  # "on": clock weights for SimConfig.clock_frequency (beyond the paper)
 
     def __post_init__(self):
         check_all([
@@ -86,6 +96,11 @@ class PDEConfig:
              f"mutation_scope must be one of {MUTATION_SCOPES}, not {self.mutation_scope!r}"),
             (self.fill in FILLS, f"fill must be one of {FILLS}, not {self.fill!r}"),
             (self.duplicates in DUPLICATES, f"duplicates must be one of {DUPLICATES}, not {self.duplicates!r}"),
+            (self.connectivity in CONNECTIVITIES,
+             f"connectivity must be one of {CONNECTIVITIES}, not {self.connectivity!r}"),
+            (isinstance(self.init_scale, (int, float)) and 0 < self.init_scale < float("inf"),
+             f"init_scale must be a positive number, not {self.init_scale!r}"),
+            (self.clock_inputs in CLOCK_INPUTS, f"clock_inputs must be one of {CLOCK_INPUTS}, not {self.clock_inputs!r}"),
         ])
 
 
@@ -136,15 +151,17 @@ def ask(rng: np.random.Generator, state: PDEState) -> Offspring:
     """The genomes to evaluate: the initial population first, then the children refilling M."""
     config = state.config
     if state.X is None:
-        X = Genomes.random(rng, config.population, config.hidden_max)
-        return Offspring(X.w_ih, X.w_ho, X.rho, np.full((len(X), 3), -1))
+        X = Genomes.random(rng, config.population, config.hidden_max, config.connectivity, config.init_scale,
+                           config.clock_inputs == "on")
+        return Offspring(X.w_ih, X.w_ho, X.rho, np.full((len(X), 3), -1), **X.extras())
     parents = state.X[state.survived]
     parent_ids = state.ids[state.survived]
     count = config.population - len(parents)
     index = _pick_parents(rng, len(parents), count)
     child = _crossover(rng, parents, index, config)
     child = _mutate(rng, child, config)
-    return Offspring(child["w_ih"], child["w_ho"], child["rho"], parent_ids[index])
+    extras = {name: child[name] for name in parents.extras()}
+    return Offspring(child["w_ih"], child["w_ho"], child["rho"], parent_ids[index], **extras)
 
 
 def tell(state: PDEState, genomes: Genomes, scores) -> PDEState:
@@ -155,7 +172,7 @@ def tell(state: PDEState, genomes: Genomes, scores) -> PDEState:
     valid = np.asarray(scores.valid, dtype=bool) & np.isfinite(scores.distance)
     distance = np.where(valid, np.asarray(scores.distance, dtype=np.float64), 0.0)
     new_ids = state.next_id + np.arange(len(genomes), dtype=np.int64)
-    told = Genomes(genomes.w_ih, genomes.w_ho, genomes.rho)
+    told = Genomes(genomes.w_ih, genomes.w_ho, genomes.rho, **genomes.extras())
     if state.X is None:
         X, ids, all_distance, all_valid = told, new_ids, distance, valid
     else:
@@ -210,11 +227,20 @@ def _crossover(rng: np.random.Generator, parents: Genomes, index: np.ndarray, co
     trial_ih = a[0]["w_ih"] + s_ih * (a[1]["w_ih"] - a[2]["w_ih"])  # eq 1
     trial_rho = (a[0]["rho"] + s_rho * (a[1]["rho"] - a[2]["rho"]) >= 0.5).astype(np.float64)  # eq 2
     trial_ho = a[0]["w_ho"] + s_ho * (a[1]["w_ho"] - a[2]["w_ho"])  # eq 5
-    return {
+    child = {
         "w_ih": np.where(cross_h[:, None, :], trial_ih, a[0]["w_ih"]),  # eqs 1, 3
         "rho": np.where(cross_h, trial_rho, a[0]["rho"]),  # eqs 2, 4
         "w_ho": np.where(cross_o[:, None, :], trial_ho, a[0]["w_ho"]),  # eqs 5, 6
     }
+    for name, values in parents.extras().items():  # after every draw of the paper's arrays
+        p = [values[index[:, k]].astype(np.float64) for k in range(3)]
+        to_hidden = name == "w_ch"
+        ratio = s_ih if to_hidden else s_ho
+        if config.step == "weight":  # s_ih, s_ho are shaped for w_ih, w_ho: one ratio per weight of this array
+            ratio = rng.standard_normal(p[0].shape)
+        cross = cross_h if to_hidden else cross_o
+        child[name] = np.where(cross[:, None, :], p[0] + ratio * (p[1] - p[2]), p[0])  # eqs 1, 3 or 5, 6
+    return child
 
 
 def _force_one(rng: np.random.Generator, cross_h: np.ndarray, cross_o: np.ndarray, config: PDEConfig) -> None:
@@ -256,8 +282,15 @@ def _mutate(rng: np.random.Generator, child: dict, config: PDEConfig) -> dict:
         m = rng.random(n) < mr
         m_ih, m_rho, m_ho = m[:, None, None], m[:, None], m[:, None, None]
     # the noise is multiplied by the mask, so unmutated weights stay bit-identical
-    return {
+    mutated = {
         "w_ih": child["w_ih"] + m_ih * rng.normal(0.0, mr, child["w_ih"].shape),  # eq 7
         "w_ho": child["w_ho"] + m_ho * rng.normal(0.0, mr, child["w_ho"].shape),  # eq 8
         "rho": np.where(m_rho, 1.0 - child["rho"], child["rho"]),  # eq 9
     }
+    for name in (n for n in ("w_io", "w_ch", "w_co") if n in child):  # after the paper's draws
+        values = child[name]
+        mask = m_ih if name == "w_ch" else m_ho  # the unit's (or the child's) decision
+        if config.mutation_scope == "weight":
+            mask = rng.random(values.shape) < mr
+        mutated[name] = values + mask * rng.normal(0.0, mr, values.shape)  # eqs 7, 8
+    return mutated

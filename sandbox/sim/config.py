@@ -17,6 +17,15 @@ from sandbox.sim.morphology import BODY_NAMES, DEFAULT_MJCF, LEG_NAMES
 
 FRICTION_MODELS = ("cone", "box")  # index = the kernel's Contact.friction_model
 GRAVITY_PRESETS = {"moon": 1.62, "mars": 3.71, "earth": 9.81, "jupiter": 24.79}
+# The readings of the sensors and the network that the paper leaves open (docs/paper-choices.md,
+# "Readings that decide between a push and a gait"); the first choice of each is the original.
+TOUCH_READINGS = ("contact", "force")
+HIDDEN_ACTIVATIONS = ("logistic", "tanh")
+ANGLE_ENCODINGS = ("raw", "unit")
+JOINT_ORIENTATIONS = ("paper", "front_back", "left_right", "both")
+READING_CHOICES = {"touch": TOUCH_READINGS, "hidden_activation": HIDDEN_ACTIVATIONS,
+                   "angle_encoding": ANGLE_ENCODINGS, "joint_orientation": JOINT_ORIENTATIONS}
+SENSOR_DELAY_MAX = 10_000  # [control steps] a bound on the delay line, far beyond any episode of interest
 
 # Named groups of bodies for mass scaling; every body and leg name is a part too.
 _LEG_BODIES = {leg: (f"{leg}_upper", f"{leg}_lower") for leg in LEG_NAMES}
@@ -72,6 +81,25 @@ class SimConfig:
     # A creature is invalid (scores nothing) once its state is non-finite or beyond these.
     max_position: float = 1.0e4  # [m]
     max_speed: float = 1.0e3  # [m/s] or [rad/s]
+    # Readings the paper leaves open; each default is the original reading (docs/paper-choices.md).
+    # Touch sensors: "contact" reads 1 while a corner of the lower limb is below the ground, else 0;
+    # "force" reads the foot's normal spring force, contact_stiffness * sum over its 8 corners of
+    # max(0, -z) [N] (the damping term left out, so it is not velocity noise), over a quarter of the
+    # morphology's weight at 9.81 m/s^2 (its total mass from the MJCF, unscaled, whatever the world's
+    # gravity): 1.0 for a foot that carries a quarter of the standing creature. [1]
+    touch: str = "contact"
+    hidden_activation: str = "logistic"  # hidden units: "logistic" (0, 1) or "tanh" (-1, 1); outputs stay logistic
+    # Angle sensors: "raw" [rad], or "unit": 2 (q - lo) / (hi - lo) - 1, so each joint's range is [-1, 1].
+    angle_encoding: str = "raw"
+    # Legs whose joints turn the other way, each range [lo, hi] becoming [-hi, -lo] (hinge axes kept):
+    # "paper" none (every hip [-1.57, 0], every knee [0, 1.57]); "front_back" the back legs (a real
+    # quadruped's: back feet swing backwards, back knees fold forwards); "left_right" the right legs;
+    # "both" the two mirrors composed (FR and BL).
+    joint_orientation: str = "paper"
+    sensor_delay: int = 0  # [control steps] the network reads the sensors this late (before: the first reading), >= 0
+    # [Hz] beyond the paper: > 0 feeds sin and cos (2 pi f t) to the network as two more inputs (an
+    # oscillator, as central pattern generators use); their weights are the genome's clock weights. 0: off.
+    clock_frequency: float = 0.0
 
     @property
     def sim_dt(self) -> float:
@@ -124,7 +152,20 @@ def validate(cfg: SimConfig) -> SimConfig:
     for leg in cfg.disabled_legs:
         if leg not in LEG_NAMES:
             raise UsageError(f"unknown leg {leg!r}; choose from {', '.join(LEG_NAMES)}")
+    _validate_readings(cfg)
     return cfg
+
+
+def _validate_readings(cfg: SimConfig) -> None:
+    for name, choices in READING_CHOICES.items():
+        if getattr(cfg, name) not in choices:
+            raise UsageError(f"{name} must be one of {', '.join(choices)}, got {getattr(cfg, name)!r}")
+    delay = cfg.sensor_delay
+    if not (isinstance(delay, int) and not isinstance(delay, bool) and 0 <= delay <= SENSOR_DELAY_MAX):
+        raise UsageError(f"sensor_delay must be an integer in [0, {SENSOR_DELAY_MAX}] control steps, got {delay!r}")
+    if not (isinstance(cfg.clock_frequency, (int, float)) and math.isfinite(cfg.clock_frequency)
+            and cfg.clock_frequency >= 0):
+        raise UsageError(f"clock_frequency must be a non-negative number [Hz], got {cfg.clock_frequency!r}")
 
 
 def parse_gravity(text: str) -> float:
@@ -169,6 +210,18 @@ def add_sim_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--drop-height", type=float, default=None, help="start this many metres above the standing pose")
     group.add_argument("--substeps", type=int, default=None, help="physics steps per 1/60 s control step (default 8)")
     group.add_argument("--contact-smoothing", type=float, default=None, help="softplus width [m] of contact for gradients (default 0: exact)")
+    readings = parser.add_argument_group("sensor and network readings (docs/paper-choices.md)")
+    helps = {"touch": "contact: 1 while the foot touches; force: normal force over a quarter of the weight",
+             "hidden_activation": "activation of the hidden units", "angle_encoding":
+             "raw: radians; unit: each joint's range scaled to [-1, 1]",
+             "joint_orientation": "legs whose joints turn the other way: none, the back, the right, FR and BL"}
+    for name, choices in READING_CHOICES.items():
+        readings.add_argument("--" + name.replace("_", "-"), choices=choices, default=None,
+                              help=f"{helps[name]} (default {choices[0]})")
+    readings.add_argument("--sensor-delay", type=int, default=None, metavar="STEPS",
+                          help="control steps by which the network's sensor readings lag (default 0)")
+    readings.add_argument("--clock-frequency", type=float, default=None, metavar="HZ",
+                          help="beyond the paper: sin, cos (2 pi f t) as two more network inputs (default 0: off)")
 
 
 def sim_config_from_args(args: argparse.Namespace, base: SimConfig | None = None) -> SimConfig:
@@ -191,4 +244,7 @@ def sim_config_from_args(args: argparse.Namespace, base: SimConfig | None = None
         changes["substeps"] = args.substeps
     if getattr(args, "contact_smoothing", None) is not None:
         changes["contact_smoothing"] = args.contact_smoothing
+    for name in (*READING_CHOICES, "sensor_delay", "clock_frequency"):
+        if getattr(args, name, None) is not None:
+            changes[name] = getattr(args, name)
     return (base or SimConfig()).replace(**changes)

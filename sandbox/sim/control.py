@@ -4,6 +4,13 @@ The network is the paper's: 12 sensors plus a bias input, up to 15 logistic hidd
 gated by its bit rho_h, 8 logistic outputs (with a bias) mapped to motor target velocities
 u = v_max (2 y - 1). With every hidden unit off the outputs are constants set by the output
 biases. Loops have constant bounds so Warp unrolls them, which keeps the adjoint exact.
+
+The readings the paper leaves open (`SimConfig.touch`, `hidden_activation`, `angle_encoding`,
+`sensor_delay`, `clock_frequency`) and the genome's optional direct input-to-output and clock
+weights are read by `sense_readings` and `network_readings`, which the kernel calls only when one
+of them is on: the original path (`sense`, `network`) stays as it was, bit for bit and at its speed.
+With every reading at its original value the extended path computes the same sums in the same
+order, so it too gives the original result (a test checks it).
 """
 
 import enum
@@ -11,8 +18,11 @@ import enum
 import warp as wp
 
 from sandbox.genome import HIDDEN_MAX
-from sandbox.sim.dynamics import box_touches, leg_pose
-from sandbox.sim.model import Model, vec8
+from sandbox.sim.dynamics import box_corner, box_touches, leg_pose, softplus
+from sandbox.sim.model import Contact, Model, vec8
+
+vec12 = wp.types.vector(length=12, dtype=wp.float32)  # the sensors: 8 angles then 4 touches
+CLOCK_INPUTS = 2  # sin and cos of the clock phase
 
 
 class ControllerKind(enum.IntEnum):
@@ -47,6 +57,63 @@ def sense(model: Model, wg: int, w: int, slot: int, base_pos: wp.array2d(dtype=w
         angles[2 * l] = on * q[2 * l]
         angles[2 * l + 1] = on * q[2 * l + 1]
     return angles, touch, contact
+
+
+@wp.func
+def foot_load(contact: Contact, c: wp.vec3, r: wp.quat, half: wp.vec3) -> float:
+    """[N] the spring part of a box's normal ground force, k_n * sum over its corners of max(0, -z)
+    (softplus of the depth with smoothed contact, as the contact law): a force sensor's reading."""
+    load = float(0.0)
+    if contact.ground == 0:
+        return load
+    width = contact.contact_smoothing
+    for i in range(8):
+        x = c + wp.quat_rotate(r, box_corner(half, i))
+        pen = -x[2]
+        if width > 0.0:
+            if pen > -8.0 * width:
+                load = load + softplus(pen, width)
+        elif pen > 0.0:
+            load = load + pen
+    return contact.contact_stiffness * load
+
+
+@wp.func
+def sense_readings(model: Model, wg: int, w: int, slot: int, base_pos: wp.array2d(dtype=wp.vec3),
+                   base_rot: wp.array2d(dtype=wp.quat), joint_q: wp.array2d(dtype=vec8)) -> vec12:
+    """The 12 sensors under the model's readings (zero for disabled legs): 8 angles, 4 touches."""
+    p0 = base_pos[w, slot]
+    r0 = base_rot[w, slot]
+    q = joint_q[w, slot]
+    row_l = wg % model.leg_enabled.shape[0]
+    s = vec12()
+    for l in range(4):
+        c_up, r_up, c_lo, r_lo, sh, sk = leg_pose(model.legs[l], p0, r0, q[2 * l], q[2 * l + 1])
+        on = model.leg_enabled[row_l, l]
+        half = model.body_half[2 + 2 * l]
+        t = float(0.0)
+        if model.touch_force != 0:
+            t = model.touch_scale * foot_load(model.contact, c_lo, r_lo, half)
+        else:
+            t = box_touches(c_lo, r_lo, half)
+        s[8 + l] = on * t
+        for k in range(2):
+            j = 2 * l + k
+            a = q[j]
+            if model.angle_unit != 0:
+                a = 2.0 * (q[j] - model.joint_lower[j]) / (model.joint_upper[j] - model.joint_lower[j]) - 1.0
+            s[j] = on * a
+    return s
+
+
+@wp.func
+def clock_inputs(model: Model, time: float) -> wp.vec2:
+    """sin and cos of the clock's phase 2 pi f t (zero when the clock is off)."""
+    c = wp.vec2()
+    if model.clock_frequency > 0.0:
+        phase = 2.0 * wp.pi * model.clock_frequency * time
+        c = wp.vec2(wp.sin(phase), wp.cos(phase))
+    return c
 
 
 @wp.func
@@ -87,6 +154,41 @@ def network(model: Model, w: int, angles: vec8, touch: wp.vec4, w_ih: wp.array3d
         for i in range(4):
             a = a + w_ih[w, 8 + i, j] * touch[i]
         out = out + (rho[w, j] * logistic(a)) * weight_row(w_ho, w, j)
+    u = vec8()
+    for o in range(8):
+        u[o] = model.motor_v_max[o] * (2.0 * logistic(out[o]) - 1.0)
+    return u
+
+
+@wp.func
+def network_readings(model: Model, w: int, s: vec12, clock: wp.vec2, w_ih: wp.array3d(dtype=float),
+                     w_ho: wp.array3d(dtype=float), rho: wp.array2d(dtype=float), w_io: wp.array3d(dtype=float),
+                     w_ch: wp.array3d(dtype=float)) -> vec8:
+    """`network` under the readings: tanh or logistic hidden units, the clock's two inputs into the
+    hidden units (w_ch (2, 15), gated by rho) and direct input-to-output weights w_io (14, 8), rows
+    0..11 the sensors, 12, 13 the clock, not gated by rho. A w_io or w_ch of one row is a
+    placeholder: that genome has no such weights."""
+    # Whole-vector accumulation only (Warp 1.19's in-place component adjoint, see `network`).
+    direct = w_io.shape[1] > 1
+    clocked = w_ch.shape[1] > 1 and model.clock_frequency > 0.0
+    out = weight_row(w_ho, w, HIDDEN_MAX)
+    for j in range(HIDDEN_MAX):
+        a = w_ih[w, 12, j]
+        for i in range(12):
+            a = a + w_ih[w, i, j] * s[i]
+        if clocked:
+            a = a + w_ch[w, 0, j] * clock[0] + w_ch[w, 1, j] * clock[1]
+        h = float(0.0)
+        if model.hidden_tanh != 0:
+            h = wp.tanh(a)
+        else:
+            h = logistic(a)
+        out = out + (rho[w, j] * h) * weight_row(w_ho, w, j)
+    if direct:
+        for i in range(12):
+            out = out + s[i] * weight_row(w_io, w, i)
+        if clocked:
+            out = out + clock[0] * weight_row(w_io, w, 12) + clock[1] * weight_row(w_io, w, 13)
     u = vec8()
     for o in range(8):
         u[o] = model.motor_v_max[o] * (2.0 * logistic(out[o]) - 1.0)

@@ -10,7 +10,8 @@ launch would have.
 
 import warp as wp
 
-from sandbox.sim.control import ControllerKind, clamp_targets, network, sense, sine_gait
+from sandbox.sim.control import (ControllerKind, clamp_targets, clock_inputs, network, network_readings, sense,
+                                 sense_readings, sine_gait, vec12)
 from sandbox.sim.dynamics import leg_pose
 from sandbox.sim.flags import use_compiler_flags
 from sandbox.sim.model import Model, vec8
@@ -60,6 +61,10 @@ def rollout_kernel(
     w_ho: wp.array3d(dtype=float),  # (W, 16, 8), row 15 bias
     rho: wp.array2d(dtype=float),  # (W, 15) hidden-unit switches as 0.0 / 1.0
     targets: wp.array2d(dtype=vec8),  # [rad/s] (W, T) open-loop targets for ControllerKind.TARGETS
+    w_io: wp.array3d(dtype=float),  # (W, 14, 8) direct sensor (rows 0..11) and clock (12, 13) to output; (1, 1, 8): none
+    w_ch: wp.array3d(dtype=float),  # (W, 2, 15) clock to hidden weights; (1, 1, 15): none
+    # The sensor delay line (W, S) (S > sensor_delay): step t writes slot t % S, reads t - delay.
+    sensor_history: wp.array2d(dtype=vec12),
     # State in and out (sandbox.sim.state.State): step k reads slot k % slot_count, writes the next.
     base_pos: wp.array2d(dtype=wp.vec3),
     base_rot: wp.array2d(dtype=wp.quat),
@@ -85,7 +90,16 @@ def rollout_kernel(
         slot_in = k % slot_count
         if k % substeps == 0:
             u = vec8()
-            if controller == ControllerKind.NETWORK:
+            if controller == ControllerKind.NETWORK and (model.readings != 0 or w_io.shape[1] > 1):
+                s = sense_readings(model, wg, w, slot_in, base_pos, base_rot, joint_q)
+                if model.sensor_delay > 0:
+                    # before the first `delay` steps have passed, the network reads the first reading
+                    history_slots = sensor_history.shape[1]
+                    sensor_history[w, t % history_slots] = s
+                    s = sensor_history[w, wp.max(t - model.sensor_delay, 0) % history_slots]
+                clock = clock_inputs(model, float(t) * control_dt)
+                u = network_readings(model, w, s, clock, w_ih, w_ho, rho, w_io, w_ch)
+            elif controller == ControllerKind.NETWORK:
                 angles, touch, contact = sense(model, wg, w, slot_in, base_pos, base_rot, joint_q)
                 u = network(model, w, angles, touch, w_ih, w_ho, rho)
             elif controller == ControllerKind.SINE:

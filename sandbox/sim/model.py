@@ -11,6 +11,7 @@ import numpy as np
 import warp as wp
 
 from sandbox.sim.config import FRICTION_MODELS, MASS_GROUPS, SimConfig
+from sandbox.sim.config import HIDDEN_ACTIVATIONS, TOUCH_READINGS
 from sandbox.sim.morphology import BODY_NAMES, LEG_COUNT, LEG_NAMES, Morphology, load_morphology
 
 vec8 = wp.types.vector(length=8, dtype=wp.float32)
@@ -71,6 +72,14 @@ class Model:
     max_speed: float
     fixed_base: int
     motors: int
+    # The readings (SimConfig fields of the same names; docs/paper-choices.md), as numbers.
+    readings: int  # 1: a sensor or network reading differs from the original: the kernel's extended path
+    touch_force: int  # 1: touch reads the foot's normal spring force times touch_scale; 0: contact
+    touch_scale: float  # [1/N] 4 / (total mass * 9.81 m/s^2), so a quarter of the standing weight reads 1
+    hidden_tanh: int  # 1: tanh hidden units; 0: logistic
+    angle_unit: int  # 1: angles scaled to [-1, 1] over each joint's range; 0: radians
+    sensor_delay: int  # [control steps]
+    clock_frequency: float  # [Hz] 0: no clock inputs
 
 
 # SimConfig fields copied into the Model's scalars and its Contact (flags become 0/1 ints).
@@ -81,6 +90,26 @@ SCALAR_FIELDS = ("substeps", "limit_stiffness", "limit_damping", "joint_damping"
 # Settings that are scalars in the kernel but not copied as they are (a name becomes an index, a
 # factor multiplies the MJCF's limits): they too must agree across worlds.
 SHARED_FIELDS = ("control_dt", "mjcf", "friction_model", "motor_speed_scale", "motor_torque_scale") + SCALAR_FIELDS
+READING_FIELDS = ("touch", "hidden_activation", "angle_encoding", "joint_orientation", "sensor_delay", "clock_frequency")
+SHARED_FIELDS += READING_FIELDS
+STANDARD_GRAVITY = 9.81  # [m/s^2] the force sensor's scale: a constant of the creature, not of the world
+
+# Legs whose joint ranges a joint orientation mirrors, in LEG_NAMES order (FL, FR, BL, BR).
+MIRRORED_LEGS = {"paper": (), "front_back": ("BL", "BR"), "left_right": ("FR", "BR"), "both": ("FR", "BL")}
+
+
+def joint_signs(orientation: str) -> np.ndarray:
+    """(8,) +1 or -1 per joint: -1 where the orientation mirrors the joint, whose range [lo, hi] becomes [-hi, -lo]."""
+    mirrored = MIRRORED_LEGS[orientation]
+    return np.repeat([-1.0 if leg in mirrored else 1.0 for leg in LEG_NAMES], 2)
+
+
+def oriented_ranges(joint_range: np.ndarray, orientation: str) -> np.ndarray:
+    """(8, 2) [rad] the MJCF's joint ranges with the orientation's mirrored joints' ranges [-hi, -lo]."""
+    if orientation == "paper":
+        return joint_range
+    sign = joint_signs(orientation)[:, None]
+    return np.where(sign > 0, joint_range, -joint_range[:, ::-1])
 
 
 def mass_scale_factors(cfg: SimConfig) -> np.ndarray:
@@ -129,8 +158,9 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
         leg_structs.append(leg)
     m.legs = wp.array(leg_structs, dtype=Leg)
     m.body_half = wp.array(morph.body_half_extents, dtype=wp.vec3)
-    m.joint_lower = vec8(*morph.joint_range[:, 0])
-    m.joint_upper = vec8(*morph.joint_range[:, 1])
+    joint_range = oriented_ranges(morph.joint_range, cfg.joint_orientation)
+    m.joint_lower = vec8(*joint_range[:, 0])
+    m.joint_upper = vec8(*joint_range[:, 1])
     m.motor_kv = vec8(*morph.motor_kv)
     m.motor_tau_max = vec8(*(morph.motor_tau_max * cfg.motor_torque_scale))
     m.motor_v_max = vec8(*(morph.motor_v_max * cfg.motor_speed_scale))
@@ -153,4 +183,17 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
         setattr(contact if name in CONTACT_FIELDS else m, name, int(value) if isinstance(value, (bool, int)) else float(value))
     contact.friction_model = FRICTION_MODELS.index(cfg.friction_model)
     m.contact = contact
+    _set_readings(m, cfg, morph)
     return m
+
+
+def _set_readings(m: Model, cfg: SimConfig, morph: Morphology) -> None:
+    # The orientation needs no flag: it is in the joint ranges, which both paths read.
+    m.readings = int(cfg.touch != "contact" or cfg.hidden_activation != "logistic" or cfg.angle_encoding != "raw"
+                     or cfg.sensor_delay != 0 or cfg.clock_frequency != 0)
+    m.touch_force = TOUCH_READINGS.index(cfg.touch)
+    m.touch_scale = 4.0 / (morph.total_mass * STANDARD_GRAVITY)
+    m.hidden_tanh = HIDDEN_ACTIVATIONS.index(cfg.hidden_activation)
+    m.angle_unit = int(cfg.angle_encoding == "unit")
+    m.sensor_delay = int(cfg.sensor_delay)
+    m.clock_frequency = float(cfg.clock_frequency)

@@ -20,12 +20,13 @@ import threading
 import numpy as np
 import warp as wp
 
+from sandbox.errors import UsageError
 from sandbox.sim.config import SimConfig
-from sandbox.genome import HIDDEN_MAX, acting_weights
+from sandbox.genome import HIDDEN_MAX, SENSOR_COUNT, acting_weights
 from sandbox.sim.morphology import BODY_COUNT, load_morphology
-from sandbox.sim.control import ControllerKind
+from sandbox.sim.control import CLOCK_INPUTS, ControllerKind, vec12
 from sandbox.sim.kernel import horizontal_distance_kernel, rollout_kernel
-from sandbox.sim.model import build_model, vec8
+from sandbox.sim.model import build_model, joint_signs, vec8
 from sandbox.sim.state import State
 
 # Creature control steps per launch. A launch cannot be interrupted (Ctrl-C waits until it
@@ -49,6 +50,8 @@ class Controller:
     w_ho: np.ndarray | None = None  # (n, 16, 8)
     rho: np.ndarray | None = None  # (n, 15)
     targets: np.ndarray | None = None  # [rad/s] (n, T, 8)
+    w_io: np.ndarray | None = None  # (n, 14, 8) direct sensor (rows 0..11) and clock (12, 13) to output; None: none
+    w_ch: np.ndarray | None = None  # (n, 2, 15) clock to hidden, zero for switched-off units; None: none
 
     @staticmethod
     def zero() -> "Controller":
@@ -69,7 +72,14 @@ class Controller:
         w_ih = np.pad(acting_ih, ((0, 0), (0, 0), (0, pad)))
         w_ho = np.concatenate([acting_ho[:, :hidden], np.zeros((n, pad, 8), np.float32), acting_ho[:, hidden:]], axis=1)
         rho = np.pad(genomes.rho.astype(np.float32), ((0, 0), (0, pad)))
-        return Controller(ControllerKind.NETWORK, w_ih, w_ho, rho)
+        w_io = w_ch = None
+        if genomes.w_io is not None or genomes.w_co is not None:
+            w_io = np.zeros((n, SENSOR_COUNT + CLOCK_INPUTS, 8), np.float32)
+            w_io[:, :SENSOR_COUNT] = 0.0 if genomes.w_io is None else genomes.w_io
+            w_io[:, SENSOR_COUNT:] = 0.0 if genomes.w_co is None else genomes.w_co
+        if genomes.w_ch is not None:
+            w_ch = np.pad(np.where(genomes.rho[:, None, :] != 0, genomes.w_ch, np.float32(0)), ((0, 0), (0, 0), (0, pad)))
+        return Controller(ControllerKind.NETWORK, w_ih, w_ho, rho, w_io=w_io, w_ch=w_ch)
 
     @staticmethod
     def open_loop(targets: np.ndarray) -> "Controller":
@@ -114,6 +124,12 @@ class Simulator:
         self.rec_body_quat = wp.zeros(rec + (BODY_COUNT,), dtype=wp.quat)
         self.rec_joint = wp.zeros(rec, dtype=vec8)
         self.rec_touch = wp.zeros(rec, dtype=wp.vec4)
+        # The sensor delay line: delay + 1 slots reused, or one per step when differentiable (a
+        # slot written twice would lose its adjoint). Not part of the physics state: a simulation
+        # resumed from `set_state` starts a fresh line (and a fresh clock, counted from step 0).
+        delay = self.config.sensor_delay
+        history = (world_count, steps + 1 if differentiable else delay + 1) if delay > 0 else (1, 1)
+        self.sensor_history = wp.zeros(history, dtype=vec12, requires_grad=differentiable and delay > 0)
         self.reset()  # run() resets again; this makes a fresh simulator usable by simulate()
 
     # -- state ---------------------------------------------------------------------------
@@ -132,6 +148,7 @@ class Simulator:
         p = p if base_pos is None else np.asarray(base_pos, dtype=np.float64)
         r = np.tile([0.0, 0.0, 0.0, 1.0], (W, 1)) if base_rot is None else np.asarray(base_rot, dtype=np.float64)
         fold = np.array([c.start_fold for c in self.configs])[:, None] * np.tile([-1.0, 1.0], 4)[None]
+        fold = fold * np.array([joint_signs(c.joint_orientation) for c in self.configs])  # mirrored legs fold mirrored
         q = fold if joint_q is None else np.asarray(joint_q, dtype=np.float64)
         qd = np.zeros((W, 8)) if joint_qd is None else np.asarray(joint_qd, dtype=np.float64)
         vb = np.zeros((W, 6)) if base_velocity is None else np.asarray(base_velocity, dtype=np.float64)
@@ -191,6 +208,7 @@ class Simulator:
         launch_steps = self.steps_per_launch or max(1, LAUNCH_CREATURE_STEPS // (hi - lo))
         state = self.state.worlds(lo, hi)
         control_in = controller.worlds(lo, hi)
+        history = self.sensor_history[lo:hi] if self.sensor_history.shape[0] > 1 else self.sensor_history
         records = [self.rec_body_pos, self.rec_body_quat, self.rec_joint, self.rec_touch]
         outputs = [*state.arrays(), state.base_vel, self.motor_u[lo:hi],
                    *(r[lo:hi] if self.recording else r for r in records)]
@@ -199,7 +217,8 @@ class Simulator:
                 raise RolloutCancelled("the rollout was cancelled")
             end = min(begin + launch_steps, self.steps)
             wp.launch(rollout_kernel, dim=hi - lo, outputs=outputs, inputs=[
-                self.model, lo, begin, end, self.slot_count, int(controller.kind), int(self.recording), *control_in])
+                self.model, lo, begin, end, self.slot_count, int(controller.kind), int(self.recording), *control_in,
+                history])
 
     @property
     def final_slot(self) -> int:
@@ -211,6 +230,8 @@ class Simulator:
         return self.result()
 
     def upload(self, controller: Controller, requires_grad: bool = False) -> "_DeviceController":
+        if controller.kind == ControllerKind.NETWORK and self.config.clock_frequency > 0 and controller.w_ch is None:
+            raise UsageError("clock_frequency > 0 needs genomes with clock weights (a method's --clock-inputs on)")
         return _DeviceController(controller, self.world_count, self.steps, requires_grad)
 
     def result(self) -> RolloutBatch:
@@ -287,9 +308,19 @@ class _DeviceController:
             self.targets = wp.array(targets, dtype=vec8, requires_grad=requires_grad)
         else:
             self.targets = wp.zeros((1, 1), dtype=vec8)
+        # Optional weights; a one-row placeholder tells the kernel the genomes have none.
+        self.w_io = _optional(controller.w_io, (1, 1, 8), requires_grad)
+        self.w_ch = _optional(controller.w_ch, (1, 1, HIDDEN_MAX), requires_grad)
 
     def worlds(self, lo: int, hi: int) -> list:
-        """The kernel's control inputs for worlds [lo, hi): w_ih, w_ho, rho, targets."""
+        """The kernel's control inputs for worlds [lo, hi): w_ih, w_ho, rho, targets, w_io, w_ch."""
         network = [self.w_ih, self.w_ho, self.rho]
         return ([a[lo:hi] for a in network] if self.per_world else network) + [
-            self.targets[lo:hi] if self.per_world_targets else self.targets]
+            self.targets[lo:hi] if self.per_world_targets else self.targets] + [
+            a[lo:hi] if a.shape[1] > 1 else a for a in (self.w_io, self.w_ch)]
+
+
+def _optional(values: np.ndarray | None, placeholder: tuple, requires_grad: bool) -> wp.array:
+    if values is None:
+        return wp.zeros(placeholder, dtype=float)
+    return wp.array(np.asarray(values, np.float32), dtype=float, requires_grad=requires_grad)

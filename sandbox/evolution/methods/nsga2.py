@@ -87,9 +87,11 @@ def decode(x: np.ndarray, hidden_max: int) -> Genomes:
     return Genomes(w_ih, w_ho, (x[:, weight_count(hidden_max):] >= 0.5).astype(np.int8))
 
 
-def initial_variables(rng: np.random.Generator, population: int, hidden_max: int, bound: float) -> np.ndarray:
-    """The paper's initial distribution, encoded: weights N(0, 1) clipped to [-b, b], s_h ~ U(0, 1)."""
-    weights = np.clip(rng.standard_normal((population, weight_count(hidden_max))), -bound, bound)
+def initial_variables(rng: np.random.Generator, population: int, hidden_max: int, bound: float,
+                      init_scale: float = 1.0) -> np.ndarray:
+    """The paper's initial distribution, encoded: weights N(0, init_scale) clipped to [-b, b], s_h ~ U(0, 1)."""
+    weights = rng.standard_normal((population, weight_count(hidden_max)))
+    weights = np.clip(weights if init_scale == 1.0 else init_scale * weights, -bound, bound)
     return np.concatenate([weights, rng.uniform(size=(population, hidden_max))], axis=1)
 
 
@@ -101,6 +103,9 @@ class NSGA2(Method):
         def __post_init__(self):
             MethodConfig.__post_init__(self)
             NSGA2Config.__post_init__(self)
+            # pymoo's variables encode the paper's arrays only
+            check_all([(self.connectivity == "layered", "nsga2 takes connectivity layered only"),
+                       (self.clock_inputs == "off", "nsga2 takes clock_inputs off only")])
 
     def __init__(self, population: int, hidden_max: int = HIDDEN_MAX, config: NSGA2Config = NSGA2Config()):
         if population < 2:
@@ -122,7 +127,7 @@ class NSGA2(Method):
         lower = np.concatenate([np.full(weight_count(H), -b), np.zeros(H)])
         upper = np.concatenate([np.full(weight_count(H), b), np.ones(H)])
         problem = Problem(n_var=len(lower), n_obj=2, xl=lower, xu=upper)  # never evaluated by pymoo
-        algorithm = PymooNSGA2(pop_size=self.population, sampling=initial_variables(rng, self.population, H, b),
+        algorithm = PymooNSGA2(pop_size=self.population, sampling=initial_variables(rng, self.population, H, b, self.config.init_scale),
                                crossover=SBX(eta=self.config.crossover_eta, prob=self.config.crossover_prob),
                                mutation=PM(eta=self.config.mutation_eta), eliminate_duplicates=True)
         algorithm.setup(problem, termination=NoTermination(), seed=int(rng.integers(2**32)), verbose=False)

@@ -34,12 +34,15 @@ class ArchiveState:
 class RandomSearch(Method):
     name = "random_search"
 
-    def __init__(self, population: int, hidden_max: int = HIDDEN_MAX, seed: int = 0):
+    def __init__(self, population: int, hidden_max: int = HIDDEN_MAX, seed: int = 0, connectivity: str = "layered",
+                 init_scale: float = 1.0, clock: bool = False):
         self.population, self.hidden_max, self.seed = population, hidden_max, seed
+        self.network = (connectivity, init_scale, clock)  # Genomes.random's settings
 
     @classmethod
-    def build(cls, config: RandomSearch.Config, seed: int) -> RandomSearch:  # population and hidden_max
-        return cls(config.population, config.hidden_max, seed)
+    def build(cls, config: RandomSearch.Config, seed: int) -> RandomSearch:  # the settings every method has
+        return cls(config.population, config.hidden_max, seed, config.connectivity, config.init_scale,
+                   config.clock_inputs == "on")
 
     def make_rng(self, seed: int) -> np.random.Generator:
         return np.random.default_rng(np.random.SeedSequence([RANDOM_SEARCH_KEY, seed]))
@@ -48,7 +51,7 @@ class RandomSearch(Method):
         return ArchiveState()
 
     def ask(self, rng, state):
-        return Genomes.random(rng, self.population, self.hidden_max)
+        return Genomes.random(rng, self.population, self.hidden_max, *self.network)
 
     def tell(self, rng, state, X, scores, evaluator):
         distance = np.where(np.asarray(scores.valid, bool) & np.isfinite(scores.distance),

@@ -21,7 +21,7 @@ import re
 import textwrap
 
 from sandbox.errors import UsageError, check_all
-from sandbox.genome import HIDDEN_MAX
+from sandbox.genome import CONNECTIVITIES, HIDDEN_MAX
 
 
 @dataclasses.dataclass(frozen=True)
@@ -30,6 +30,9 @@ class MethodConfig:
 
     population: int = 30  # M, genomes per generation (PDE: >= 3; paper: 20, 30)
     hidden_max: int = HIDDEN_MAX  # hidden units in a genome, [1, 15] (paper: 15)
+    connectivity: str = choice("layered", CONNECTIVITIES)  # layered (paper) or direct: input-to-output weights too
+    init_scale: float = 1.0  # std of the initial weights, > 0 (paper: 1, N(0, 1))
+    clock_inputs: str = choice("off", ("off", "on"))  # on: weights for the clock inputs (--clock-frequency; beyond the paper)
 
     def __post_init__(self):
         check_method_config(self)
@@ -40,6 +43,12 @@ def check_method_config(config: MethodConfig) -> None:
         (_is_int(config.population) and config.population >= 1, f"population must be >= 1, not {config.population}"),
         (_is_int(config.hidden_max) and 1 <= config.hidden_max <= HIDDEN_MAX,
          f"hidden_max must be in [1, {HIDDEN_MAX}], not {config.hidden_max}"),
+        (config.connectivity in CONNECTIVITIES,
+         f"connectivity must be one of {', '.join(CONNECTIVITIES)}, not {config.connectivity!r}"),
+        (isinstance(config.init_scale, (int, float)) and not isinstance(config.init_scale, bool)
+         and math.isfinite(config.init_scale) and config.init_scale > 0,
+         f"init_scale must be a positive number, not {config.init_scale!r}"),
+        (config.clock_inputs in ("off", "on"), f"clock_inputs must be off or on, not {config.clock_inputs!r}"),
     ]
     check_all(checks)
 
