@@ -204,17 +204,16 @@ def flatten(genomes: Genomes) -> np.ndarray:
     return flat_weights(genomes.w_ih, genomes.w_ho, *genomes.extras().values()).astype(np.float64)
 
 
-def unflatten_like(flat: np.ndarray, like: Genomes, rho: np.ndarray | None = None) -> Genomes:
-    """Genomes of weights in `flatten` order, with the optional arrays of `like` and its rho (or `rho`)."""
-    hidden, shapes = like.hidden_max, extra_shapes(like.hidden_max)
-    n, cut = len(flat), weight_count(hidden)
+def unflatten_all(flat: np.ndarray, hidden: int, extras: tuple[str, ...] = ()) -> tuple[np.ndarray, np.ndarray, dict]:
+    """(w_ih, w_ho, {name: array}) of weights in `flatten` order with the optional arrays `extras`."""
+    shapes, n, cut = extra_shapes(hidden), len(flat), weight_count(hidden)
     w_ih, w_ho = unflatten(flat[:, :cut], hidden)
-    extras = {}
-    for name in like.extras():
+    arrays = {}
+    for name in (e for e in EXTRAS if e in extras):
         size = int(np.prod(shapes[name]))
-        extras[name] = flat[:, cut:cut + size].reshape((n,) + shapes[name])
+        arrays[name] = flat[:, cut:cut + size].reshape((n,) + shapes[name])
         cut += size
-    return Genomes(w_ih, w_ho, like.rho if rho is None else rho, **extras)
+    return w_ih, w_ho, arrays
 
 
 def weight_count(hidden: int) -> int:

@@ -56,7 +56,7 @@ import numpy as np
 
 from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError, check_all
-from sandbox.genome import Genomes, active_mask, flat_weights, flatten, unflatten
+from sandbox.genome import Genomes, active_mask, flat_weights, flatten, unflatten_all
 
 KINDS = ("pathwise", "smoothed", "zeroth", "alpha")
 
@@ -87,10 +87,11 @@ class Estimate:
     differentiated_steps: int  # creature-steps run on the tape and back
     cost: float  # forward_steps + grad_cost * differentiated_steps
     info: dict  # per-genome diagnostics, arrays of shape (n,)
+    d_extras: dict = dataclasses.field(default_factory=dict)  # float64, the optional arrays' (w_io, ...) by name
 
     @property
     def flat(self) -> np.ndarray:
-        return flat_weights(self.d_w_ih, self.d_w_ho)
+        return flat_weights(self.d_w_ih, self.d_w_ho, *self.d_extras.values())
 
     @property
     def finite(self) -> np.ndarray:
@@ -126,18 +127,20 @@ class SimulatorOracle:
     """
 
     def __init__(self, rho: np.ndarray, sim: SimConfig, steps: int, horizon: int | None = None, threads: int = 1,
-                 max_tape_slots: int = 250_000):
+                 max_tape_slots: int = 250_000, extras: tuple[str, ...] = ()):
+        """`extras`: the names of the genomes' optional arrays (w_io, ...), which X carries after w_ho."""
         from sandbox.grad.tape import window_starts
 
         self.rho, self.sim, self.steps, self.horizon, self.threads = np.asarray(rho), sim, steps, horizon, threads
+        self.extras = tuple(extras)
         starts = window_starts(steps, horizon)
         length = steps if len(starts) == 1 else horizon
         self.batch = max(1, max_tape_slots // (len(starts) * (length * sim.substeps + 1)))
         self._tapes = {}
 
     def _genomes(self, X: np.ndarray, owner: np.ndarray) -> Genomes:
-        w_ih, w_ho = unflatten(X, self.rho.shape[1])
-        return Genomes(w_ih, w_ho, self.rho[owner])
+        w_ih, w_ho, extras = unflatten_all(X, self.rho.shape[1], self.extras)
+        return Genomes(w_ih, w_ho, self.rho[owner], **extras)
 
     def values(self, X, owner):
         from sandbox.grad.tape import objective
@@ -155,7 +158,7 @@ class SimulatorOracle:
                 self._tapes[count] = GradientSimulator(self.sim, count, self.steps, self.horizon)
             result = self._tapes[count](self._genomes(X[part], owner[part]))
             values.append(result.distance)
-            grads.append(flat_weights(result.d_w_ih, result.d_w_ho))
+            grads.append(result.flat())
             forward += result.forward_steps
             differentiated += result.differentiated_steps
         return np.concatenate(values), np.concatenate(grads), forward, differentiated
@@ -184,12 +187,14 @@ def estimate(genomes: Genomes, config: EstimatorConfig, sim: SimConfig | None = 
         raise UsageError(f"grad_cost must be a positive number, not {grad_cost}")
     if config.kind != "pathwise" and rng is None:
         raise UsageError(f"the {config.kind} estimator needs an rng")
-    oracle = oracle or SimulatorOracle(genomes.rho, sim or SimConfig(), steps, horizon, threads)
-    theta, mask = flatten(genomes), active_mask(genomes.rho)
+    extras = tuple(genomes.extras())
+    oracle = oracle or SimulatorOracle(genomes.rho, sim or SimConfig(), steps, horizon, threads, extras=extras)
+    theta, mask = flatten(genomes), active_mask(genomes.rho, extras)
     grad, forward, differentiated, info = ESTIMATORS[config.kind](theta, mask, oracle, config, rng)
     grad = np.where(mask, grad, 0.0)
-    d_w_ih, d_w_ho = unflatten(grad, genomes.hidden_max)
-    return Estimate(d_w_ih, d_w_ho, int(forward), int(differentiated), float(forward + grad_cost * differentiated), info)
+    d_w_ih, d_w_ho, d_extras = unflatten_all(grad, genomes.hidden_max, extras)
+    return Estimate(d_w_ih, d_w_ho, int(forward), int(differentiated), float(forward + grad_cost * differentiated), info,
+                    d_extras)
 
 
 def _pathwise(theta, mask, oracle, config, rng):

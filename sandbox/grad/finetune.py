@@ -106,7 +106,7 @@ def finetune(genomes: Genomes, config: FinetuneConfig = FinetuneConfig(), sim: S
     w_ho = torch.tensor(genomes.w_ho, requires_grad=True)
     optimizer = (torch.optim.Adam if config.optimizer == "adam" else torch.optim.SGD)([w_ih, w_ho], lr=config.lr)
     pathwise = config.estimator.kind == "pathwise"
-    rollout = TorchRollout(genomes.rho, config.steps, tuning, config.horizon) if pathwise else None
+    rollout = TorchRollout(genomes.rho, config.steps, tuning, config.horizon, genomes.extras()) if pathwise else None
     rng = np.random.default_rng(config.seed)
     objective, norms, non_finite, differentiated = [], [], [], 0
     stopped_at = np.full(n, -1)
@@ -118,7 +118,7 @@ def finetune(genomes: Genomes, config: FinetuneConfig = FinetuneConfig(), sim: S
             objective.append(distance.detach().numpy().astype(np.float64))
             steps = (rollout.last.forward_steps, rollout.last.differentiated_steps)
         else:
-            value, steps = _estimated_ascent(w_ih, w_ho, genomes.rho, config, tuning, rng)
+            value, steps = _estimated_ascent(w_ih, w_ho, genomes, config, tuning, rng)
             objective.append(value)
         bad = _non_finite_rows([w_ih.grad, w_ho.grad])
         stopped_at[bad & (stopped_at < 0)] = iteration
@@ -130,25 +130,26 @@ def finetune(genomes: Genomes, config: FinetuneConfig = FinetuneConfig(), sim: S
             w_ih[frozen], w_ho[frozen] = held
         forward_steps += steps[0]
         differentiated += steps[1]
-    tuned = Genomes(w_ih.detach().numpy(), w_ho.detach().numpy(), genomes.rho)
+    # the optional arrays (w_io, ...) are carried, not tuned
+    tuned = Genomes(w_ih.detach().numpy(), w_ho.detach().numpy(), genomes.rho, **genomes.extras())
     after = evaluate_genomes(tuned, config.steps, ordinary).distance if config.iterations else before.copy()
     forward_steps += n * config.steps if config.iterations else 0
     kept = (after >= before) if config.keep_best else np.ones(n, dtype=bool)
     final = Genomes(np.where(kept[:, None, None], tuned.w_ih, genomes.w_ih),
-                    np.where(kept[:, None, None], tuned.w_ho, genomes.w_ho), genomes.rho)
+                    np.where(kept[:, None, None], tuned.w_ho, genomes.w_ho), genomes.rho, **genomes.extras())
     shape = (len(objective), n)
     return FinetuneResult(final, np.asarray(before, np.float64), after, kept,
                           np.array(objective).reshape(shape), np.array(norms).reshape(shape),
                           np.array(non_finite).reshape(shape), stopped_at, forward_steps, differentiated)
 
 
-def _estimated_ascent(w_ih, w_ho, rho, config: FinetuneConfig, sim: SimConfig, rng) -> tuple[np.ndarray, tuple]:
+def _estimated_ascent(w_ih, w_ho, structure: Genomes, config: FinetuneConfig, sim: SimConfig, rng) -> tuple[np.ndarray, tuple]:
     """Set the weights' .grad to minus an estimator's gradient; the objective it saw and its steps."""
     import torch
 
     from sandbox.grad.estimators import estimate
 
-    current = Genomes(w_ih.detach().numpy(), w_ho.detach().numpy(), rho)
+    current = Genomes(w_ih.detach().numpy(), w_ho.detach().numpy(), structure.rho, **structure.extras())
     # grad_cost only weighs the two step counts into est.cost, which is not used here
     est = estimate(current, config.estimator, sim, config.steps, rng, grad_cost=1.0, horizon=config.horizon)
     w_ih.grad = torch.from_numpy(-est.d_w_ih).to(w_ih.dtype)

@@ -35,7 +35,7 @@ import dataclasses
 import numpy as np
 
 from sandbox.sim.config import SimConfig
-from sandbox.genome import HIDDEN_MAX, Genomes
+from sandbox.genome import HIDDEN_MAX, SENSOR_COUNT, Genomes, flat_weights
 
 
 @dataclasses.dataclass
@@ -46,18 +46,22 @@ class GradResult:
     d_w_ho: np.ndarray  # [m] float64 (n, H+1, 8): d distance / d w_ho, 0 rows for switched-off units
     differentiated_steps: int  # creature control steps run on the tape (and back)
     forward_steps: int  # creature control steps run forward only (to reach window starts)
+    # [m] float64, the genomes' optional arrays' gradients by name (w_io, w_ch, w_co; EXTRAS order)
+    d_extras: dict = dataclasses.field(default_factory=dict)
+
+    def flat(self) -> np.ndarray:
+        """(n, weights) the whole gradient in `sandbox.genome.flat_weights` order."""
+        return flat_weights(self.d_w_ih, self.d_w_ho, *self.d_extras.values())
 
     @property
     def finite(self) -> np.ndarray:
         """(n,) bool: every entry of the genome's gradient is finite."""
-        n = len(self.distance)
-        return np.isfinite(self.d_w_ih.reshape(n, -1)).all(1) & np.isfinite(self.d_w_ho.reshape(n, -1)).all(1)
+        return np.isfinite(self.flat()).all(axis=1)
 
     @property
     def norm(self) -> np.ndarray:
         """Euclidean norm of each genome's whole gradient, (n,); nan where any entry is non-finite."""
-        flat = np.concatenate([self.d_w_ih.reshape(len(self.distance), -1), self.d_w_ho.reshape(len(self.distance), -1)], 1)
-        return np.sqrt((flat ** 2).sum(axis=1))
+        return np.sqrt((self.flat() ** 2).sum(axis=1))
 
 
 def window_starts(steps: int, horizon: int | None) -> list[int]:
@@ -129,13 +133,31 @@ class GradientSimulator:
             grad_ih = device.w_ih.grad.numpy().astype(np.float64).reshape(n, J, 13, HIDDEN_MAX).sum(axis=1)
             grad_ho = device.w_ho.grad.numpy().astype(np.float64).reshape(n, J, HIDDEN_MAX + 1, 8).sum(axis=1)
             d_ih, d_ho = to_padded(grad_ih, grad_ho, genomes.rho)
+        d_extras = _extra_grads(device, genomes, n, J)
         window_distance = self.taped.distance.numpy().astype(np.float64).reshape(n, J)
         valid = self.taped.state.alive.numpy()[:, self.taped.final_slot].astype(bool).reshape(n, J).all(axis=1)
         tape.zero()
         tape.reset()
         self.last = GradResult(window_distance.sum(axis=1), valid, d_ih, d_ho,
-                               differentiated_steps=n * J * self.horizon, forward_steps=n * self.lead)
+                               differentiated_steps=n * J * self.horizon, forward_steps=n * self.lead,
+                               d_extras=d_extras)
         return self.last
+
+
+def _extra_grads(device, genomes: Genomes, n: int, J: int) -> dict:
+    """The optional arrays' gradients in genome shapes (float64, summed over windows): w_io and
+    w_co from the kernel's combined (14, 8) array, w_ch masked by rho like w_ih."""
+    grads = {}
+    if device.w_io.shape[1] > 1:
+        g_io = device.w_io.grad.numpy().astype(np.float64).reshape((n, J) + device.w_io.shape[1:]).sum(axis=1)
+        if genomes.w_io is not None:
+            grads["w_io"] = g_io[:, :SENSOR_COUNT]
+    if genomes.w_ch is not None:
+        g_ch = device.w_ch.grad.numpy().astype(np.float64).reshape((n, J) + device.w_ch.shape[1:]).sum(axis=1)
+        grads["w_ch"] = g_ch[:, :, :genomes.hidden_max] * genomes.rho[:, None, :].astype(np.float64)
+    if genomes.w_co is not None:
+        grads["w_co"] = g_io[:, SENSOR_COUNT:]
+    return grads
 
 
 def _torch_grads(device, rho: np.ndarray, n: int, J: int):
@@ -204,7 +226,8 @@ def _window_peaks(genome: Genomes, states: list[dict], length: int, sim: SimConf
     with tape:
         taped.simulate(device)
     tape.backward(grads={taped.distance: wp.ones(count, dtype=float)})
-    grads = np.concatenate([device.w_ih.grad.numpy().reshape(count, -1), device.w_ho.grad.numpy().reshape(count, -1)], 1)
+    grads = np.concatenate([a.grad.numpy().reshape(count, -1) for a in (device.w_ih, device.w_ho, device.w_io, device.w_ch)
+                            if a.grad is not None], 1)
     finite = np.isfinite(grads).all(axis=1)
     return np.where(finite, np.abs(np.where(np.isfinite(grads), grads, 0.0)).max(axis=1), np.inf)
 
@@ -261,6 +284,9 @@ def _entries(genome: Genomes, count: int, rng: np.random.Generator) -> list[tupl
     on = np.flatnonzero(genome.rho[0])
     candidates = [("w_ih", (i, h)) for i in range(13) for h in on]
     candidates += [("w_ho", (h, o)) for h in list(on) + [genome.hidden_max] for o in range(8)]
+    for name, values in genome.extras().items():  # w_ch's columns of switched-off units do not act
+        candidates += [(name, tuple(int(i) for i in index)) for index in np.ndindex(values.shape[1:])
+                       if name != "w_ch" or genome.rho[0, index[1]]]
     pick = rng.choice(len(candidates), size=min(count, len(candidates)), replace=False)
     return [candidates[k] for k in pick]
 
@@ -293,7 +319,7 @@ def check_grad(genome: Genomes, steps: int, sim: SimConfig | None = None, entrie
     rows, tape, fd = [], [], []
     for k, (name, index) in enumerate(picked):
         step = float(getattr(batch, name)[(2 * k,) + index]) - float(getattr(batch, name)[(2 * k + 1,) + index])
-        g = float((grad.d_w_ih if name == "w_ih" else grad.d_w_ho)[(0,) + index])
+        g = float({"w_ih": grad.d_w_ih, "w_ho": grad.d_w_ho, **grad.d_extras}[name][(0,) + index])
         f = (scores[2 * k] - scores[2 * k + 1]) / step
         rows.append({"name": name, "index": [int(i) for i in index], "tape": g, "fd": float(f)})
         tape.append(g)
@@ -368,4 +394,5 @@ def smooth_cases(base: SimConfig | None = None) -> dict[str, SimConfig]:
 def small_weights(genomes: Genomes, scale: float) -> Genomes:
     """The same genomes with weights times `scale`: small motor targets that neither saturate the
     servos nor drive joints into their limits."""
-    return Genomes(genomes.w_ih * scale, genomes.w_ho * scale, genomes.rho)
+    return Genomes(genomes.w_ih * scale, genomes.w_ho * scale, genomes.rho,
+                   **{name: values * scale for name, values in genomes.extras().items()})

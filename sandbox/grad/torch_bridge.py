@@ -27,8 +27,9 @@ from sandbox.grad.tape import GradientSimulator
 
 class RolloutFunction(torch.autograd.Function):
     @staticmethod
-    def forward(ctx, w_ih: torch.Tensor, w_ho: torch.Tensor, rho: np.ndarray, simulator: GradientSimulator):
-        genomes = Genomes(w_ih.detach().cpu().numpy(), w_ho.detach().cpu().numpy(), rho)
+    def forward(ctx, w_ih: torch.Tensor, w_ho: torch.Tensor, rho: np.ndarray, simulator: GradientSimulator,
+                extras: dict | None = None):
+        genomes = Genomes(w_ih.detach().cpu().numpy(), w_ho.detach().cpu().numpy(), rho, **(extras or {}))
         result = simulator(genomes, as_torch=True)
         ctx.save_for_backward(result.d_w_ih, result.d_w_ho)
         return torch.as_tensor(result.distance, dtype=w_ih.dtype)
@@ -37,15 +38,18 @@ class RolloutFunction(torch.autograd.Function):
     def backward(ctx, grad_distance: torch.Tensor):
         d_ih, d_ho = ctx.saved_tensors
         g = grad_distance.to(d_ih.dtype)
-        return g[:, None, None] * d_ih, g[:, None, None] * d_ho, None, None
+        return g[:, None, None] * d_ih, g[:, None, None] * d_ho, None, None, None
 
 
 class TorchRollout(torch.nn.Module):
     """Module form: holds the structure (rho) and a reusable `GradientSimulator`."""
 
-    def __init__(self, rho: np.ndarray, steps: int = 500, sim: SimConfig | None = None, horizon: int | None = None):
+    def __init__(self, rho: np.ndarray, steps: int = 500, sim: SimConfig | None = None, horizon: int | None = None,
+                 extras: dict | None = None):
+        """`extras`: the genomes' optional arrays (w_io, ...), held fixed: only w_ih and w_ho are tensors."""
         super().__init__()
         self.rho = np.asarray(rho, dtype=np.int8)
+        self.extras = dict(extras or {})
         self.simulator = GradientSimulator(sim or SimConfig(), len(self.rho), steps, horizon)
 
     @property
@@ -54,4 +58,4 @@ class TorchRollout(torch.nn.Module):
         return self.simulator.last
 
     def forward(self, w_ih: torch.Tensor, w_ho: torch.Tensor) -> torch.Tensor:
-        return RolloutFunction.apply(w_ih, w_ho, self.rho, self.simulator)
+        return RolloutFunction.apply(w_ih, w_ho, self.rho, self.simulator, self.extras)

@@ -38,7 +38,7 @@ import numpy as np
 
 from sandbox.evolution import pde
 from sandbox.errors import check_all
-from sandbox.genome import active_mask, flat_weights
+from sandbox.genome import active_mask, unflatten_all
 from sandbox.grad.tape import window_starts
 from sandbox.evolution.cost import Cost
 from sandbox.evolution.methods.pde import PDE, children
@@ -113,11 +113,11 @@ class Guided(PDE):
         if state.pde.X is None or not state.gradients:
             return X
         Q = orthonormal_basis(state.gradients)
-        e = guided_noise(rng, Q, len(X), self.guided.alpha, self.guided.sigma) * active_mask(X.rho)
-        split = X.w_ih[0].size
-        w_ih = X.w_ih + e[:, :split].reshape(X.w_ih.shape)
-        w_ho = X.w_ho + e[:, split:].reshape(X.w_ho.shape)
-        return dataclasses.replace(X, w_ih=w_ih, w_ho=w_ho)
+        extras = tuple(X.extras())
+        e = guided_noise(rng, Q, len(X), self.guided.alpha, self.guided.sigma) * active_mask(X.rho, extras)
+        e_ih, e_ho, e_extras = unflatten_all(e, X.hidden_max, extras)
+        moved = {name: getattr(X, name) + e_extras[name] for name in extras}
+        return dataclasses.replace(X, w_ih=X.w_ih + e_ih, w_ho=X.w_ho + e_ho, **moved)
 
     def _takes_gradient(self, state: GuidedState) -> bool:
         return state.pde.generation % self.guided.every == 0
@@ -145,7 +145,7 @@ class Guided(PDE):
             result = self._gradient_simulator(evaluator)(X[[best]])
             spent = Cost(result.forward_steps, result.differentiated_steps)
             taken += 1
-            g = np.nan_to_num(flat_weights(result.d_w_ih, result.d_w_ho)[0], nan=0.0, posinf=0.0, neginf=0.0)
+            g = np.nan_to_num(result.flat()[0], nan=0.0, posinf=0.0, neginf=0.0)
             norm = np.linalg.norm(g)
             if norm > 0 and np.isfinite(norm):
                 gradients = (gradients + (g / norm,))[-self.guided.k:]
