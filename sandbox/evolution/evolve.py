@@ -95,6 +95,9 @@ def evolve_config(method: str = PDE.name, settings: dict | None = None, generati
     and a sweep grid spell them), each checked; what is not given takes the method's default."""
     cls = method_class(method)
     config = make_config(cls, settings or {}, where)
+    clock = sim is not None and sim.clock_frequency > 0
+    if clock != (config.clock_inputs == "on"):  # the clock's weights and its signal go together
+        raise UsageError(f"{where}: clock_frequency > 0 needs clock_inputs on, and clock_inputs on a clock_frequency > 0")
     if method == PDE.name:
         return EvolveConfig(pde=config.pde_config(seed, generations), steps=steps, threads=threads, sim=sim)
     return EvolveConfig(pde=pde.PDEConfig(generations=generations, seed=seed), steps=steps, threads=threads, sim=sim,
