@@ -18,7 +18,8 @@ def test_random_search_writes_its_archive_as_the_front(tmp_path):
     assert cli.main(["evolve", "--method", "random_search", *SMALL, "--out", str(tmp_path / "run")]) == 0
     run = json.loads((tmp_path / "run" / "run.json").read_text())
     assert run["config"]["method"] == "random_search" and "pde" not in run["config"]
-    assert run["config"]["random_search"] == {"population": 4, "hidden_max": 15, "generations": 3, "seed": 0}
+    assert run["config"]["random_search"] == {"population": 4, "hidden_max": 15, "generations": 3, "seed": 0,
+                                               "connectivity": "layered", "init_scale": 1.0, "clock_inputs": "off"}
     assert run["evaluations"] == 12 and not (tmp_path / "run" / "evaluations.csv").exists()  # no PDE records
     for member in run["front"]:  # each front genome walks its recorded distance
         genome = load_genome(tmp_path / "run" / member["genome"])

@@ -7,6 +7,8 @@ import pathlib
 import subprocess
 import sys
 
+NETWORK = {"connectivity": "layered", "init_scale": 1.0, "clock_inputs": "off"}  # every method's network settings
+
 TOY = '''\
 import dataclasses
 
@@ -57,7 +59,7 @@ def test_an_installed_method_runs_in_evolve_and_compare_with_its_own_option(tmp_
     assert done.returncode == 0, done.stderr
     config = json.loads((tmp_path / "run" / "run.json").read_text())["config"]
     assert config["method"] == "toy" and config["toy"] == {"population": 4, "hidden_max": 15, "toy_rate": 0.3,
-                                                          "generations": 2, "seed": 0}
+                                                          "generations": 2, "seed": 0, **NETWORK}
     done = sandbox(env, "compare", "--methods", "pde,toy", "--seeds", "1", "--budget", "400", "--population", "4",
                    "--steps", "20", "--toy-rate", "0.3", "--out", str(tmp_path / "cmp"), "--json")
     assert done.returncode == 0, done.stderr

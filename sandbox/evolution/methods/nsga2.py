@@ -107,14 +107,16 @@ class NSGA2(Method):
             check_all([(self.connectivity == "layered", "nsga2 takes connectivity layered only"),
                        (self.clock_inputs == "off", "nsga2 takes clock_inputs off only")])
 
-    def __init__(self, population: int, hidden_max: int = HIDDEN_MAX, config: NSGA2Config = NSGA2Config()):
+    def __init__(self, population: int, hidden_max: int = HIDDEN_MAX, config: NSGA2Config = NSGA2Config(),
+                 init_scale: float = 1.0):
         if population < 2:
             raise UsageError(f"nsga2 population must be >= 2, not {population}")
         self.population, self.hidden_max, self.config = population, hidden_max, config
+        self.init_scale = init_scale
 
     @classmethod
     def build(cls, config: NSGA2.Config, seed: int) -> NSGA2:
-        return cls(config.population, config.hidden_max, config)  # an NSGA2.Config is an NSGA2Config
+        return cls(config.population, config.hidden_max, config, config.init_scale)  # an NSGA2.Config is an NSGA2Config
 
     def init(self, rng):
         from pymoo.algorithms.moo.nsga2 import NSGA2 as PymooNSGA2
@@ -127,7 +129,7 @@ class NSGA2(Method):
         lower = np.concatenate([np.full(weight_count(H), -b), np.zeros(H)])
         upper = np.concatenate([np.full(weight_count(H), b), np.ones(H)])
         problem = Problem(n_var=len(lower), n_obj=2, xl=lower, xu=upper)  # never evaluated by pymoo
-        algorithm = PymooNSGA2(pop_size=self.population, sampling=initial_variables(rng, self.population, H, b, self.config.init_scale),
+        algorithm = PymooNSGA2(pop_size=self.population, sampling=initial_variables(rng, self.population, H, b, self.init_scale),
                                crossover=SBX(eta=self.config.crossover_eta, prob=self.config.crossover_prob),
                                mutation=PM(eta=self.config.mutation_eta), eliminate_duplicates=True)
         algorithm.setup(problem, termination=NoTermination(), seed=int(rng.integers(2**32)), verbose=False)

@@ -24,6 +24,11 @@ from sandbox.errors import UsageError, check_all
 from sandbox.genome import CONNECTIVITIES, HIDDEN_MAX
 
 
+def choice(default: str, choices: tuple[str, ...]):
+    """A text field that takes one of `choices` (its option gets them as argparse choices)."""
+    return dataclasses.field(default=default, metadata={"choices": tuple(choices)})
+
+
 @dataclasses.dataclass(frozen=True)
 class MethodConfig:
     """The settings every method has."""
@@ -51,11 +56,6 @@ def check_method_config(config: MethodConfig) -> None:
         (config.clock_inputs in ("off", "on"), f"clock_inputs must be off or on, not {config.clock_inputs!r}"),
     ]
     check_all(checks)
-
-
-def choice(default: str, choices: tuple[str, ...]):
-    """A text field that takes one of `choices` (its option gets them as argparse choices)."""
-    return dataclasses.field(default=default, metadata={"choices": tuple(choices)})
 
 
 def _is_int(value) -> bool:
