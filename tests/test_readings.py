@@ -200,3 +200,15 @@ def test_bad_readings_are_usage_errors():
         pde.PDEConfig(connectivity="dense")
     with pytest.raises(UsageError, match="init_scale must be a positive"):
         pde.PDEConfig(init_scale=0.0)
+
+
+def test_the_clock_drives_the_network_through_its_weights_and_only_when_on():
+    clocked = Genomes.random(np.random.default_rng(8), 3, connectivity="direct", clock=True)
+    assert clocked.w_ch.shape == (3, 2, 15) and clocked.w_co.shape == (3, 2, OUTPUT_COUNT)
+    plain = Genomes(clocked.w_ih, clocked.w_ho, clocked.rho, w_io=clocked.w_io)
+    off = evaluate_genomes(clocked, steps=STEPS).distance
+    assert np.array_equal(off, evaluate_genomes(plain, steps=STEPS).distance)  # frequency 0: no clock
+    on = evaluate_genomes(clocked, steps=STEPS, sim=SimConfig(clock_frequency=1.0)).distance
+    assert not np.array_equal(on, off)
+    with pytest.raises(UsageError, match="clock weights"):
+        evaluate_genomes(plain, steps=STEPS, sim=SimConfig(clock_frequency=1.0))
