@@ -119,7 +119,8 @@ def test_view_of_a_run_member_is_that_genomes_rollout(tmp_path, run_dir, capsys,
 WORLD_OPTION_VALUES = {  # one valid value of every world option of `add_sim_arguments`
     "--friction": "5", "--friction-model": "box", "--friction-reference-load": "10", "--gravity": "moon",
     "--mass-scale": "torso=2", "--disable-leg": "FR", "--drop-height": "0.1", "--substeps": "4",
-    "--contact-smoothing": "0.001",
+    "--contact-smoothing": "0.001", "--touch": "force", "--hidden-activation": "tanh", "--angle-encoding": "unit",
+    "--joint-orientation": "both", "--sensor-delay": "2", "--clock-frequency": "1",
 }
 
 
