@@ -140,13 +140,13 @@ def _write_cell(directory: pathlib.Path, cell: dict, genome) -> None:
 def paired_p(cells: list[dict], reference: list[dict]) -> float | None:
     """Two-sided Wilcoxon signed-rank p of the best distances against the reference reading's, seed
     by seed: a seed fixes the initial population whatever the physics, so the runs are paired."""
-    from scipy.stats import wilcoxon
+    from sandbox.studies.statistics import wilcoxon_paired
 
     pairs = {c["seed"]: c["best_distance"] for c in reference}
-    diffs = [c["best_distance"] - pairs[c["seed"]] for c in cells if c["seed"] in pairs]
-    if len(diffs) < 2 or not any(diffs):
+    paired = [(c["best_distance"], pairs[c["seed"]]) for c in cells if c["seed"] in pairs]
+    if len(paired) < 2 or all(x == y for x, y in paired):
         return None
-    return float(wilcoxon(diffs).pvalue)
+    return wilcoxon_paired(*zip(*paired))["p"]
 
 
 def summarize_reading(name: str, cells: list[dict], reference: list[dict] | None = None) -> dict:

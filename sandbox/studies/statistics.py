@@ -1,10 +1,13 @@
-"""The tests a comparison reports: Mann-Whitney U with an effect size, Holm's correction.
+"""The tests the studies report: Mann-Whitney U with an effect size, the paired Wilcoxon signed-rank
+test (the sweep's claim 2, the readings study), Holm's correction.
 
 Small pure functions over plain sequences, so that a table's every p-value can be recomputed from
 its cells' values.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -38,3 +41,23 @@ def quartiles(values) -> dict:
     q1, median, q3 = np.percentile(np.asarray(values, np.float64), [25, 50, 75])
     return {"median": float(median), "q1": float(q1), "q3": float(q3),
             "values": np.asarray(values, np.float64).tolist()}
+
+
+def wilcoxon_paired(x, y) -> dict:
+    """Two-sided Wilcoxon signed-rank test of x - y; effect size in [-1, 1], positive when x is larger."""
+    from scipy import stats
+
+    d = np.asarray(x, np.float64) - np.asarray(y, np.float64)
+    nonzero = d[d != 0]
+    if len(d) == 0:
+        return {"n": 0, "p": math.nan, "statistic": math.nan, "effect_size": math.nan, "mean_difference": math.nan,
+                "median_difference": math.nan}
+    if len(nonzero) == 0:  # every pair tied: no evidence of any difference
+        p, statistic, effect = 1.0, 0.0, 0.0
+    else:
+        result = stats.wilcoxon(x, y, zero_method="wilcox")
+        p, statistic = float(result.pvalue), float(result.statistic)
+        ranks = stats.rankdata(np.abs(nonzero))
+        effect = float((ranks[nonzero > 0].sum() - ranks[nonzero < 0].sum()) / ranks.sum())
+    return {"n": len(d), "p": p, "statistic": statistic, "effect_size": effect,
+            "mean_difference": float(d.mean()), "median_difference": float(np.median(d))}

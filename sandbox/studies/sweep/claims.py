@@ -20,28 +20,11 @@ import math
 
 import numpy as np
 
+from sandbox.studies.statistics import wilcoxon_paired  # the one home of the paired test
+
 ALPHA = 0.05
+
 PAIRED_OVER = ("population", "generations")  # what claim 2 varies; every other setting and the seed pair runs
-
-
-def wilcoxon_paired(x, y) -> dict:
-    """Two-sided Wilcoxon signed-rank test of x - y; effect size in [-1, 1], positive when x is larger."""
-    from scipy import stats
-
-    d = np.asarray(x, np.float64) - np.asarray(y, np.float64)
-    nonzero = d[d != 0]
-    if len(d) == 0:
-        return {"n": 0, "p": math.nan, "statistic": math.nan, "effect_size": math.nan, "mean_difference": math.nan,
-                "median_difference": math.nan}
-    if len(nonzero) == 0:  # every pair tied: no evidence of any difference
-        p, statistic, effect = 1.0, 0.0, 0.0
-    else:
-        result = stats.wilcoxon(x, y, zero_method="wilcox")
-        p, statistic = float(result.pvalue), float(result.statistic)
-        ranks = stats.rankdata(np.abs(nonzero))
-        effect = float((ranks[nonzero > 0].sum() - ranks[nonzero < 0].sum()) / ranks.sum())
-    return {"n": len(d), "p": p, "statistic": statistic, "effect_size": effect,
-            "mean_difference": float(d.mean()), "median_difference": float(np.median(d))}
 
 
 def mann_whitney_greater(a, b) -> dict:
