@@ -1,0 +1,42 @@
+"""`sandbox readings`: the study of the readings that decide between a push and a gait
+(`sandbox.studies.readings`): per reading, PDE at the paper's settings over seeds 0-9, each best
+member re-simulated for 5000 steps, and a screen of random genomes; resumable, cell by cell."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from sandbox.options import add_threads_argument, positive_int
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from sandbox.studies.readings import READING_NAMES
+
+    parser.add_argument("--out", required=True, metavar="DIR",
+                        help="the study's directory (new, empty, or a readings study to resume and extend)")
+    parser.add_argument("--readings", default=None, metavar="NAMES",
+                        help=f"comma-separated subset (default all; default is always included): {', '.join(READING_NAMES)}")
+    parser.add_argument("--seeds", type=positive_int, default=None, metavar="N",
+                        help="seeds 0..N-1 per reading, N <= 10 (default 10; --tiny 2); with --confirm, seeds 10..9+N "
+                             "(default 20)")
+    parser.add_argument("--confirm", action="store_true",
+                        help="seeds 10-29, which the choice never saw, for the named --readings and their baselines")
+    add_threads_argument(parser, 2)
+    parser.add_argument("--tiny", action="store_true",
+                        help="population 6, 2 generations, 20 steps, 100-step re-simulation, a 6-genome screen: "
+                             "a smoke test")
+
+
+def run(args: argparse.Namespace) -> int:
+    from sandbox.studies.readings import TINY, StudyConfig, plan, run_study
+
+    names = None if args.readings is None else tuple(n.strip() for n in args.readings.split(",") if n.strip())
+    seeds = args.seeds if args.seeds is not None or not args.tiny else 2
+    readings, seed_range = plan(names, seeds, args.confirm)
+    study = TINY if args.tiny else StudyConfig()
+    summary = run_study(args.out, study, readings, seed_range, args.threads,
+                        log=lambda line: print(line, file=sys.stderr, flush=True))
+    rows = len(summary["choice"]) + len(summary["confirm"])
+    print(f"wrote {args.out}/readings.md and readings.json ({rows} rows, seeds {seed_range.start}-{seed_range.stop - 1})")
+    return 0
