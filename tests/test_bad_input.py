@@ -168,6 +168,13 @@ CASES = [
      r"--lr is a setting of none of the methods compared"),
     ("evolve-option-of-another-method", ["evolve", "--tune-count", "2", "--out", "{out}/r"],
      r"pde has no setting .tune_count."),
+    ("readings-unknown", ["readings", "--tiny", "--readings", "default,walking", "--out", "{out}/r"],
+     r"unknown reading 'walking'; choose from default, "),
+    ("readings-confirm-unnamed", ["readings", "--tiny", "--confirm", "--out", "{out}/r"],
+     r"--confirm needs --readings"),
+    ("readings-seeds-beyond-the-choice", ["readings", "--tiny", "--seeds", "11", "--out", "{out}/r"],
+     r"--seeds must be in \[1, 10\]"),
+    ("readings-out-foreign", ["readings", "--tiny", "--readings", "limit_bounce", "--out", "{in}/full"], r"not a readings study directory"),
 ]
 
 

@@ -184,7 +184,8 @@ def run_cell(study: StudyConfig, r: Reading, seed: int, threads: int) -> tuple[d
                 "still_moving": bool(motion["still_moving"][k])} for k, m in enumerate(front)]
     best = int(np.argmax([m["distance"] for m in members]))  # the first of equals, in the front's order
     zero = next((m for m in members if m["hidden_units"] == 0), None)
-    cell = {"reading": r.name, "seed": seed, "settings": r.record(), "config": result.run["config"],
+    config = {k: v for k, v in result.run["config"].items() if k != "threads"}  # speed, never the result
+    cell = {"reading": r.name, "seed": seed, "settings": r.record(), "config": config,
             "evaluations": result.run["evaluations"], "front": members, "best": members[best],
             "zero_hidden": zero}
     timing = {"evolve_seconds": evolved - start, "resimulate_seconds": time.perf_counter() - evolved,
