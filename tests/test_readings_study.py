@@ -10,6 +10,7 @@ import pytest
 from sandbox import cli
 from sandbox.errors import UsageError
 from sandbox.genome import load_genome
+from sandbox.sim.motion import LONG_STEPS, STILL_MOVING_M
 from sandbox.sim.rollout import evaluate_genomes
 from sandbox.studies import readings
 
@@ -40,7 +41,7 @@ def test_the_tiny_study_writes_one_row_per_reading_from_its_cells(tiny):
         cells = [_cell(out, row["reading"], s) for s in (0, 1)]
         for cell in cells:  # the best is the front's farthest; moving is the last fifth against the threshold
             assert cell["best"]["distance"] == max(m["distance"] for m in cell["front"])
-            assert all(m["still_moving"] == (m["last_fifth"] > readings.STILL_MOVING) for m in cell["front"])
+            assert all(m["still_moving"] == (m["last_fifth"] > STILL_MOVING_M) for m in cell["front"])
             zero = [m for m in cell["front"] if m["hidden_units"] == 0]
             assert cell["zero_hidden"] == (zero[0] if zero else None)
         assert row["best_distance_median"] == pytest.approx(np.median([c["best"]["distance"] for c in cells]))
@@ -70,8 +71,8 @@ def test_the_saved_best_member_resimulates_to_its_recorded_distances(tiny):
     genome = load_genome(readings.cell_dir(out, CHANGED, 1) / "best.npz")
     sim = readings.sim_config(r)
     assert evaluate_genomes(genome, study.steps, sim).distance[0] == pytest.approx(cell["best"]["distance"], abs=1e-6)
-    assert evaluate_genomes(genome, study.long_steps, sim).distance[0] == pytest.approx(
-        cell["best"]["distance_long"], abs=1e-6)
+    assert evaluate_genomes(genome, LONG_STEPS, sim).distance[0] == pytest.approx(
+        cell["best"]["distance_5000"], abs=1e-6)
 
 
 @pytest.mark.slow

@@ -127,13 +127,12 @@ class StudyConfig:
     generations: int = 20
     crossover: float = 0.2  # a reading's method changes override the rates
     mutation: float = 0.1
-    steps: int = 500  # control steps per evaluation (the fitness)
-    long_steps: int = 5000  # the re-simulation; the last fifth decides `still moving`
+    steps: int = 500  # control steps per evaluation (the fitness; the re-simulation is sandbox.sim.motion's)
     screen_genomes: int = 300  # random genomes of the initial distribution per reading
     screen_seed: int = 12345
 
 
-TINY = StudyConfig(population=6, generations=2, steps=20, long_steps=100, screen_genomes=6)
+TINY = StudyConfig(population=6, generations=2, steps=20, screen_genomes=6)
 
 
 def sim_config(r: Reading) -> SimConfig:
@@ -148,66 +147,46 @@ def evolve_settings(study: StudyConfig, r: Reading, seed: int, threads: int, pop
     settings = {"population": population or study.population, "crossover": study.crossover,
                 "mutation": study.mutation, **dict(r.method)}
     return evolve_config("pde", settings, generations=generations or study.generations, seed=seed,
-                         steps=study.steps, threads=threads, sim=sim_config(r), where=f"reading {r.name}")
-
-
-STILL_MOVING = 0.1  # [m] over the last fifth (docs/paper-choices.md: 4x the largest creep of 300 stopped genomes)
-
-
-def resimulate(X, sim: SimConfig, study: StudyConfig, threads: int) -> dict:
-    """{distance_long, last_fifth, still_moving} (arrays over X): where each torso is after 4/5 and
-    all of `long_steps` (two batches, the same creature-steps bit for bit as one longer one)."""
-    from sandbox.sim.simulator import Controller, Simulator
-
-    def torso(steps):
-        batch = Simulator(sim, len(X), steps).run(Controller.network(X), threads=threads)
-        return batch.final_torso[:, :2], batch.distance
-
-    late, _ = torso(study.long_steps * 4 // 5)
-    end, distance = torso(study.long_steps)
-    last_fifth = np.linalg.norm(end - late, axis=1)
-    return {"distance_long": distance, "last_fifth": last_fifth, "still_moving": last_fifth > STILL_MOVING}
+                         steps=study.steps, threads=threads, sim=sim_config(r), where=f"reading {r.name}",
+                         motion="front")
 
 
 def run_cell(study: StudyConfig, r: Reading, seed: int, threads: int) -> tuple[dict, dict, tuple]:
-    """One (reading, seed): its record, its timing and (genomes, index) of the best front member."""
+    """One (reading, seed): its record, its timing and (genomes, index) of the best front member.
+    Every front member is re-simulated for 5000 steps (`sandbox.sim.motion`, evolve's motion "front")."""
     from sandbox.evolution.evolve import evolve
 
     start = time.perf_counter()
     result = evolve(evolve_settings(study, r, seed, threads))
-    evolved = time.perf_counter()
+    total = time.perf_counter() - start
     front, population = result.run["front"], result.population
-    rows = np.array([int(np.flatnonzero(population.ids == m["id"])[0]) for m in front])
-    X = population.X[rows]
-    motion = resimulate(X, sim_config(r), study, threads)
-    members = [{**m, "distance_long": float(motion["distance_long"][k]), "last_fifth": float(motion["last_fifth"][k]),
-                "still_moving": bool(motion["still_moving"][k])} for k, m in enumerate(front)]
-    best = int(np.argmax([m["distance"] for m in members]))  # the first of equals, in the front's order
-    zero = next((m for m in members if m["hidden_units"] == 0), None)
+    best = int(np.argmax([m["distance"] for m in front]))  # the first of equals, in the front's order
+    zero = next((m for m in front if m["hidden_units"] == 0), None)
     config = {k: v for k, v in result.run["config"].items() if k != "threads"}  # speed, never the result
     cell = {"reading": r.name, "seed": seed, "settings": r.record(), "config": config,
-            "evaluations": result.run["evaluations"], "front": members, "best": members[best],
-            "zero_hidden": zero}
-    timing = {"evolve_seconds": evolved - start, "resimulate_seconds": time.perf_counter() - evolved,
-              "front_size": len(members), "load_average": os.getloadavg()}
-    return cell, timing, (X, best)
+            "evaluations": result.run["evaluations"], "front": front, "best": front[best], "zero_hidden": zero}
+    # the driver's wall time is the evolution's; the rest is the front's re-simulation
+    timing = {"evolve_seconds": result.run["wall_seconds"], "resimulate_seconds": total - result.run["wall_seconds"],
+              "front_size": len(front), "load_average": os.getloadavg()}
+    row = int(np.flatnonzero(population.ids == front[best]["id"])[0])
+    return cell, timing, (population.X, row)
 
 
 def run_screen(study: StudyConfig, r: Reading, threads: int) -> tuple[dict, dict]:
     """How many genomes of the reading's initial distribution still move: the method's first draw
-    (so a reading that changes the initial distribution is screened on its own)."""
+    (so a reading that changes the initial distribution is screened on its own), one batch."""
     from sandbox.evolution.evolve import build_method
+    from sandbox.sim.motion import measure_motion
 
     start = time.perf_counter()
     config = evolve_settings(study, r, study.screen_seed, threads, population=study.screen_genomes, generations=1)
     method = build_method(config)
     rng = method.make_rng(study.screen_seed)
-    X = method.ask(rng, method.init(rng))
-    motion = resimulate(X, sim_config(r), study, threads)
-    screen = {"reading": r.name, "settings": r.record(), "genomes": len(X),
-              "still_moving": int(np.sum(motion["still_moving"])),
-              "last_fifth_max": float(np.max(motion["last_fifth"])),
-              "last_fifth_median": float(np.median(motion["last_fifth"]))}
+    motion = measure_motion(method.ask(rng, method.init(rng)), sim_config(r), threads)
+    screen = {"reading": r.name, "settings": r.record(), "genomes": len(motion),
+              "still_moving": int(np.sum(motion.still_moving)), "last_fifth_max": float(np.max(motion.last_fifth)),
+              "last_fifth_median": float(np.median(motion.last_fifth)),
+              "distance_500_median": float(np.median(motion.distance_500))}
     return screen, {"seconds": time.perf_counter() - start, "load_average": os.getloadavg()}
 
 
@@ -288,7 +267,7 @@ def run_study(out: str | os.PathLike, study: StudyConfig, names: tuple[str, ...]
                 done += 1
                 best = cell["best"]
                 log(f"[{done}/{total}] {name} seed {seed}: best {best['distance']:.2f} m, "
-                    f"{best['distance_long']:.2f} m in {study.long_steps} steps, "
+                    f"{best['distance_5000']:.2f} m in 5000 steps, "
                     f"{'still moving' if best['still_moving'] else 'stopped'} "
                     f"({timing['evolve_seconds'] + timing['resimulate_seconds']:.1f} s)")
         summary = summarize(out, study)

@@ -54,12 +54,12 @@ def row(name: str, cells: dict, reference: dict | None, screen) -> dict:
         "settings": r.record(), "seeds": seeds,
         "best_distance_median": _median([b["distance"] for b in best]),
         "still_moving_seeds": [s for s, b in zip(seeds, best) if b["still_moving"]],
-        "best_distance_long_median": _median([b["distance_long"] for b in best]),
+        "best_distance_5000_median": _median([b["distance_5000"] for b in best]),
         "zero_hidden_median": _median([z["distance"] for z in zero if z is not None]),
         "zero_hidden_seeds": [s for s, z in zip(seeds, zero) if z is not None],
         "front_moving": [sum(m["still_moving"] for m in front), len(front)],
         "p_distance": None if name == r.baseline else _paired(cells, reference, "distance"),
-        "p_distance_long": None if name == r.baseline else _paired(cells, reference, "distance_long"),
+        "p_distance_5000": None if name == r.baseline else _paired(cells, reference, "distance_5000"),
         "screen": None if screen is None else [screen[0]["still_moving"], screen[0]["genomes"]],
         "wall_seconds": float(sum(wall)), "cell_seconds_median": _median(wall),
     }
@@ -96,36 +96,37 @@ def _zero(r: dict) -> str:
     return f"{_m(r['zero_hidden_median'])} ({len(r['zero_hidden_seeds'])}/{len(r['seeds'])} fronts)"
 
 
-def table(rows: list[dict], long_steps: int) -> list[str]:
+def table(rows: list[dict]) -> list[str]:
     lines = [f"| reading | text | screen: still moving | median best distance [m] | seeds best still moving | "
-             f"median best {long_steps}-step distance [m] | 0-hidden member [m] | front members still moving | "
-             f"p (distance) | p ({long_steps}-step distance) | against | wall [s] |",
+             f"median best 5000-step distance [m] | 0-hidden member [m] | front members still moving | "
+             f"p (distance) | p (5000-step distance) | against | wall [s] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         moving = r["still_moving_seeds"]
         seeds = f"{len(moving)}/{len(r['seeds'])}" + (f" ({', '.join(map(str, moving))})" if moving else "")
         screen = "-" if r["screen"] is None else f"{r['screen'][0]}/{r['screen'][1]}"
         lines.append(f"| {r['reading']} | {r['text']} | {screen} | {_m(r['best_distance_median'])} | {seeds} | "
-                     f"{_m(r['best_distance_long_median'])} | {_zero(r)} | {r['front_moving'][0]}/{r['front_moving'][1]} | "
-                     f"{_p(r['p_distance'])} | {_p(r['p_distance_long'])} | "
+                     f"{_m(r['best_distance_5000_median'])} | {_zero(r)} | {r['front_moving'][0]}/{r['front_moving'][1]} | "
+                     f"{_p(r['p_distance'])} | {_p(r['p_distance_5000'])} | "
                      f"{'-' if r['reading'] == r['baseline'] else r['baseline']} | {r['wall_seconds']:.0f} |")
     return lines
 
 
 def markdown(summary: dict) -> str:
-    from sandbox.studies.readings import STILL_MOVING, TEXT
+    from sandbox.sim.motion import LAST_FIFTH, LONG_STEPS, STILL_MOVING_M
+    from sandbox.studies.readings import TEXT
 
     study = summary["study"]
     lines = ["# Readings: a push or a gait", "",
              f"PDE, population {study['population']}, {study['generations']} generations, CR {study['crossover']}, "
              f"MR {study['mutation']} (unless a reading sets them), {study['steps']}-step episodes. The best member "
-             f"is the front's farthest in {study['steps']} steps; re-simulated for {study['long_steps']} steps, it "
-             f"still moves when its torso travels more than {STILL_MOVING} m over the last fifth. Screen: of "
+             f"is the front's farthest in {study['steps']} steps; re-simulated for {LONG_STEPS} steps, it still moves "
+             f"when its torso travels more than {STILL_MOVING_M} m between steps {LAST_FIFTH[0]} and {LAST_FIFTH[1]}. Screen: of "
              f"{study['screen_genomes']} genomes of the reading's initial distribution (seed {study['screen_seed']}), "
              f"how many still move. p: paired Wilcoxon signed-rank over seeds against the baseline reading.", ""]
     for group, title in (("choice", "Seeds 0-9 (the choice)"), ("confirm", "Seeds 10-29 (the confirmation)")):
         if summary[group]:
-            lines += [f"## {title}", "", *table(summary[group], study["long_steps"]), ""]
+            lines += [f"## {title}", "", *table(summary[group]), ""]
     rows = {r["reading"]: r for group in ("choice", "confirm") for r in summary[group]}
     lines += ["## The readings", "", "| reading | settings | why | text |", "|---|---|---|---|"]
     for name, r in rows.items():
