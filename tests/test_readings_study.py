@@ -101,6 +101,10 @@ def test_the_registry_names_each_reading_once_with_its_text_and_a_baseline_it_ho
     for combination in ("force_tanh", "force_direct", "force_direct_tanh", "direct_tanh", "clock_direct"):
         assert combination in names
     assert readings.reading("init_scale_3").text == "excluded" and readings.reading("clock_direct").text == "beyond"
+    # the rates decide nothing before the first generation: a search reading shares its start's screen
+    assert readings.screen_source(readings.reading("search_cr0.5_mr0.2")).name == "default"
+    assert readings.screen_source(readings.reading("force_tanh_cr0.5_mr0.2")).name == "force_tanh"
+    assert readings.screen_source(readings.reading("init_scale_3")).name == "init_scale_3"
 
 
 def test_a_reading_whose_setting_the_sandbox_lacks_is_named_before_any_work():

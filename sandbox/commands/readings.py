@@ -16,7 +16,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="the study's directory (new, empty, or a readings study to resume and extend)")
     parser.add_argument("--readings", default=None, metavar="NAMES",
-                        help=f"comma-separated subset (default all; default is always included): {', '.join(READING_NAMES)}")
+                        help="comma-separated subset (default all; default is always included): "
+                             f"{', '.join(READING_NAMES)}")
     parser.add_argument("--seeds", type=positive_int, default=None, metavar="N",
                         help="seeds 0..N-1 per reading, N <= 10 (default 10; --tiny 2); with --confirm, seeds 10..9+N "
                              "(default 20)")
@@ -38,5 +39,6 @@ def run(args: argparse.Namespace) -> int:
     summary = run_study(args.out, study, readings, seed_range, args.threads,
                         log=lambda line: print(line, file=sys.stderr, flush=True))
     rows = len(summary["choice"]) + len(summary["confirm"])
-    print(f"wrote {args.out}/readings.md and readings.json ({rows} rows, seeds {seed_range.start}-{seed_range.stop - 1})")
+    seeds = f"seeds {seed_range.start}-{seed_range.stop - 1}"
+    print(f"wrote {args.out}/readings.md and readings.json ({rows} rows, {seeds})")
     return 0

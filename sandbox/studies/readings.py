@@ -109,6 +109,17 @@ def reading(name: str) -> Reading:
     return READINGS[READING_NAMES.index(name)]
 
 
+SEARCH_KEYS = ("crossover", "mutation")  # what changes the search, not the initial distribution
+
+
+def screen_source(r: Reading) -> Reading:
+    """The first reading with the same initial distribution and physics as `r`: the one whose
+    screen `r` shares (the rates decide nothing before the first generation)."""
+    def start(x: Reading):
+        return x.sim, tuple(c for c in x.method if c[0] not in SEARCH_KEYS)
+    return next(x for x in READINGS if start(x) == start(r))
+
+
 def missing_settings(r: Reading) -> list[str]:
     """The settings a reading needs that this sandbox does not have (so the study cannot run it)."""
     from sandbox.evolution.methods.pde import PDE
@@ -258,10 +269,11 @@ def run_study(out: str | os.PathLike, study: StudyConfig, names: tuple[str, ...]
         total, done = len(names) * (len(seeds) + 1), 0
         for name in names:
             r = reading(name)
-            screen, timing = ensure(out, study, r, None, threads)
+            source = screen_source(r)
+            screen, timing = ensure(out, study, source, None, threads)
             done += 1
-            log(f"[{done}/{total}] {name} screen: {screen['still_moving']}/{screen['genomes']} still moving "
-                f"({timing['seconds']:.1f} s)")
+            log(f"[{done}/{total}] {name} screen{'' if source is r else f' (as {source.name})'}: "
+                f"{screen['still_moving']}/{screen['genomes']} still moving ({timing['seconds']:.1f} s)")
             for seed in seeds:
                 cell, timing = ensure(out, study, r, seed, threads)
                 done += 1

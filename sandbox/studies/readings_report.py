@@ -37,7 +37,8 @@ def _paired(cells: dict, reference: dict | None, key: str) -> float | None:
     seeds = sorted(set(cells) & set(reference))
     if len(seeds) < 2:
         return None
-    return wilcoxon_paired([cells[s][0]["best"][key] for s in seeds], [reference[s][0]["best"][key] for s in seeds])["p"]
+    ours, theirs = ([table[s][0]["best"][key] for s in seeds] for table in (cells, reference))
+    return wilcoxon_paired(ours, theirs)["p"]
 
 
 def row(name: str, cells: dict, reference: dict | None, screen) -> dict:
@@ -68,15 +69,15 @@ def row(name: str, cells: dict, reference: dict | None, screen) -> dict:
 def summarize(out: pathlib.Path, study) -> dict:
     """Every reading with cells in DIR, in the registry's order, for the seeds that choose and the
     seeds that confirm; each p against the same group's baseline cells."""
-    from sandbox.studies.readings import CONFIRM_FIRST, READING_NAMES, reading
+    from sandbox.studies.readings import CONFIRM_FIRST, READING_NAMES, reading, screen_source
 
     runs, screens = _cells(out)
     groups = {"choice": lambda s: s < CONFIRM_FIRST, "confirm": lambda s: s >= CONFIRM_FIRST}
     tables = {}
     for group, member in groups.items():
         picked = {n: {s: c for s, c in runs.get(n, {}).items() if member(s)} for n in READING_NAMES}
-        tables[group] = [row(n, picked[n], picked[reading(n).baseline] or None, screens.get(n))
-                         for n in READING_NAMES if picked[n]]
+        tables[group] = [row(n, picked[n], picked[reading(n).baseline] or None,
+                             screens.get(screen_source(reading(n)).name)) for n in READING_NAMES if picked[n]]
     screen_seconds = [t["seconds"] for _, t in screens.values()]
     return {"study": dataclasses.asdict(study), "choice": tables["choice"],
             "confirm": tables["confirm"], "screen_seconds_median": _median(screen_seconds)}
@@ -97,16 +98,17 @@ def _zero(r: dict) -> str:
 
 
 def table(rows: list[dict]) -> list[str]:
-    lines = [f"| reading | text | screen: still moving | median best distance [m] | seeds best still moving | "
-             f"median best 5000-step distance [m] | 0-hidden member [m] | front members still moving | "
-             f"p (distance) | p (5000-step distance) | against | wall [s] |",
+    lines = ["| reading | text | screen: still moving | median best distance [m] | seeds best still moving | "
+             "median best 5000-step distance [m] | 0-hidden member [m] | front members still moving | "
+             "p (distance) | p (5000-step distance) | against | wall [s] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         moving = r["still_moving_seeds"]
         seeds = f"{len(moving)}/{len(r['seeds'])}" + (f" ({', '.join(map(str, moving))})" if moving else "")
         screen = "-" if r["screen"] is None else f"{r['screen'][0]}/{r['screen'][1]}"
         lines.append(f"| {r['reading']} | {r['text']} | {screen} | {_m(r['best_distance_median'])} | {seeds} | "
-                     f"{_m(r['best_distance_5000_median'])} | {_zero(r)} | {r['front_moving'][0]}/{r['front_moving'][1]} | "
+                     f"{_m(r['best_distance_5000_median'])} | {_zero(r)} | "
+                     f"{r['front_moving'][0]}/{r['front_moving'][1]} | "
                      f"{_p(r['p_distance'])} | {_p(r['p_distance_5000'])} | "
                      f"{'-' if r['reading'] == r['baseline'] else r['baseline']} | {r['wall_seconds']:.0f} |")
     return lines
@@ -121,7 +123,8 @@ def markdown(summary: dict) -> str:
              f"PDE, population {study['population']}, {study['generations']} generations, CR {study['crossover']}, "
              f"MR {study['mutation']} (unless a reading sets them), {study['steps']}-step episodes. The best member "
              f"is the front's farthest in {study['steps']} steps; re-simulated for {LONG_STEPS} steps, it still moves "
-             f"when its torso travels more than {STILL_MOVING_M} m between steps {LAST_FIFTH[0]} and {LAST_FIFTH[1]}. Screen: of "
+             f"when its torso travels more than {STILL_MOVING_M} m between steps {LAST_FIFTH[0]} and {LAST_FIFTH[1]}. "
+             f"Screen: of "
              f"{study['screen_genomes']} genomes of the reading's initial distribution (seed {study['screen_seed']}), "
              f"how many still move. p: paired Wilcoxon signed-rank over seeds against the baseline reading.", ""]
     for group, title in (("choice", "Seeds 0-9 (the choice)"), ("confirm", "Seeds 10-29 (the confirmation)")):
