@@ -63,6 +63,7 @@ class Reading:
 
 SEARCH = (("crossover", 0.5), ("mutation", 0.2))  # the champion's rates, inside the paper's band
 FORCE, TANH, DIRECT = ("touch", "force"), ("hidden_activation", "tanh"), ("connectivity", "direct")
+CLOCK, CLOCK_INPUTS = ("clock_frequency", 1.0), ("clock_inputs", "on")  # the clock's signal and its weights
 READINGS = (
     Reading("default", "the original readings: binary touch, logistic hidden units, layered network", "original"),
     Reading("search_cr0.5_mr0.2", "CR 0.5, MR 0.2: another point of the paper's high-quality band", "allowed",
@@ -88,7 +89,7 @@ READINGS = (
     Reading("init_scale_3", "initial weights N(0, 3^2): the text says N(0, 1)", "excluded",
             method=(("init_scale", 3.0),)),
     Reading("clock_1hz", "a 1 Hz sine and cosine input to the hidden units (a CPG's clock)", "beyond",
-            sim=(("clock_frequency", 1.0),)),
+            sim=(CLOCK,), method=(CLOCK_INPUTS,)),
     Reading("force_tanh", "force touch with tanh hidden units: both allowed", "allowed", sim=(FORCE, TANH)),
     Reading("force_tanh_cr0.5_mr0.2", "force touch, tanh, at CR 0.5, MR 0.2", "allowed", sim=(FORCE, TANH),
             method=SEARCH, baseline="search_cr0.5_mr0.2"),
@@ -97,7 +98,7 @@ READINGS = (
             method=(DIRECT,)),
     Reading("direct_tanh", "tanh with input-to-output weights", "adds", sim=(TANH,), method=(DIRECT,)),
     Reading("clock_direct", "the 1 Hz clock with input-to-output weights", "beyond",
-            sim=(("clock_frequency", 1.0),), method=(DIRECT,)),
+            sim=(CLOCK,), method=(DIRECT, CLOCK_INPUTS)),
 )
 READING_NAMES = tuple(r.name for r in READINGS)
 CHOICE_SEEDS, CONFIRM_FIRST, CONFIRM_SEEDS = 10, 10, 20  # seeds 0-9 choose, 10-29 confirm
