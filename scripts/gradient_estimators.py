@@ -30,7 +30,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     try:
         files.check_output_dir(args.out)
-        base = estimator_study.StudyConfig() if args.size == "full" else estimator_study.StudyConfig.tiny()
+        base = estimator_study.EstimatorStudyConfig() if args.size == "full" else estimator_study.EstimatorStudyConfig.tiny()
         config = dataclasses.replace(base, threads=args.threads)
         start = time.perf_counter()
         rows = estimator_study.study(config)

@@ -14,7 +14,7 @@ pytestmark = pytest.mark.slow
 
 
 def test_tiny_study_has_every_row_with_counted_costs_and_repeats_bit_for_bit():
-    config = estimator_study.StudyConfig.tiny()
+    config = estimator_study.EstimatorStudyConfig.tiny()
     rows = estimator_study.study(config)
     assert len(rows) == 2 * len(config.horizons) * len(config.estimators)  # random and champion sets
     for r in rows:

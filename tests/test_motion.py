@@ -169,10 +169,10 @@ def test_the_paper_walker_counts_mark_older_directories_as_not_measured():
     import pandas as pd
 
     from sandbox.studies.paper import markdown
-    from sandbox.studies.paper.report import walkers
+    from sandbox.studies.paper.report import paper_walkers
 
     old_runs = {0: {"front": [{"distance": 1.0, "hidden_units": 2}]}}
-    counts = walkers({}, old_runs, pd.DataFrame({"quality": [1.0, 2.0]}))
+    counts = paper_walkers({}, old_runs, pd.DataFrame({"quality": [1.0, 2.0]}))
     assert counts == {"typical_front": [0, 0, 0], "seeds": [0, 0, 1], "sweep": [0, 0, 2]}
-    text = "\n".join(markdown.walker_lines({"walkers": counts, "typical": {}}))
+    text = "\n".join(markdown.paper_walker_lines({"walkers": counts, "typical": {}}))
     assert text.count("not measured") == 3

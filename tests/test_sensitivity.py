@@ -21,7 +21,7 @@ pytestmark = pytest.mark.slow
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory):
     out = tmp_path_factory.mktemp("sens") / "study"
-    return out, sensitivity.run_study(out, sensitivity.TINY, threads=2)
+    return out, sensitivity.run_sensitivity_study(out, sensitivity.TINY, threads=2)
 
 
 def test_the_table_has_one_row_per_reading_over_every_seed(tiny):
@@ -49,11 +49,11 @@ def test_each_reading_changed_exactly_what_it_says_in_the_recorded_config(tiny):
     _, summary = tiny
     defaults = SimConfig().to_dict()
     for name in sensitivity.READING_NAMES:
-        changes = dict(sensitivity.reading(name).changes)
+        changes = dict(sensitivity.sensitivity_reading(name).changes)
         for cell in summary["cells"][name]:
             changed = {k: v for k, v in cell["sim"].items() if v != defaults[k]}
             assert changed == changes, name
-    assert dict(sensitivity.reading("step_1/30").changes)["control_dt"] / 16 == pytest.approx(SimConfig().sim_dt)
+    assert dict(sensitivity.sensitivity_reading("step_1/30").changes)["control_dt"] / 16 == pytest.approx(SimConfig().sim_dt)
 
 
 def test_the_box_and_the_defaults_are_watched_under_the_papers_conditions(tiny):
@@ -67,7 +67,7 @@ def test_the_box_and_the_defaults_are_watched_under_the_papers_conditions(tiny):
         assert watch["seed"] == sensitivity.median_seed(cells)["seed"]
         assert watch["claim5"]["parts"] and watch["claim7"]["verdict"] in verdicts  # judged as `sandbox paper` judges
         record = json.loads((out / "watch" / name.replace("/", "_") / "robustness.json").read_text())
-        assert record["sim"] == sensitivity.reading(name).sim().to_dict()
+        assert record["sim"] == sensitivity.sensitivity_reading(name).sim().to_dict()
         assert [r["condition"] for r in record["rows"]] == [c.name for c in PAPER_CONDITIONS]
 
 
@@ -78,10 +78,10 @@ def test_a_second_run_resumes_from_the_cells_and_other_settings_are_refused(tiny
         raise AssertionError("a written cell was run again")
 
     monkeypatch.setattr(sensitivity, "run_sensitivity_cell", no_simulation)
-    again = sensitivity.run_study(out, sensitivity.TINY, threads=1)
+    again = sensitivity.run_sensitivity_study(out, sensitivity.TINY, threads=1)
     assert again["rows"] == summary["rows"]
     with pytest.raises(UsageError, match="other settings"):
-        sensitivity.run_study(out, dataclasses.replace(sensitivity.TINY, seeds=3))
+        sensitivity.run_sensitivity_study(out, dataclasses.replace(sensitivity.TINY, seeds=3))
 
 
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
@@ -93,7 +93,7 @@ def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "other.txt").write_text("x")
     with pytest.raises(UsageError, match="not a study directory"):
-        sensitivity.run_study(tmp_path / "full", sensitivity.TINY)
+        sensitivity.run_sensitivity_study(tmp_path / "full", sensitivity.TINY)
 
 
 def test_motor_scales_multiply_the_mjcfs_speed_and_torque_limits():

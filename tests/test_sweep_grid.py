@@ -7,7 +7,7 @@ import pytest
 
 from sandbox import cli
 from sandbox.errors import UsageError
-from sandbox.studies.sweep.grid import evolve_config, grid_from_canonical, load_grid, parse_grid
+from sandbox.studies.sweep.grid import cell_evolve_config, grid_from_canonical, load_grid, parse_grid
 
 from sweep_helpers import TINY_TOML, write_grid
 
@@ -17,7 +17,7 @@ def test_the_paper_grid_is_its_480_runs():
     without (0, 0), 10 seeds, 500 steps, 15 hidden units."""
     cells = load_grid("paper").cells()
     assert len(cells) == 480
-    configs = [evolve_config(c, threads=1) for c in cells]
+    configs = [cell_evolve_config(c, threads=1) for c in cells]
     rates = {0.0, 0.1, 0.2, 0.5, 1.0}
     seen = {(c.pde.population, c.pde.generations, c.pde.crossover, c.pde.mutation, c.pde.seed) for c in configs}
     expected = {(p, g, cr, mr, s) for p, g in ((20, 30), (30, 20)) for cr in rates for mr in rates
@@ -45,7 +45,7 @@ mass_scale = [{front_legs = 2}]
 disabled_legs = [["fr"]]
 step = ["child"]
 """)
-    config = evolve_config(grid.cells()[0], threads=2)
+    config = cell_evolve_config(grid.cells()[0], threads=2)
     assert (config.pde.hidden_max, config.pde.step, config.pde.seed, config.threads) == (4, "child", 3, 2)
     assert (config.sim.friction, config.sim.gravity) == (5.0, 1.62)
     assert config.sim.mass_scale == (("front_legs", 2.0),) and config.sim.disabled_legs == ("FR",)

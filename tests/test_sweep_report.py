@@ -22,7 +22,7 @@ def test_the_report_writes_figures_tables_and_one_verdict_per_claim(tmp_path):
     df = synthetic_table(paper_like_quality, paper_like_spread)
     df["cell"] = [f"c{k}" for k in range(len(df))]
     (tmp_path / "sweep.csv").write_text(df.to_csv(index=False))
-    text = report.write_report(tmp_path).read_text()
+    text = report.write_sweep_report(tmp_path).read_text()
     assert all((tmp_path / name).stat().st_size > 1000 for name in report.FIGURES)
     assert "480 runs finished" in text
     assert text.count("## Median quality, population") == 2 and text.count("## Median spread, population") == 2
@@ -34,7 +34,7 @@ def test_the_report_writes_figures_tables_and_one_verdict_per_claim(tmp_path):
 
 def test_an_empty_table_gives_a_report_that_says_so(tmp_path):
     (tmp_path / "sweep.csv").write_text(cells.csv_text([]))
-    assert "No run has finished yet" in report.write_report(tmp_path).read_text()
+    assert "No run has finished yet" in report.write_sweep_report(tmp_path).read_text()
     # the columns of the methods' own settings appear only when a cell has them
     assert pd.read_csv(tmp_path / "sweep.csv").columns.tolist() == [c for c in cells.COLUMNS
                                                                      if c not in cells.METHOD_SETTINGS]
@@ -73,6 +73,6 @@ def test_a_table_without_the_motion_columns_reports_walkers_as_not_measured(tmp_
     df = synthetic_table(paper_like_quality, paper_like_spread)
     df["cell"] = [f"c{k}" for k in range(len(df))]
     (tmp_path / "sweep.csv").write_text(df.to_csv(index=False))
-    text = report.write_report(tmp_path).read_text()
+    text = report.write_sweep_report(tmp_path).read_text()
     assert "Not measured in any of the 480 runs" in text
     assert not (tmp_path / report.WALKER_FIGURE).exists()

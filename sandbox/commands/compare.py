@@ -80,7 +80,7 @@ def _grad_cost(text: str | None) -> float | None:
 
 def run(args) -> int:
     from sandbox import files
-    from sandbox.commands.progress import Progress
+    from sandbox.commands.progress import ProgressBar
     from sandbox.studies.compare import CellsFailed, compare, compare_markdown
 
     config = config_from_args(args)
@@ -92,7 +92,7 @@ def run(args) -> int:
     elif args.workers is not None or args.address is not None:
         raise UsageError("--workers and --address need --engine local or ray")
     done = 0
-    with Progress(config.seeds * len(config.methods), "compare", unit="cell") as bar:
+    with ProgressBar(config.seeds * len(config.methods), "compare", unit="cell") as bar:
         def progress(cell, skipped):
             nonlocal done
             done += 1

@@ -63,11 +63,11 @@ def config_from_args(args: argparse.Namespace):
 
 def run(args: argparse.Namespace) -> int:
     from sandbox import files
-    from sandbox.commands.progress import Progress
+    from sandbox.commands.progress import ProgressBar
     from sandbox.evolution.evolve import evolve, still_moving_count, summary
 
     config = config_from_args(args)
-    with Progress(config.pde.generations, "evolve", unit="gen") as bar:
+    with ProgressBar(config.pde.generations, "evolve", unit="gen") as bar:
         def progress(info):
             survivors = f"  survivors {info['survivors']}" if "survivors" in info else ""
             bar.update(info["generation"] + 1, f"gen {info['generation'] + 1}/{info['generations']}  sims "

@@ -6,7 +6,7 @@ from __future__ import annotations
 import sys
 
 
-class Progress:
+class ProgressBar:
     def __init__(self, total: int | float, desc: str, unit: str = "it", stream=None):
         self.stream = stream or sys.stderr  # looked up late: tests swap sys.stderr
         self.desc, self.total = desc, total
@@ -29,7 +29,7 @@ class Progress:
         if self.bar is not None:
             self.bar.close()
 
-    def __enter__(self) -> Progress:
+    def __enter__(self) -> ProgressBar:
         return self
 
     def __exit__(self, *exc) -> None:

@@ -30,13 +30,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sandbox.studies.readings import TINY, StudyConfig, plan, run_study
+    from sandbox.studies.readings import TINY, ReadingsConfig, plan, run_readings_study
 
     names = None if args.readings is None else tuple(n.strip() for n in args.readings.split(",") if n.strip())
     seeds = args.seeds if args.seeds is not None or not args.tiny else 2
     readings, seed_range = plan(names, seeds, args.confirm)
-    study = TINY if args.tiny else StudyConfig()
-    summary = run_study(args.out, study, readings, seed_range, args.threads,
+    study = TINY if args.tiny else ReadingsConfig()
+    summary = run_readings_study(args.out, study, readings, seed_range, args.threads,
                         log=lambda line: print(line, file=sys.stderr, flush=True))
     rows = len(summary["choice"]) + len(summary["confirm"])
     seeds = f"seeds {seed_range.start}-{seed_range.stop - 1}"

@@ -166,7 +166,7 @@ def header(random_count: int) -> str:
             "----  -----  --------  ---------  -------  -------  -------  -------")
 
 
-def report(result: dict) -> str:
+def benchmark_markdown(result: dict) -> str:
     """The summary lines printed after the per-seed table."""
     n, count = len(result["rows"]), result["settings"]["random_count"]
     lines = []
@@ -220,7 +220,7 @@ def run_evolve_vs_random(args: argparse.Namespace) -> int:
     result = evolve_vs_random(config, list(range(args.first_seed, args.first_seed + args.seeds)), out_dir,
                               args.random_count, log=lambda line: print(line, flush=True))
     files.write_json(out_dir / "benchmark.json", result)
-    print(report(result))
+    print(benchmark_markdown(result))
     print(f"wrote {out_dir / 'benchmark.json'}")
     return 0
 

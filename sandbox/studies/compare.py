@@ -252,7 +252,7 @@ def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None, eng
         summary = summarize_cells(cells, config, settings)
         files.write_json(out / "compare.json", summary)
         files.write_text(out / "compare.md", compare_markdown(summary))
-        plot(summary, cells, out)
+        plot_comparison(summary, cells, out)
     return summary
 
 
@@ -316,14 +316,14 @@ def summarize_cells(cells: list[dict], config: CompareConfig, settings: dict) ->
                                          "simulations", "wall_seconds", "generations", "tuned", "improved", "non_finite", "front",
                                          *MOTION_FIELDS)}
                   for c in cells],
-        "walkers": {m: walkers(g) for m, g in by_method.items()},
+        "walkers": {m: compare_walkers(g) for m, g in by_method.items()},
     }
 
 
 MOTION_FIELDS = ("best_distance_5000", "best_last_fifth", "best_still_moving")
 
 
-def walkers(cells: list[dict]) -> dict:
+def compare_walkers(cells: list[dict]) -> dict:
     """How many of a method's runs ended with a sustained walker, over those measured."""
     measured = [c for c in cells if c.get("best_still_moving") is not None]
     long = [c["best_distance_5000"] for c in measured]
@@ -380,7 +380,7 @@ def _walker_lines(summary: dict) -> list[str]:
     return lines
 
 
-def plot(summary: dict, cells: list[dict], out: pathlib.Path) -> None:
+def plot_comparison(summary: dict, cells: list[dict], out: pathlib.Path) -> None:
     from matplotlib.figure import Figure  # no pyplot: a notebook keeps its own backend
 
     fig = Figure(figsize=(6, 4))

@@ -2,7 +2,7 @@
 reference gradient against cost in creature-steps, at random, evolved and champion genomes, over
 horizons (docs/gradients.md, notebook 02).
 
-    rows = study(StudyConfig.tiny())              # or StudyConfig() for the docs' figures
+    rows = study(EstimatorStudyConfig.tiny())              # or EstimatorStudyConfig() for the docs' figures
     print(estimator_markdown(rows, config)); figure(rows)
 
 The reference is a zeroth-order estimate with `reference_pairs` antithetic pairs at the same sigma:
@@ -28,7 +28,7 @@ from sandbox.grad.timing import GRAD_COST
 
 
 @dataclasses.dataclass(frozen=True)
-class StudyConfig:
+class EstimatorStudyConfig:
     horizons: tuple[int, ...] = (20, 50, 100, 200, 500)  # episode steps differentiated (whole, no windows)
     random_genomes: int = 2  # from the paper's initial distribution, seed 0
     evolved_seeds: tuple[int, ...] = (0, 1)  # paper-setting PDE runs; each gives its farthest front member
@@ -43,13 +43,13 @@ class StudyConfig:
     threads: int = 2
 
     @staticmethod
-    def tiny() -> "StudyConfig":
+    def tiny() -> "EstimatorStudyConfig":
         """A size for tests and the notebook's default run: seconds, not minutes."""
-        return StudyConfig(horizons=(10, 20), random_genomes=1, evolved_seeds=(), reference_pairs=200,
+        return EstimatorStudyConfig(horizons=(10, 20), random_genomes=1, evolved_seeds=(), reference_pairs=200,
                            estimators=(("pathwise", 1), ("smoothed", 4), ("zeroth", 16), ("alpha", 4)), repeats=2)
 
 
-def genome_sets(config: StudyConfig) -> dict[str, Genomes]:
+def genome_sets(config: EstimatorStudyConfig) -> dict[str, Genomes]:
     from sandbox.evolution import pde
     from sandbox.evolution.evolve import EvolveConfig, evolve
     from sandbox.genome import load_genome
@@ -73,7 +73,7 @@ def _cosines(estimates: np.ndarray, reference: np.ndarray) -> np.ndarray:
         return (estimates * reference).sum(1) / (np.linalg.norm(estimates, axis=1) * np.linalg.norm(reference, axis=1))
 
 
-def study(config: StudyConfig, sim: SimConfig | None = None, sets: dict[str, Genomes] | None = None) -> list[dict]:
+def study(config: EstimatorStudyConfig, sim: SimConfig | None = None, sets: dict[str, Genomes] | None = None) -> list[dict]:
     """One row per (genome set, horizon, estimator setting)."""
     sim = sim or SimConfig()
     sets = sets if sets is not None else genome_sets(config)
@@ -110,7 +110,7 @@ def _label(kind: str, samples: int) -> str:
     return kind if kind == "pathwise" else f"{kind} N={samples}"
 
 
-def estimator_markdown(rows: list[dict], config: StudyConfig) -> str:
+def estimator_markdown(rows: list[dict], config: EstimatorStudyConfig) -> str:
     """Cosine to the reference, median [Q1, Q3], per (set, horizon) and estimator; costs in the header."""
     settings = list(dict.fromkeys((r["estimator"], r["samples"]) for r in rows))
     first = {(r["estimator"], r["samples"]): r for r in rows}

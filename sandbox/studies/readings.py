@@ -132,7 +132,7 @@ def missing_settings(r: Reading) -> list[str]:
 
 
 @dataclasses.dataclass(frozen=True)
-class StudyConfig:
+class ReadingsConfig:
     """What every cell of a study directory shares; the readings and seeds are chosen per command."""
 
     population: int = 30
@@ -144,14 +144,14 @@ class StudyConfig:
     screen_seed: int = 12345
 
 
-TINY = StudyConfig(population=6, generations=2, steps=20, screen_genomes=6)
+TINY = ReadingsConfig(population=6, generations=2, steps=20, screen_genomes=6)
 
 
 def sim_config(r: Reading) -> SimConfig:
     return SimConfig().replace(**dict(r.sim))
 
 
-def evolve_settings(study: StudyConfig, r: Reading, seed: int, threads: int, population: int | None = None,
+def evolve_settings(study: ReadingsConfig, r: Reading, seed: int, threads: int, population: int | None = None,
                     generations: int | None = None):
     """The EvolveConfig of a reading's run (`population` for the screen's one draw)."""
     from sandbox.evolution.evolve import evolve_config
@@ -163,7 +163,7 @@ def evolve_settings(study: StudyConfig, r: Reading, seed: int, threads: int, pop
                          motion="front")
 
 
-def run_cell(study: StudyConfig, r: Reading, seed: int, threads: int) -> tuple[dict, dict, tuple]:
+def run_cell(study: ReadingsConfig, r: Reading, seed: int, threads: int) -> tuple[dict, dict, tuple]:
     """One (reading, seed): its record, its timing and (genomes, index) of the best front member.
     Every front member is re-simulated for 5000 steps (`sandbox.sim.motion`, evolve's motion "front")."""
     from sandbox.evolution.evolve import evolve
@@ -184,7 +184,7 @@ def run_cell(study: StudyConfig, r: Reading, seed: int, threads: int) -> tuple[d
     return cell, timing, (population.X, row)
 
 
-def run_screen(study: StudyConfig, r: Reading, threads: int) -> tuple[dict, dict]:
+def run_screen(study: ReadingsConfig, r: Reading, threads: int) -> tuple[dict, dict]:
     """How many genomes of the reading's initial distribution still move: the method's first draw
     (so a reading that changes the initial distribution is screened on its own), one batch."""
     from sandbox.evolution.evolve import build_method
@@ -225,7 +225,7 @@ def _load(directory: pathlib.Path, name: str, r: Reading) -> tuple[dict, dict]:
     return record, files.read_json(directory / "timing.json", "cell timing")
 
 
-def ensure(out: pathlib.Path, study: StudyConfig, r: Reading, seed: int | None, threads: int) -> tuple[dict, dict]:
+def ensure(out: pathlib.Path, study: ReadingsConfig, r: Reading, seed: int | None, threads: int) -> tuple[dict, dict]:
     """A cell (seed None: the screen) from DIR, computed first if DIR does not hold it."""
     directory = cell_dir(out, r.name, seed)
     name = "screen.json" if seed is None else "cell.json"
@@ -256,7 +256,7 @@ def plan(names: tuple[str, ...] | None, seeds: int | None, confirm: bool) -> tup
     return tuple(needed), range(CONFIRM_FIRST, CONFIRM_FIRST + count) if confirm else range(count)
 
 
-def run_study(out: str | os.PathLike, study: StudyConfig, names: tuple[str, ...], seeds: range, threads: int = 2,
+def run_readings_study(out: str | os.PathLike, study: ReadingsConfig, names: tuple[str, ...], seeds: range, threads: int = 2,
               log=lambda line: None) -> dict:
     """Compute the missing cells of `names` x `seeds` (and their screens), then rebuild the tables
     from every cell in DIR."""

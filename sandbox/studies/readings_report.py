@@ -41,7 +41,7 @@ def _paired(cells: dict, reference: dict | None, key: str) -> float | None:
     return wilcoxon_paired(ours, theirs)["p"]
 
 
-def row(name: str, cells: dict, reference: dict | None, screen) -> dict:
+def reading_row(name: str, cells: dict, reference: dict | None, screen) -> dict:
     from sandbox.studies.readings import TEXT, reading
 
     r = reading(name)
@@ -76,7 +76,7 @@ def summarize(out: pathlib.Path, study) -> dict:
     tables = {}
     for group, member in groups.items():
         picked = {n: {s: c for s, c in runs.get(n, {}).items() if member(s)} for n in READING_NAMES}
-        tables[group] = [row(n, picked[n], picked[reading(n).baseline] or None,
+        tables[group] = [reading_row(n, picked[n], picked[reading(n).baseline] or None,
                              screens.get(screen_source(reading(n)).name)) for n in READING_NAMES if picked[n]]
     screen_seconds = [t["seconds"] for _, t in screens.values()]
     return {"study": dataclasses.asdict(study), "choice": tables["choice"],

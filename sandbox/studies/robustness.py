@@ -114,7 +114,7 @@ def robustness_markdown(result: RobustnessResult) -> str:
     return "\n".join(lines) + "\n"
 
 
-def plot(result: RobustnessResult):
+def plot_robustness(result: RobustnessResult):
     """The paper's path figures: one panel per group, each with the unchanged world for reference."""
     import matplotlib.pyplot as plt
 
@@ -149,7 +149,7 @@ def write_results(out_dir, result: RobustnessResult, record: dict) -> None:
         write_json(tmp / "robustness.json", {**record, "rows": result.rows})
         write_text(tmp / "robustness.md", robustness_markdown(result))
         np.savez(tmp / "paths.npz", torso_path=result.torso_path, conditions=np.array([c.name for c in result.conditions]))
-        fig = plot(result)
+        fig = plot_robustness(result)
         try:
             save_figure(fig, tmp / "paths.png")
         finally:

@@ -1,7 +1,7 @@
 """The unknown constants: claim 1's distances under the settings the paper does not give.
 
 Teo & Abbass (2002) do not give the motors' speed and torque limits, the length of a timestep or
-Vortex's contact settings. Each `Reading` changes one of them from the defaults; for each, `seeds`
+Vortex's contact settings. Each `ConstantReading` changes one of them from the defaults; for each, `seeds`
 runs of PDE at the paper's settings (population 30, 20 generations, CR 0.2, MR 0.1, 500 steps)
 give the median (IQR) of the best front distance and the median distance of the front's
 0-hidden-unit member, over the seeds whose front has one (claim 1: almost 10 m and about 0.5 m).
@@ -41,7 +41,7 @@ from sandbox.options import add_threads_argument
 
 
 @dataclasses.dataclass(frozen=True)
-class Reading:
+class ConstantReading:
     name: str  # also its directory name
     setting: str  # what it changes, for the table
     changes: tuple[tuple[str, object], ...] = ()  # SimConfig fields and their values
@@ -60,16 +60,16 @@ def _standing_corner_load() -> float:
 STANDING_CORNER_LOAD = _standing_corner_load()
 
 READINGS = (
-    Reading("defaults", "none (speed 3 rad/s, torque 30 N m, 1/60 s, 5000 N/m, cone)"),
-    Reading("speed_x0.5", "motor speed limit 1.5 rad/s", (("motor_speed_scale", 0.5),)),
-    Reading("speed_x2", "motor speed limit 6 rad/s", (("motor_speed_scale", 2.0),)),
-    Reading("torque_x0.5", "torque limit 15 N m", (("motor_torque_scale", 0.5),)),
-    Reading("torque_x2", "torque limit 60 N m", (("motor_torque_scale", 2.0),)),
-    Reading("step_1/30", "control step 1/30 s (16 substeps)", (("control_dt", 1.0 / 30.0), ("substeps", 16))),
-    Reading("stiffness_x0.5", "contact stiffness 2500 N/m", (("contact_stiffness", 2500.0),)),
-    Reading("stiffness_x4", "contact stiffness 20000 N/m", (("contact_stiffness", 20000.0),)),
-    Reading("box_scaled", "box friction, limit mu f_n per axis", (("friction_model", "box"),)),
-    Reading("box_constant", f"box friction, constant mu x {STANDING_CORNER_LOAD:.2f} N "
+    ConstantReading("defaults", "none (speed 3 rad/s, torque 30 N m, 1/60 s, 5000 N/m, cone)"),
+    ConstantReading("speed_x0.5", "motor speed limit 1.5 rad/s", (("motor_speed_scale", 0.5),)),
+    ConstantReading("speed_x2", "motor speed limit 6 rad/s", (("motor_speed_scale", 2.0),)),
+    ConstantReading("torque_x0.5", "torque limit 15 N m", (("motor_torque_scale", 0.5),)),
+    ConstantReading("torque_x2", "torque limit 60 N m", (("motor_torque_scale", 2.0),)),
+    ConstantReading("step_1/30", "control step 1/30 s (16 substeps)", (("control_dt", 1.0 / 30.0), ("substeps", 16))),
+    ConstantReading("stiffness_x0.5", "contact stiffness 2500 N/m", (("contact_stiffness", 2500.0),)),
+    ConstantReading("stiffness_x4", "contact stiffness 20000 N/m", (("contact_stiffness", 20000.0),)),
+    ConstantReading("box_scaled", "box friction, limit mu f_n per axis", (("friction_model", "box"),)),
+    ConstantReading("box_constant", f"box friction, constant mu x {STANDING_CORNER_LOAD:.2f} N "
             f"({SimConfig().friction * STANDING_CORNER_LOAD:.0f} N) per axis",
             (("friction_model", "box"), ("friction_reference_load", STANDING_CORNER_LOAD))),
 )
@@ -80,7 +80,7 @@ PAPER_BEST, PAPER_ZERO = 10.0, 0.5  # [m] claim 1
 
 
 @dataclasses.dataclass(frozen=True)
-class StudyConfig:
+class SensitivityConfig:
     seeds: int = 10  # seeds 0 .. seeds-1 per reading, >= 1
     population: int = 30
     generations: int = 20
@@ -98,13 +98,13 @@ class StudyConfig:
             raise UsageError(f"unknown readings {unknown}; choose from {', '.join(READING_NAMES)}")
 
 
-TINY = StudyConfig(seeds=2, population=6, generations=2, steps=20, watch_steps=300)
+TINY = SensitivityConfig(seeds=2, population=6, generations=2, steps=20, watch_steps=300)
 # what the study reads back from a cell.json (files.read_json's check)
 CELL_SHAPE = {"seed": int, "best_distance": files.NUMBER, "zero_unit_distance": files.MAYBE_NUMBER,
               "wall_seconds": files.MAYBE_NUMBER}
 
 
-def reading(name: str) -> Reading:
+def sensitivity_reading(name: str) -> ConstantReading:
     return READINGS[READING_NAMES.index(name)]
 
 
@@ -112,14 +112,14 @@ def _cell_dir(out: pathlib.Path, name: str, seed: int) -> pathlib.Path:
     return out / "cells" / name.replace("/", "_") / f"seed{seed:02d}"
 
 
-def run_sensitivity_cell(study: StudyConfig, name: str, seed: int, threads: int) -> tuple[dict, object]:
+def run_sensitivity_cell(study: SensitivityConfig, name: str, seed: int, threads: int) -> tuple[dict, object]:
     """One PDE run of a reading: its record and the population's genomes (sorted as the state)."""
     from sandbox.evolution import pde
     from sandbox.evolution.evolve import EvolveConfig, evolve
 
     config = EvolveConfig(pde=pde.PDEConfig(population=study.population, generations=study.generations,
                                             crossover=study.crossover, mutation=study.mutation, seed=seed),
-                          steps=study.steps, threads=threads, sim=reading(name).sim())
+                          steps=study.steps, threads=threads, sim=sensitivity_reading(name).sim())
     result = evolve(config)
     front = result.run["front"]
     zero = [m["distance"] for m in front if m["hidden_units"] == 0]
@@ -158,7 +158,7 @@ def summarize_reading(name: str, cells: list[dict], reference: list[dict] | None
     best = np.array([c["best_distance"] for c in cells])
     zero = np.array([c["zero_unit_distance"] for c in cells if c["zero_unit_distance"] is not None])
     q25, q50, q75 = np.percentile(best, [25, 50, 75])
-    return {"reading": name, "setting": reading(name).setting, "seeds": len(cells),
+    return {"reading": name, "setting": sensitivity_reading(name).setting, "seeds": len(cells),
             "best_median": float(q50), "best_iqr": [float(q25), float(q75)],
             "p_vs_defaults": paired_p(cells, reference) if reference and name != "defaults" else None,
             "zero_median": float(np.median(zero)) if len(zero) else None, "zero_count": int(len(zero)),
@@ -192,11 +192,11 @@ def claims(genome, sim: SimConfig, steps: int = 5000, threads: int = 2):
     return result, {"measures": measures, "claim5": claim_5(measures), "claim7": claim_7(measures)}
 
 
-def watch(out: pathlib.Path, study: StudyConfig, name: str, cell: dict, threads: int) -> dict:
+def watch(out: pathlib.Path, study: SensitivityConfig, name: str, cell: dict, threads: int) -> dict:
     """`claims` of a reading's median-seed controller; the robustness files go to DIR/watch/NAME."""
     from sandbox.studies.robustness import write_results
 
-    sim = reading(name).sim()
+    sim = sensitivity_reading(name).sim()
     genome = load_genome(_cell_dir(out, name, cell["seed"]) / "best.npz")
     result, found = claims(genome, sim, study.watch_steps, threads)
     directory = out / "watch" / name.replace("/", "_")
@@ -207,13 +207,13 @@ def watch(out: pathlib.Path, study: StudyConfig, name: str, cell: dict, threads:
     return {"seed": cell["seed"], "distance_500": cell["best_distance"], **found}
 
 
-def _study_record(study: StudyConfig) -> dict:
+def _study_record(study: SensitivityConfig) -> dict:
     fields = dataclasses.asdict(study)
-    fields["readings"] = [{"name": n, "changes": [list(c) for c in reading(n).changes]} for n in study.readings]
+    fields["readings"] = [{"name": n, "changes": [list(c) for c in sensitivity_reading(n).changes]} for n in study.readings]
     return fields
 
 
-def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), threads: int = 2,
+def run_sensitivity_study(out: str | os.PathLike, study: SensitivityConfig = SensitivityConfig(), threads: int = 2,
               log=lambda line: None) -> dict:
     """Run (or resume) every cell, then the watches; write and return the summary."""
     out = pathlib.Path(out)
@@ -245,7 +245,7 @@ def run_study(out: str | os.PathLike, study: StudyConfig = StudyConfig(), thread
                 f"claim 7 {watches[name]['claim7']['verdict']}")
         champion = {}  # a controller that walks (docs/champion.md), for paths worth measuring
         for name in (n for n in CHAMPION_WORLDS if n in study.readings):
-            champion[name] = claims(load_genome(CHAMPION), reading(name).sim(), study.watch_steps, threads)[1]
+            champion[name] = claims(load_genome(CHAMPION), sensitivity_reading(name).sim(), study.watch_steps, threads)[1]
             log(f"champion in {name}: claim 5 {champion[name]['claim5']['verdict']}, "
                 f"claim 7 {champion[name]['claim7']['verdict']}")
         summary = {"study": _study_record(study), "rows": rows, "closest": near, "watches": watches,
@@ -267,18 +267,18 @@ def _commit() -> str | None:
 
 
 def sensitivity_markdown(summary: dict) -> str:
-    from sandbox.studies.sensitivity_report import report
+    from sandbox.studies.sensitivity_report import render_sensitivity_report
 
-    return report(summary)
+    return render_sensitivity_report(summary)
 
 
-class _Parser(argparse.ArgumentParser):
+class _SensitivityParser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit 2, as for every other bad input
         raise UsageError(message)
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = _Parser(prog="python -m sandbox.studies.sensitivity", description=__doc__.splitlines()[0])
+    parser = _SensitivityParser(prog="python -m sandbox.studies.sensitivity", description=__doc__.splitlines()[0])
     parser.add_argument("--out", required=True, metavar="DIR", help="the study's directory (resumed if it holds one)")
     parser.add_argument("--seeds", type=int, default=None, help="seeds per reading (default 10; --tiny: 2)")
     add_threads_argument(parser, 2)
@@ -286,14 +286,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--tiny", action="store_true", help="population 6, 2 generations, 20 steps: a smoke test")
     try:
         args = parser.parse_args(argv)
-        study = TINY if args.tiny else StudyConfig()
+        study = TINY if args.tiny else SensitivityConfig()
         changes = {}
         if args.seeds is not None:
             changes["seeds"] = args.seeds
         if args.readings is not None:
             changes["readings"] = tuple(n.strip() for n in args.readings.split(",") if n.strip())
-        study = dataclasses.replace(study, **changes)  # checked by StudyConfig
-        summary = run_study(args.out, study, args.threads, log=lambda line: print(line, file=sys.stderr, flush=True))
+        study = dataclasses.replace(study, **changes)  # checked by SensitivityConfig
+        summary = run_sensitivity_study(args.out, study, args.threads, log=lambda line: print(line, file=sys.stderr, flush=True))
     except UsageError as exc:
         print(f"sensitivity: error: {exc}", file=sys.stderr)
         return 2

@@ -52,7 +52,7 @@ def measures_table(name: str, watch: dict) -> list[str]:
     return lines
 
 
-def report(summary: dict) -> str:
+def render_sensitivity_report(summary: dict) -> str:
     lines = ["# Sensitivity of claim 1 to the unknown constants", "", *readings_table(summary), ""]
     steps = summary["study"]["watch_steps"]
     if summary["watches"]:

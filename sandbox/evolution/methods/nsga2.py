@@ -32,7 +32,7 @@ import dataclasses
 import numpy as np
 
 from sandbox.errors import UsageError, check_all
-from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes, flat_weights, unflatten
+from sandbox.genome import HIDDEN_MAX, INPUT_COUNT, OUTPUT_COUNT, Genomes, flat_weights, unflatten, weight_count
 from sandbox.evolution.cost import Cost
 from sandbox.evolution.methods.base import Method
 from sandbox.evolution.methods.settings import MethodConfig
@@ -69,10 +69,6 @@ class NSGA2State:
     generation: int = 0
     evaluations: int = 0
     exhausted: bool = False  # pymoo's mating produced no new (non-duplicate) offspring
-
-
-def weight_count(hidden_max: int) -> int:
-    return INPUT_COUNT * hidden_max + (hidden_max + 1) * OUTPUT_COUNT
 
 
 def encode(X: Genomes, switches: np.ndarray) -> np.ndarray:

@@ -27,7 +27,7 @@ def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int
     """Run every stage not yet in DIR, then write DIR/REPORT.md; return paper.json's content."""
     from sandbox.files import source_state, study_directory, write_json
     from sandbox.studies.paper import stages
-    from sandbox.studies.paper.report import write_report
+    from sandbox.studies.paper.report import write_paper_report
 
     out_dir = pathlib.Path(out_dir)
     start = time.perf_counter()
@@ -46,7 +46,7 @@ def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int
         stages.robustness_stage("champion", config.champion_path(), config, out_dir, threads, name=config.champion)
         made = {"command": command, "source": source_state(), "start": start,
                 "load_average": " ".join(f"{x:.2f}" for x in load), "stage_seconds": _stage_seconds(out_dir, df, runs)}
-        return write_report(out_dir, config, runs, df, sweep_source, made)
+        return write_paper_report(out_dir, config, runs, df, sweep_source, made)
 
 
 def _stage_seconds(out_dir: pathlib.Path, df, runs: dict) -> dict:

@@ -19,7 +19,7 @@ from sandbox.studies.paper import claims, measures
 from sandbox.studies.paper.stages import load_records
 
 
-def coordination(joint_angle: np.ndarray, touch: np.ndarray) -> dict:
+def recorded_coordination(joint_angle: np.ndarray, touch: np.ndarray) -> dict:
     """`sandbox.studies.analysis.coordination` of one recorded creature (it reads only these two arrays)."""
     from sandbox.studies.analysis import coordination as analyse
 
@@ -42,7 +42,7 @@ def members(stage: pathlib.Path, kind: str) -> list[dict]:
     for k, row in enumerate(rows):
         out.append({"hidden_units": row["hidden_units"], "distance": row["distance"],
                     "distance_long": row[f"distance_{steps}"], "torso_path": records["torso_path"][k],
-                    **coordination(records["joint_angle"][k], records["touch"][k]),
+                    **recorded_coordination(records["joint_angle"][k], records["touch"][k]),
                     "measures": measures.describe(records["torso_path"][k])})
     return out
 

@@ -172,7 +172,7 @@ def _same_runs(same: dict) -> str:
             f"gave the same best distance to the last bit.")
 
 
-def walker_lines(data: dict) -> list[str]:
+def paper_walker_lines(data: dict) -> list[str]:
     """Which runs produce walkers, not only distance at the episode's end (`sandbox.sim.motion`)."""
     from sandbox.sim.motion import STILL_MOVING_M
 
@@ -196,7 +196,7 @@ def walker_lines(data: dict) -> list[str]:
     return lines
 
 
-def report_markdown(data: dict, results: dict, runs: dict, subjects: dict) -> str:
+def paper_report_markdown(data: dict, results: dict, runs: dict, subjects: dict) -> str:
     made, config = data["made"], data["config"]
     typical = data["typical"]
     stages = ", ".join(f"{k} {_f(v, 1)} s" for k, v in made["stage_seconds"].items())
@@ -215,7 +215,7 @@ def report_markdown(data: dict, results: dict, runs: dict, subjects: dict) -> st
              f"{config['pde']['population']}, {config['pde']['generations']} generations, crossover "
              f"{config['pde']['crossover']}, mutation {config['pde']['mutation']}, {config['steps']}-step episodes; "
              f"every analysis over {config['long_steps']} steps", "",
-             "## Verdicts", "", *verdict_table(results), "", *walker_lines(data), "",
+             "## Verdicts", "", *verdict_table(results), "", *paper_walker_lines(data), "",
              "## How the words are measured", "",
              "Thresholds chosen before any typical-run number was seen (the champion's robustness table in "
              "docs/analyses.md was known), as named constants in `sandbox/studies/paper/claims.py` and "

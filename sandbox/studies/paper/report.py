@@ -13,7 +13,7 @@ import time
 
 from sandbox.files import read_json, save_figure, versions, write_json, write_text
 from sandbox.studies.paper import claims, evidence, figures
-from sandbox.studies.paper.markdown import report_markdown
+from sandbox.studies.paper.markdown import paper_report_markdown
 
 SUBJECTS = {"typical": "the typical run's best member", "champion": "the shipped champion"}
 GROUPS = {"friction": "friction", "gravity": "gravity", "mass": "figure5", "failure": "failure"}
@@ -33,7 +33,7 @@ def _member_title(member: dict, config) -> str:
     return f"{member['hidden_units']} hidden units\n{in_run}{member['distance_long']:.2f} m in {config.long_steps}"
 
 
-def write_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, sweep_source: dict, made: dict) -> dict:
+def write_paper_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, sweep_source: dict, made: dict) -> dict:
     """Compute every claim, draw every figure, write REPORT.md and paper.json; return paper.json's content."""
     from sandbox.studies.robustness import PAPER_CONDITIONS
     from sandbox.studies.sweep import claims as sweep_claims
@@ -72,16 +72,16 @@ def write_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, sweep_sour
     del made["start"]
     sweep_source = {**sweep_source, "same_runs": same_runs_in_sweep(config, runs, sweep_df)}
     data = {"made": made, "config": config.to_dict(), "sweep": sweep_source, "typical": typical_info,
-            "walkers": walkers(typical_info, runs, sweep_df),
+            "walkers": paper_walkers(typical_info, runs, sweep_df),
             "members": [_strip(m) for m in members], "champion": _strip(champion[0]),
             "worlds": worlds, "claims": {s: {str(k): v for k, v in r.items()} for s, r in results.items()},
             "versions": versions()}
     write_json(out_dir / "paper.json", _jsonable(data))
-    write_text(out_dir / "REPORT.md", report_markdown(data, results, runs, SUBJECTS))
+    write_text(out_dir / "REPORT.md", paper_report_markdown(data, results, runs, SUBJECTS))
     return data
 
 
-def walkers(typical_info: dict, runs: dict, df) -> dict:
+def paper_walkers(typical_info: dict, runs: dict, df) -> dict:
     """Who still moves over steps 4000-5000 of a 5000-step re-simulation (`sandbox.sim.motion`): the
     typical run's front, each paper-setting seed's best member, the sweep's runs' best members; each
     (still moving, measured, of), with measured 0 where older directories lack the measurement."""

@@ -190,17 +190,6 @@ def champion_stage(config, out_dir: pathlib.Path, threads: int) -> pathlib.Path:
     return stage
 
 
-def _front_motion(out_dir: pathlib.Path, seed: int, front: list[dict], threads: int) -> list[dict]:
-    """Every front member of the typical run, re-simulated for 5000 steps: is it still moving?"""
-    from sandbox.genome import Genomes, load_genome
-    from sandbox.sim.motion import measure_motion
-
-    genomes = Genomes.concatenate([load_genome(run_dir(out_dir, seed) / m["genome"]) for m in front])
-    motion = measure_motion(genomes, threads=threads)
-    return [{"id": m["id"], "hidden_units": m["hidden_units"], "distance": m["distance"], **motion.member(k)}
-            for k, m in enumerate(front)]
-
-
 def robustness_stage(subject: str, genome_path, config, out_dir: pathlib.Path, threads: int,
                      name: str | None = None) -> pathlib.Path:
     """DIR/robustness/<subject>: the paper's 15 conditions and the unchanged world, `long_steps` each.

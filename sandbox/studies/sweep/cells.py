@@ -21,7 +21,7 @@ import socket
 import time
 
 from sandbox.files import atomic_dir, atomic_file, check_shape, read_json, write_json
-from sandbox.studies.sweep.grid import (METHOD_SETTINGS, PDE_SETTINGS, SETTINGS, SIM_SETTINGS, Cell, evolve_config,
+from sandbox.studies.sweep.grid import (METHOD_SETTINGS, PDE_SETTINGS, SETTINGS, SIM_SETTINGS, Cell, cell_evolve_config,
                                         jsonable)
 
 RESULTS = ("front_size", "spread", "quality", "best_distance", "hypervolume", "simulations")
@@ -39,7 +39,7 @@ def run_sweep_cell(cell: Cell, threads: int) -> dict:
 
     from sandbox.evolution.evolve import evolve
 
-    result = evolve(dataclasses.replace(evolve_config(cell, threads), motion="best"))
+    result = evolve(dataclasses.replace(cell_evolve_config(cell, threads), motion="best"))
     return {"run": result.run, "population": result.population, "host": socket.gethostname(), "worker": os.getpid()}
 
 
@@ -61,7 +61,7 @@ def write_cell(out_dir: pathlib.Path, cell: Cell, output: dict, engine: str) -> 
         write_run(tmp, output["run"], output["population"])  # an empty directory: write_run renames onto it
         write_json(tmp / "cell.json", placement)
     failure_path(out_dir, cell.name).unlink(missing_ok=True)
-    return row(output["run"], placement)
+    return sweep_row(output["run"], placement)
 
 
 def write_failure(out_dir: pathlib.Path, cell: Cell, error: str, traceback: str, host: str, worker) -> None:
@@ -87,7 +87,7 @@ def finished_rows(out_dir: pathlib.Path) -> dict[str, dict]:
     for path in sorted(runs.iterdir()):
         if path.name.startswith(".") or not (path / "cell.json").is_file():
             continue
-        rows[path.name] = row(_read_run(path / "run.json"), read_json(path / "cell.json", "cell file", CELL_SHAPE))
+        rows[path.name] = sweep_row(_read_run(path / "run.json"), read_json(path / "cell.json", "cell file", CELL_SHAPE))
     return rows
 
 
@@ -101,7 +101,7 @@ def _read_run(path: pathlib.Path) -> dict:
                        "run file")
 
 
-def row(run: dict, placement: dict) -> dict:
+def sweep_row(run: dict, placement: dict) -> dict:
     """Every setting (from run.json's config; empty where the cell's method has none), the seed, the
     results and where it ran."""
     config = run["config"]

@@ -47,9 +47,9 @@ def run_sweep(grid: Grid, out_dir, engine, threads_per_run: int = 1, progress: b
         counts = _run_cells(out_dir, cells, todo, rows, engine, threads_per_run, progress, cell_fn)
         cell_io.write_csv(out_dir, [rows[c.name] for c in cells if c.name in rows])
         if report:
-            from sandbox.studies.sweep.report import write_report
+            from sandbox.studies.sweep.report import write_sweep_report
 
-            write_report(out_dir)
+            write_sweep_report(out_dir)
     return {"out": str(out_dir), "cells": len(cells), "finished": len(rows), "skipped": len(cells) - len(todo),
             **counts, "engine": engine.name, "workers": engine.workers, "threads_per_run": threads_per_run,
             "wall_seconds": time.perf_counter() - start}
@@ -91,7 +91,7 @@ def _run_cells(out_dir, cells, todo, rows, engine, threads, progress, cell_fn) -
 
 def report_sweep(out_dir) -> dict:
     """Rebuild sweep.csv from the cell directories and write the report, for a finished or partial sweep."""
-    from sandbox.studies.sweep.report import write_report
+    from sandbox.studies.sweep.report import write_sweep_report
 
     out_dir = pathlib.Path(out_dir)
     with study_directory(out_dir, "sweep.json", None, "a sweep", key="grid") as study:
@@ -102,5 +102,5 @@ def report_sweep(out_dir) -> dict:
         except (KeyError, TypeError, ValueError) as exc:
             raise UsageError(f"{out_dir}/sweep.json holds no grid this version can read ({exc!r})") from None
         cell_io.write_csv(out_dir, [rows[name] for name in order if name in rows])
-        path = write_report(out_dir)
+        path = write_sweep_report(out_dir)
     return {"out": str(out_dir), "cells": len(order), "finished": len(rows), "report": str(path)}

@@ -164,7 +164,7 @@ def jsonable(value):
 def grid_from_canonical(data: dict) -> Grid:
     """The grid of `Grid.to_dict()` (as sweep.json stores it)."""
     def value(name, v):
-        return tuple((str(p), float(k)) for p, k in v) if name == "mass_scale" else coerce(name, v)
+        return tuple((str(p), float(k)) for p, k in v) if name == "mass_scale" else grid_value(name, v)
 
     def axes(listed):
         return tuple((axis["name"], tuple({k: value(k, v) for k, v in zip(axis["settings"], row)}
@@ -182,7 +182,7 @@ def setting_name(key: str) -> str:
     return name
 
 
-def coerce(name: str, value):
+def grid_value(name: str, value):
     """A grid value as the type of the setting's default; a wrong type is a `UsageError`."""
     if name == "method":
         if value not in METHODS:
@@ -205,7 +205,7 @@ def coerce(name: str, value):
     if name == "mass_scale":
         if not isinstance(value, dict):
             raise UsageError(f"mass_scale values must be tables such as {{front_legs = 2}}, not {value!r}")
-        return tuple((str(part), coerce("friction", k)) for part, k in value.items())
+        return tuple((str(part), grid_value("friction", k)) for part, k in value.items())
     if name == "disabled_legs":
         if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
             raise UsageError(f"disabled_legs values must be lists of legs such as [\"FR\"], not {value!r}")
@@ -228,11 +228,11 @@ def _axis(key: str, values) -> tuple[str, tuple[dict, ...]]:
         raise UsageError(f"grid axis {key!r} must be a non-empty list of values (write [x] for one value)")
     if key.replace("-", "_") in SETTINGS:
         name = setting_name(key)
-        return name, tuple({name: coerce(name, v)} for v in values)
+        return name, tuple({name: grid_value(name, v)} for v in values)
     if not all(isinstance(v, dict) and v for v in values):
         raise UsageError(f"unknown setting {key!r} in the grid; a linked axis such as {key!r} takes a list of tables "
                          f"of settings; settings are {', '.join(SETTINGS)}")
-    linked = [{setting_name(k): coerce(setting_name(k), v) for k, v in table.items()} for table in values]
+    linked = [{setting_name(k): grid_value(setting_name(k), v) for k, v in table.items()} for table in values]
     if any(set(t) != set(linked[0]) for t in linked):
         raise UsageError(f"every table of the linked axis {key!r} must name the same settings")
     return key, tuple(linked)
@@ -273,14 +273,14 @@ def grid_from_dict(data: dict) -> Grid:
     rules = data.get("exclude", [])
     if not isinstance(rules, list) or not all(isinstance(r, dict) and r for r in rules):
         raise UsageError("exclude must be a list of tables ([[exclude]] with settings)")
-    exclude = tuple({("seed" if k == "seed" else setting_name(k)): (v if k == "seed" else coerce(setting_name(k), v))
+    exclude = tuple({("seed" if k == "seed" else setting_name(k)): (v if k == "seed" else grid_value(setting_name(k), v))
                      for k, v in rule.items()} for rule in rules)
     grid = Grid(axes=axes, seeds=_seeds(data["seeds"]), exclude=exclude, method_axes=method_axes)
     cells = grid.cells()
     if not cells:
         raise UsageError("the grid has no cells (every combination is excluded)")
     for cell in cells:  # every value checked now, not when its cell comes up
-        evolve_config(cell, threads=1)
+        cell_evolve_config(cell, threads=1)
     names = [c.name for c in cells]
     if len(set(names)) != len(names):
         raise UsageError("two cells of the grid get the same name; make the values' text differ")
@@ -307,7 +307,7 @@ def load_grid(spec: str) -> Grid:
     return parse_grid(text, f"grid file {spec}")
 
 
-def evolve_config(cell: Cell, threads: int):
+def cell_evolve_config(cell: Cell, threads: int):
     """The cell's `EvolveConfig`: `sandbox evolve`'s defaults with the cell's settings."""
     from sandbox.evolution.evolve import evolve_config as build
 

@@ -122,7 +122,7 @@ def _p(value: float) -> str:
     return "n/a" if not math.isfinite(value) else f"{value:.3g}"
 
 
-def walker_lines(df) -> list[str]:
+def sweep_walker_lines(df) -> list[str]:
     """The sustained-walker tables, or one line saying no run was measured."""
     from sandbox.sim.motion import STILL_MOVING_M
 
@@ -142,7 +142,7 @@ def walker_lines(df) -> list[str]:
     return lines
 
 
-def report_markdown(df, total_cells: int | None, failures: int) -> str:
+def sweep_report_markdown(df, total_cells: int | None, failures: int) -> str:
     c2, c3 = claims.claim_2(df), claims.claim_3(df)
     t2 = c2["test"]
     lines = ["# Sweep report", "",
@@ -153,7 +153,7 @@ def report_markdown(df, total_cells: int | None, failures: int) -> str:
         for value, digits in (("quality", 3), ("spread", 1)):
             lines += [f"## Median {value}, population {population}, {generations} generations", "",
                       markdown_grid(median_grid(df, value, population, generations), digits), ""]
-    lines += walker_lines(df)
+    lines += sweep_walker_lines(df)
     lines += ["![median quality](heatmap_quality.png)", "![median spread](heatmap_spread.png)",
               *(["![sustained walkers](heatmap_walkers.png)"] if walker_flags(df).notna().any() else []),
               "![quality against spread](quality_vs_spread.png)", "",
@@ -175,7 +175,7 @@ def report_markdown(df, total_cells: int | None, failures: int) -> str:
     return "\n".join(lines)
 
 
-def write_report(out_dir) -> pathlib.Path:
+def write_sweep_report(out_dir) -> pathlib.Path:
     """report.md and the figures from DIR/sweep.csv; returns the report's path."""
     out_dir = pathlib.Path(out_dir)
     df = load_table(out_dir)
@@ -188,7 +188,7 @@ def write_report(out_dir) -> pathlib.Path:
         if walker_flags(df).notna().any():
             save_figure(heatmap_figure(df, "walkers"), out_dir / WALKER_FIGURE)
         save_figure(scatter_figure(df), out_dir / FIGURES[2])
-        text = report_markdown(df, total, failures)
+        text = sweep_report_markdown(df, total, failures)
     else:
         text = f"# Sweep report\n\nNo run has finished yet ({failures} failed).\n"
     write_text(out_dir / "report.md", text)
