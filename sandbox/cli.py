@@ -30,7 +30,9 @@ COMMANDS = {
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit 2, as for every other bad input
-        raise UsageError(f"{self.prog}: {message}")
+        # main() prefixes "sandbox: error: "; a subcommand's parser adds its own name ("evolve: ...")
+        command = self.prog.removeprefix("sandbox").strip()
+        raise UsageError(f"{command}: {message}" if command else message)
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:

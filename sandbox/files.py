@@ -167,8 +167,16 @@ def _check_parent(path: pathlib.Path) -> None:
 
 def check_output_dir(path: str | os.PathLike, allow_existing: bool = False) -> None:
     """An output directory must be new or empty (or, with `allow_existing`, any directory), in a
-    writable place; checked before the work starts."""
+    writable place; checked before the work starts. Such a directory is built beside it and renamed
+    into place, so it must not be the current directory or one that holds it: the rename would pull
+    the directory out from under the shell (and `.` has no name to build a sibling from)."""
+    text = os.fspath(path)
     path = pathlib.Path(path)
+    if not allow_existing:
+        here = pathlib.Path.cwd().resolve()
+        if not text.strip() or path.resolve() == here or path.resolve() in here.parents:
+            raise UsageError(f"output {text!r} is the current directory or holds it; name a new directory, "
+                             "e.g. runs/NAME")
     if path.exists():
         if not path.is_dir():
             raise UsageError(f"output {path} exists and is not a directory")

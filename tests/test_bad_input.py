@@ -71,6 +71,8 @@ def make_inputs(d: pathlib.Path) -> None:
     (d / "run" / "run.json").write_text(json.dumps({"front": [{"hidden_units": 2}]}))  # no genome path
     (d / "run.npz").mkdir()  # outputs that are directories
     (d / "page.html").mkdir()
+    (d / "seeds_huge.toml").write_text("seeds = 1000000000\n[grid]\nsteps = [500]\n")
+    (d / "population_huge.toml").write_text("seeds = 2\n[grid]\npopulation = [100000000]\n")
     (d / "full").mkdir()
     (d / "full" / "keep.txt").write_text("someone's result\n")
 
@@ -82,7 +84,59 @@ GENOME_COMMANDS = {
     "finetune": ["finetune", "--genome", "{g}", "--out", "{out}/tuned.npz"],
     "robustness": ["robustness", "{g}", "--out", "{out}/study"],
 }
+# world options that overflow float32, vanish in it or make an absurd world: (option values, message)
+BAD_WORLDS = {
+    "friction-overflow": (["--friction", "1e308"], r"--friction must be in \[0, 10000\], got 1e\+308"),
+    "gravity-overflow": (["--gravity", "1e308"], r"--gravity must be in \[0, 1000\]"),
+    "gravity-absurd": (["--gravity", "1001"], r"--gravity must be in \[0, 1000\], got 1001"),
+    "drop-height-overflow": (["--drop-height", "1e308"], r"--drop-height must be in \[0, 100\]"),
+    "drop-height-underflow": (["--drop-height", "1e-40"], r"--drop-height 1e-40 does not fit float32"),
+    "contact-smoothing-overflow": (["--contact-smoothing", "1e308"], r"--contact-smoothing must be in \[0, 0.1\]"),
+    "mass-underflow": (["--mass-scale", "torso=1e-320"], r"--mass-scale gives torso a mass factor of [\d.]+e-321; it must be in \[0.1, 1000\]"),
+    "mass-overflow": (["--mass-scale", "torso=1e308"], r"--mass-scale gives torso a mass factor of 1e\+308"),
+    "mass-product": (["--mass-scale", "legs=0.5", "--mass-scale", "FL=0.1"], r"gives FL_upper a mass factor of 0.05"),
+    "reference-load-absurd": (["--friction-model", "box", "--friction-reference-load", "1e6"],
+                              r"--friction-reference-load must be in \[0, 10000\]"),
+}
+WORLD_COMMANDS = {
+    "rollout": ["rollout"],
+    "view": ["view", str(CHAMPION), "--html", "{out}/p.html"],
+    "grad": ["grad", "--genome", str(CHAMPION)],
+    "finetune": ["finetune", "--genome", str(CHAMPION), "--out", "{out}/t.npz"],
+    "robustness": ["robustness", str(CHAMPION), "--out", "{out}/s"],
+    "bench": ["bench"],
+    "evolve": ["evolve", "--out", "{out}/r"],
+}
+MEMORY = r"would need about [\d.e+]+ GiB of memory; [\d.]+ GiB are available"
 CASES = [
+    (f"{command}-{name}", argv + options, pattern)
+    for command, argv in WORLD_COMMANDS.items() for name, (options, pattern) in BAD_WORLDS.items()
+] + [
+    ("evolve-out-current-directory", ["evolve", "--out", "."], r"output '\.' is the current directory"),
+    ("evolve-out-empty-text", ["evolve", "--out", ""], r"output '' is the current directory"),
+    ("evolve-out-parent-of-current", ["evolve", "--out", ".."], r"is the current directory or holds it"),
+    ("robustness-out-current-directory", ["robustness", str(CHAMPION), "--out", "."], r"is the current directory"),
+    ("evolve-population-huge", ["evolve", "--population", "10000000", "--out", "{out}/r"],
+     r"a population of 10000000 " + MEMORY),
+    ("compare-population-huge", ["compare", "--population", "100000000", "--out", "{out}/c"],
+     r"pde's population of 100000000 " + MEMORY),
+    ("compare-seeds-huge", ["compare", "--seeds", "1000000000", "--out", "{out}/c"],
+     r"a comparison of 3000000000 cells " + MEMORY),
+    ("compare-budget-one", ["compare", "--budget", "1", "--out", "{out}/c"], r"cannot pay for the first generation"),
+    ("compare-budget-below-hybrid", ["compare", "--methods", "pde,lamarckian", "--budget", "15000", "--out", "{out}/c"],
+     r"a budget of 15000 creature-steps cannot pay for the first generation \(35170"),
+    ("sweep-seeds-huge", ["sweep", "--grid", "{in}/seeds_huge.toml", "--out", "{out}/s"],
+     r"a grid of 1000000000 seeds " + MEMORY),
+    ("sweep-population-huge", ["sweep", "--grid", "{in}/population_huge.toml", "--workers", "2", "--out", "{out}/s"],
+     r"2 runs at once of population 100000000 " + MEMORY),
+    ("paper-seeds-huge", ["paper", "--seeds", "1000000000", "--out", "{out}/p"], r"a grid of 1000000000 seeds " + MEMORY),
+    ("bench-population-huge", ["bench", "--population", "100000000"], r"a population of 100000000 " + MEMORY),
+    ("bench-grad-tape-huge", ["bench", "--grad", *HUGE], r"the tape of 1000000 steps " + MEMORY),
+    ("evolve-unknown-option", ["evolve", "--method", "nsga2", "--out", "{out}/r", "--foo"],
+     r"^sandbox: error: unrecognized arguments: --foo$"),
+    ("evolve-missing-out", ["evolve", "--method", "nsga2"],
+     r"^sandbox: error: evolve: the following arguments are required: --out$"),
+] + [
     (f"{command}-{name}", [a.replace("{g}", f"{{in}}/{name}.npz") for a in argv], pattern)
     for command, argv in GENOME_COMMANDS.items() for name, (_, pattern) in BAD_GENOMES.items()
 ] + [

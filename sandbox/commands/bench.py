@@ -30,6 +30,12 @@ def run(args) -> int:
         if getattr(args, name) < 1:
             raise UsageError(f"--{name} must be at least 1, got {getattr(args, name)}")
     sim_cfg = sim_config_from_args(args)
+    from sandbox.genome import HIDDEN_MAX
+    from sandbox.sim.memory import check_evolution_fits, check_fits, simulator_bytes
+
+    check_evolution_fits(sim_cfg, args.population, args.steps, HIDDEN_MAX, f"a population of {args.population}")
+    if args.grad:
+        check_fits(simulator_bytes(sim_cfg, 1, args.steps, differentiable=True), f"the tape of {args.steps} steps")
     report = {"settings": {"population": args.population, "steps": args.steps, "threads": args.threads,
                            "repeats": args.repeats, "sim": sim_cfg.to_dict()}}
     report.update(bench_forward(sim_cfg, args.population, args.steps, args.threads, args.repeats))

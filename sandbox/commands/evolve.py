@@ -58,9 +58,11 @@ def config_from_args(args: argparse.Namespace):
 def run(args: argparse.Namespace) -> int:
     from sandbox import files
     from sandbox.commands.progress import Progress
-    from sandbox.evolution.evolve import evolve, summary
+    from sandbox.evolution.evolve import check_fits_memory, evolve, summary
 
     config = config_from_args(args)
+    files.check_output_dir(args.out)  # the cheap checks first, then the memory, before anything is written
+    check_fits_memory(config, f"a population of {config.method_settings().population}")
     with Progress(config.pde.generations, "evolve", unit="gen") as bar:
         def progress(info):
             survivors = f"  survivors {info['survivors']}" if "survivors" in info else ""

@@ -118,6 +118,16 @@ class RunResult:
     population: Population | None = None
 
 
+def check_fits_memory(config: EvolveConfig, what: str, at_once: int = 1) -> None:
+    """Refuse (one line) a run whose population the machine cannot hold, before anything is written."""
+    from sandbox.sim.config import SimConfig
+    from sandbox.sim.memory import check_evolution_fits
+
+    settings = config.method_settings()
+    check_evolution_fits(config.sim if config.sim is not None else SimConfig(), settings.population, config.steps,
+                         settings.hidden_max, what, at_once)
+
+
 def simulator_evaluator(config: EvolveConfig) -> tuple[Callable, dict]:
     """The batched simulator as an evaluator, and its settings for run.json."""
     from sandbox.sim.config import SimConfig

@@ -124,7 +124,57 @@ def validate(cfg: SimConfig) -> SimConfig:
     for leg in cfg.disabled_legs:
         if leg not in LEG_NAMES:
             raise UsageError(f"unknown leg {leg!r}; choose from {', '.join(LEG_NAMES)}")
+    check_bounds(cfg)
     return cfg
+
+
+# The simulator computes in float32: a setting beyond +-3.4e38 becomes inf there, and one below
+# 1.2e-38 (float32's smallest normal number) vanishes to zero or loses its precision, so every float
+# setting must be 0 or lie between the two. Within them a world can still be absurd, so the world
+# options carry bounds of their own: each far beyond any world studied (the paper's friction 20,
+# gravity up to Jupiter's 24.79, mass factors 0.5 to 2, drops of centimetres) and within what the
+# explicit integrator at the default step keeps finite (`tests/test_bad_input.py` tries each bound).
+FLOAT32_MAX = 3.4028234663852886e38
+FLOAT32_TINY = 1.1754943508222875e-38
+WORLD_BOUNDS = {  # field -> (lowest, highest), both allowed
+    "friction": (0.0, 1.0e4),  # a Coulomb coefficient; 20 already means the feet never slip
+    "friction_reference_load": (0.0, 1.0e4),  # [N]; the creature weighs about 49 N
+    "gravity": (0.0, 1.0e3),  # [m/s^2]: 40 Jupiters
+    "drop_height": (0.0, 100.0),  # [m]: a 100 m fall lands at 44 m/s
+    "contact_smoothing": (0.0, 0.1),  # [m]: the softplus width; the legs are 0.1 m to 0.2 m long
+}
+MASS_SCALE_BOUNDS = (0.1, 1.0e3)  # the product of a body's factors; below 0.1 a 50 g leg on the 5000 N/m contact
+# spring rings faster than the 1/480 s step can follow (the creature blows up), above 1000 the torso weighs a tonne
+OPTION_NAMES = {"mass_scale": "--mass-scale", "disabled_legs": "--disable-leg"}  # the others: --name-with-dashes
+
+
+def option_name(field: str) -> str:
+    """The command-line option that sets a SimConfig field."""
+    return OPTION_NAMES.get(field, "--" + field.replace("_", "-"))
+
+
+def check_bounds(cfg: SimConfig, label=lambda field: field) -> None:
+    """Every float setting representable in float32 and every world option within WORLD_BOUNDS;
+    a failure raises `UsageError` naming `label(field)` (the field, or its option on the command line)."""
+    for name, (low, high) in WORLD_BOUNDS.items():
+        value = getattr(cfg, name)
+        if not low <= value <= high:
+            raise UsageError(f"{label(name)} must be in [{low:g}, {high:g}], got {value:g}")
+    for field in dataclasses.fields(cfg):
+        value = getattr(cfg, field.name)
+        if field.type == "float" and isinstance(value, (int, float)) and math.isfinite(value) and not (
+                value == 0 or FLOAT32_TINY <= abs(value) <= FLOAT32_MAX):
+            raise UsageError(f"{label(field.name)} {value:g} does not fit float32, which the simulator computes in "
+                             f"(0 or a magnitude in [{FLOAT32_TINY:.3g}, {FLOAT32_MAX:.3g}])")
+    low, high = MASS_SCALE_BOUNDS
+    factors = {body: 1.0 for body in BODY_NAMES}
+    for part, factor in cfg.mass_scale:
+        for body in MASS_GROUPS.get(part, ()):
+            factors[body] *= factor
+    for body, factor in factors.items():
+        if not low <= factor <= high:
+            raise UsageError(f"{label('mass_scale')} gives {body} a mass factor of {factor:g}; "
+                             f"it must be in [{low:g}, {high:g}]")
 
 
 def parse_gravity(text: str) -> float:
@@ -191,4 +241,6 @@ def sim_config_from_args(args: argparse.Namespace, base: SimConfig | None = None
         changes["substeps"] = args.substeps
     if getattr(args, "contact_smoothing", None) is not None:
         changes["contact_smoothing"] = args.contact_smoothing
-    return (base or SimConfig()).replace(**changes)
+    candidate = dataclasses.replace(base or SimConfig(), **changes)
+    check_bounds(candidate, label=lambda field: option_name(field) if field in changes else field)
+    return validate(candidate)

@@ -201,6 +201,7 @@ def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None, eng
     Either way this process alone writes the cell files, so remote workers need no shared disk.
     """
     out = pathlib.Path(out_dir)
+    check_before_writing(config, at_once=1 if engine is None else engine.workers)
     with files.study_directory(out, "settings.json", config.result_settings(), "a comparison",
                                key="result_settings") as study:
         settings = _settings(config, out, study.stored)
@@ -231,6 +232,29 @@ def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None, eng
         files.write_text(out / "compare.md", compare_markdown(summary))
         plot(summary, cells, out)
     return summary
+
+
+def check_before_writing(config: CompareConfig, at_once: int = 1) -> None:
+    """What can be known before DIR is touched: the cells' bookkeeping and each method's population
+    fit in memory (`at_once` cells at a time), and the budget pays for each method's first
+    generation. With grad_cost None (measured later) a gradient method's first generation is
+    checked once the cost is measured, by the run itself."""
+    from sandbox.sim.memory import check_cells_fit, check_evolution_fits
+    from sandbox.evolution.termination import Progress
+
+    cells = config.seeds * len(config.methods)
+    check_cells_fit(cells, f"a comparison of {cells} cells")
+    for name in config.methods:
+        settings = config.method_settings[name]
+        check_evolution_fits(config.sim, settings.population, config.steps, settings.hidden_max,
+                             f"{name}'s population of {settings.population}", at_once)
+    for name in config.methods:
+        method = method_class(name).build(config.method_settings[name], 0)
+        if config.grad_cost is None and method.uses_gradients:
+            continue
+        first = method.next_cost(method.init(method.make_rng(0)), Evaluator(steps=config.steps, sim=config.sim))
+        budget = CreatureStepBudget(config.budget, 1.0 if config.grad_cost is None else config.grad_cost)
+        budget.done(Progress(generation=0, evaluations=0, forward_steps=0, differentiated_steps=0, next_cost=first))
 
 
 def _run_on(engine, config: CompareConfig, todo: list, grad_cost: float, threads: int, finished) -> None:

@@ -34,6 +34,7 @@ def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int
     load = os.getloadavg()
     if sweep_dir is not None:
         stages.check_sweep(sweep_dir)  # before DIR is created: a bad --sweep writes nothing
+    stages.check_fits(config, engine, sweep_dir)  # so is a study the machine cannot hold
     with study_directory(out_dir, "config.json", config.to_dict(), "a paper report"):
         write_json(out_dir / "config.json", config.to_dict())
         df, sweep_source = stages.sweep_table(config, out_dir, engine, sweep_dir, progress)

@@ -67,6 +67,17 @@ def sweep_table(config, out_dir: pathlib.Path, engine, sweep_dir, progress: bool
                                             "finished": summary["finished"], "failed": summary["failed"]}
 
 
+def check_fits(config, engine, sweep_dir) -> None:
+    """The runs at the paper's settings, and the sweep unless an existing one is given, fit in memory
+    `engine.workers` at a time (`sandbox.studies.sweep.driver.check_grid_fits`)."""
+    from sandbox.studies.sweep import parse_grid
+    from sandbox.studies.sweep.driver import check_grid_fits
+
+    check_grid_fits(seeds_grid(config), engine.workers)
+    if sweep_dir is None:
+        check_grid_fits(parse_grid(config.sweep_grid, "the paper's sweep grid"), engine.workers)
+
+
 def seeds_grid(config):
     """The runs at the paper's settings as a grid: one cell per seed, named seed=K."""
     from sandbox.studies.sweep import grid_from_dict

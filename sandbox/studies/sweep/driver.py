@@ -36,6 +36,8 @@ def run_sweep(grid: Grid, out_dir, engine, threads_per_run: int = 1, progress: b
     """Run every unfinished cell; return counts and timings. `cell_fn(cell, threads)` is the worker's job."""
     out_dir = pathlib.Path(out_dir)
     start = time.perf_counter()
+    if cell_fn is cell_io.run_sweep_cell:  # real simulations (a test's fake cell needs no memory)
+        check_grid_fits(grid, engine.workers)
     with study_directory(out_dir, "sweep.json", grid.to_dict(), "a sweep", key="grid"):
         write_json(out_dir / "sweep.json", {"grid": grid.to_dict(), "cells": len(grid.cells()), "versions": versions(),
                                             "engine": {"name": engine.name, "workers": engine.workers,
@@ -53,6 +55,20 @@ def run_sweep(grid: Grid, out_dir, engine, threads_per_run: int = 1, progress: b
     return {"out": str(out_dir), "cells": len(cells), "finished": len(rows), "skipped": len(cells) - len(todo),
             **counts, "engine": engine.name, "workers": engine.workers, "threads_per_run": threads_per_run,
             "wall_seconds": time.perf_counter() - start}
+
+
+def check_grid_fits(grid: Grid, workers: int) -> None:
+    """Refuse, before anything is written, a grid whose runs `workers` at a time would not fit in memory."""
+    from sandbox.evolution.evolve import check_fits_memory
+    from sandbox.studies.sweep.grid import evolve_config
+
+    cells = grid.cells()
+    at_once = min(workers, len(cells))
+    largest = max(cells, key=lambda c: (c.settings.get("population", 0), c.settings.get("steps", 0)))
+    for cell in {largest.name: largest, cells[0].name: cells[0]}.values():  # the biggest, and the defaults'
+        config = evolve_config(cell, threads=1)
+        check_fits_memory(config, f"{at_once} runs at once of population {config.method_settings().population}",
+                          at_once)
 
 
 def _run_cells(out_dir, cells, todo, rows, engine, threads, progress, cell_fn) -> dict:

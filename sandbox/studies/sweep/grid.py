@@ -231,11 +231,24 @@ def _axis(key: str, values) -> tuple[str, tuple[dict, ...]]:
 
 def _seeds(value) -> tuple[int, ...]:
     if isinstance(value, int) and not isinstance(value, bool) and value >= 1:
+        from sandbox.sim.memory import check_cells_fit
+
+        check_cells_fit(value, f"a grid of {value} seeds")  # before the tuple of them is built
         return tuple(range(value))
     if (isinstance(value, list) and value and all(isinstance(s, int) and not isinstance(s, bool) and s >= 0
                                                   for s in value) and len(set(value)) == len(value)):
         return tuple(value)
     raise UsageError(f"seeds must be a count >= 1 or a non-empty list of distinct seeds >= 0, not {value!r}")
+
+
+def _check_size(grid: Grid) -> None:
+    """Refuse a grid whose cells (at most: seeds x every axis x the largest method's own axes) the
+    bookkeeping could not hold, before they are enumerated."""
+    from sandbox.sim.memory import check_cells_fit
+
+    own = [math.prod(len(values) for _, values in axes) for _, axes in grid.method_axes]
+    count = len(grid.seeds) * math.prod(len(values) for _, values in grid.axes) * max(own, default=1)
+    check_cells_fit(count, f"a grid of {count} cells")
 
 
 def grid_from_dict(data: dict) -> Grid:
@@ -267,6 +280,7 @@ def grid_from_dict(data: dict) -> Grid:
     exclude = tuple({("seed" if k == "seed" else setting_name(k)): (v if k == "seed" else coerce(setting_name(k), v))
                      for k, v in rule.items()} for rule in rules)
     grid = Grid(axes=axes, seeds=_seeds(data["seeds"]), exclude=exclude, method_axes=method_axes)
+    _check_size(grid)
     cells = grid.cells()
     if not cells:
         raise UsageError("the grid has no cells (every combination is excluded)")
