@@ -11,3 +11,14 @@ def check_all(checks) -> None:
     for ok, message in checks:
         if not ok:
             raise UsageError(message)
+
+
+def check_positive_int(name: str, value) -> int:
+    """`value` as an int if it is a whole number >= 1 (not a bool, not 2.0), else a UsageError
+    naming the argument: the Python API's counts (world_count, steps, threads) are checked as the
+    command line checks its options."""
+    import numbers
+
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < 1:
+        raise UsageError(f"{name} must be a positive integer, got {value!r}")
+    return int(value)

@@ -7,6 +7,9 @@ A genome file is an `.npz` with
 Weights are float32 because that is what the simulator computes with: a saved genome re-simulates
 bit for bit. A batch of n genomes is the same three arrays with a leading axis n.
 
+A Genomes' arrays are its own copies and read-only: `g.rho[0, 0] = 7` raises ValueError, so a genome
+stays as it was checked; build a new one (`g.replace(w_ih=...)`) to change it.
+
 Validity: a file is rejected on load (one line naming the file and the entry) when a weight is not
 finite or overflows float32, a switch is not exactly 0 or 1, an array holds no real numbers, or it
 has more than 15 hidden units. In the Python API a genome with a non-finite weight is invalid:
@@ -41,7 +44,7 @@ def _real(name: str, values) -> np.ndarray:
 
 def _float32(array: np.ndarray) -> np.ndarray:
     with np.errstate(over="ignore"):  # beyond float32's range becomes inf: a non-finite, invalid genome
-        return np.ascontiguousarray(array, dtype=np.float32)
+        return np.array(array, dtype=np.float32, order="C")  # a copy, always
 
 
 @dataclasses.dataclass
@@ -65,8 +68,17 @@ class Genomes:
             raise UsageError(f"a genome has at most {HIDDEN_MAX} hidden units, got {hidden}")
         if not np.all((rho == 0) | (rho == 1)):  # before the cast, which would turn 0.5 into 0 and 257 into 1
             raise UsageError("genome rho must hold only 0 and 1")
+        # Own copies, read-only: the checks above hold for the genome's life (an edit in place, by the
+        # caller or by a method, would simulate weights nobody checked), and the caller's arrays
+        # stay theirs. A change is a new Genomes (`replace`).
         self.w_ih, self.w_ho = _float32(w_ih), _float32(w_ho)
-        self.rho = np.ascontiguousarray(rho, dtype=np.int8)
+        self.rho = np.array(rho, dtype=np.int8)
+        for array in (self.w_ih, self.w_ho, self.rho):
+            array.setflags(write=False)
+
+    def replace(self, **arrays) -> "Genomes":
+        """A copy with some arrays replaced (w_ih=..., w_ho=..., rho=...), checked again."""
+        return Genomes(**{name: arrays.get(name, getattr(self, name)) for name in ("w_ih", "w_ho", "rho")})
 
     def __len__(self) -> int:
         return self.w_ih.shape[0]

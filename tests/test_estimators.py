@@ -17,8 +17,7 @@ FREE = SimConfig(ground=False)
 
 def toy_genome(units: int, seed: int = 0) -> Genomes:
     g = Genomes.random(np.random.default_rng(seed), 1, hidden_max=3)
-    g.rho[0] = [1] * units + [0] * (3 - units)
-    return g
+    return g.replace(rho=[[1] * units + [0] * (3 - units)])
 
 
 class Quadratic:
@@ -117,7 +116,7 @@ def test_costs_are_counted_in_creature_steps():
 @pytest.fixture(scope="module")
 def free_flight():
     genome = tape.small_weights(Genomes.random(np.random.default_rng(7), 1, hidden_max=4), 0.3)
-    genome.rho[0] = [1, 1, 0, 1]
+    genome = genome.replace(rho=[[1, 1, 0, 1]])
     exact = tape.distance_grad(genome, 20, FREE)  # free flight: the tape is exact (test_gradients)
     return genome, np.concatenate([exact.d_w_ih.ravel(), exact.d_w_ho.ravel()])
 

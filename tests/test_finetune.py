@@ -31,7 +31,7 @@ def test_a_small_learning_rate_improves_the_short_horizon_distance_of_a_random_g
 
 def test_switched_off_units_keep_their_weights():
     g = random_genome(4)
-    g.rho[0, :5] = 0
+    g = g.replace(rho=np.where(np.arange(g.hidden_max) < 5, 0, g.rho))
     result = finetune(g, FinetuneConfig(iterations=2, horizon=20, steps=40, lr=0.05, keep_best=False))
     assert np.array_equal(result.genomes.w_ih[0, :, :5], g.w_ih[0, :, :5])
     assert np.array_equal(result.genomes.w_ho[0, :5], g.w_ho[0, :5])

@@ -32,7 +32,7 @@ def test_gradient_is_of_the_distance_rollout_reports():
 
 def test_gradient_has_the_genome_shape_and_zero_for_switched_off_units():
     g = genome(seed=3, scale=0.3, hidden=9)
-    g.rho[0, :3] = 0
+    g = g.replace(rho=np.where(np.arange(9) < 3, 0, g.rho))
     result = tape.distance_grad(g, steps=20, sim=FREE)
     assert result.d_w_ih.shape == (1, 13, 9) and result.d_w_ho.shape == (1, 10, 8)
     assert np.all(result.d_w_ih[0, :, :3] == 0) and np.all(result.d_w_ho[0, :3] == 0)

@@ -106,8 +106,7 @@ def test_tape_gradient_wrt_network_weights_matches_finite_differences():
     reset = sim.reset
     sim.reset = lambda: reset(joint_q=np.tile([-0.7, 0.7], 4)[None])
     genome = Genomes.random(np.random.default_rng(5), 1)
-    genome.w_ho *= 0.2
-    genome.rho[:] = 1
+    genome = genome.replace(w_ho=genome.w_ho * 0.2, rho=np.ones_like(genome.rho))
 
     def make(w_ho):
         return Controller.network(Genomes(genome.w_ih, w_ho, genome.rho))

@@ -268,11 +268,11 @@ def _entries(genome: Genomes, count: int, rng: np.random.Generator) -> list[tupl
 def perturbed(genome: Genomes, entries, eps: float) -> Genomes:
     """2 * len(entries) copies of a one-genome batch, entry k moved by +eps (row 2k) and -eps (2k+1)."""
     batch = genome[np.zeros(2 * len(entries), dtype=int)]
+    arrays = {"w_ih": batch.w_ih.copy(), "w_ho": batch.w_ho.copy()}  # a genome's own arrays are read-only
     for k, (name, index) in enumerate(entries):
-        array = getattr(batch, name)
-        array[(2 * k,) + index] += eps
-        array[(2 * k + 1,) + index] -= eps
-    return batch
+        arrays[name][(2 * k,) + index] += eps
+        arrays[name][(2 * k + 1,) + index] -= eps
+    return batch.replace(**arrays)
 
 
 def check_grad(genome: Genomes, steps: int, sim: SimConfig | None = None, entries: int = 8, eps: float = 1e-3,

@@ -16,7 +16,7 @@ import numpy as np
 
 from sandbox import files
 from sandbox.sim.config import SimConfig
-from sandbox.errors import UsageError
+from sandbox.errors import UsageError, check_positive_int
 from sandbox.genome import Genomes, Scores
 from sandbox.sim.trajectory import Trajectory
 
@@ -96,6 +96,13 @@ def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None =
     """Distance and validity of every genome, each in its own world of one batched simulation."""
     from sandbox.sim.simulator import Controller, Simulator
 
+    if not isinstance(genomes, Genomes):
+        raise TypeError(f"genomes must be a sandbox.genome.Genomes batch, not {type(genomes).__name__} "
+                        "(Genomes(w_ih, w_ho, rho) builds one; load_genome reads a file)")
+    if sim is not None and not isinstance(sim, SimConfig):
+        raise TypeError(f"sim must be a SimConfig, not {type(sim).__name__} "
+                        "(a dict of settings: SimConfig(**settings) or SimConfig.from_dict(settings))")
+    check_positive_int("threads", threads)
     steps = check_steps(steps)
     if not genomes.finite.all():
         return _scored_where_finite(genomes, steps, sim, threads)

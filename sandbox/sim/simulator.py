@@ -20,6 +20,7 @@ import threading
 import numpy as np
 import warp as wp
 
+from sandbox.errors import check_positive_int
 from sandbox.sim.config import SimConfig
 from sandbox.genome import HIDDEN_MAX, acting_weights
 from sandbox.sim.morphology import BODY_COUNT, load_morphology
@@ -90,9 +91,13 @@ class Simulator:
                  steps_per_launch: int | None = None):
         """`steps_per_launch` (None: LAUNCH_CREATURE_STEPS shared among a launch's worlds) bounds
         the control steps of one kernel launch; it changes no result, only how soon Ctrl-C acts."""
-        configs = [sim] * world_count if isinstance(sim, SimConfig) else list(sim)
-        if len(configs) != world_count:
-            raise ValueError("need one SimConfig per world")
+        world_count, steps = check_positive_int("world_count", world_count), check_positive_int("steps", steps)
+        configs = _configs(sim, world_count)
+        if world_count > 2 or steps > 2:  # not the tiny simulators that the estimate itself measures
+            from sandbox.sim.memory import check_fits, simulator_bytes
+
+            check_fits(simulator_bytes(configs[0], world_count, steps, differentiable, record),
+                       f"a simulator of {world_count} worlds and {steps} steps")
         if steps_per_launch is not None and steps_per_launch < 1:
             raise ValueError(f"steps_per_launch must be at least 1, got {steps_per_launch}")
         self.config = configs[0]
@@ -168,7 +173,7 @@ class Simulator:
         Ctrl-C (KeyboardInterrupt) or setting `cancel` (RolloutCancelled) stops every group after
         its current launch, and the state is left part-way through the episode.
         """
-        threads = max(1, min(int(threads), self.world_count))
+        threads = min(check_positive_int("threads", threads), self.world_count)
         bounds = np.linspace(0, self.world_count, threads + 1).round().astype(int)
         groups = [(lo, hi) for lo, hi in zip(bounds[:-1], bounds[1:]) if hi > lo]
         stop = threading.Event()  # set when one group fails or the main thread is interrupted
@@ -230,6 +235,18 @@ class Simulator:
             "touch": self.rec_touch.numpy().astype(np.float64),
             "motor_u": self.motor_u.numpy().astype(np.float64),
         }
+
+
+def _configs(sim, world_count: int) -> list[SimConfig]:
+    """One SimConfig per world from `sim` (one for all, or a list of one per world)."""
+    if isinstance(sim, SimConfig):
+        return [sim] * world_count
+    if not isinstance(sim, (list, tuple)) or not all(isinstance(c, SimConfig) for c in sim):
+        raise TypeError(f"sim must be a SimConfig or a list of one SimConfig per world, not {type(sim).__name__} "
+                        "(a dict of settings: SimConfig(**settings) or SimConfig.from_dict(settings))")
+    if len(sim) != world_count:
+        raise ValueError(f"sim lists {len(sim)} SimConfigs for {world_count} worlds; give one per world")
+    return list(sim)
 
 
 def _run_in_threads(tasks: list, stop: threading.Event) -> None:

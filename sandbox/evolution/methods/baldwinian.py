@@ -16,3 +16,4 @@ class Baldwinian(GradientTuned):
     def adopt(self, X, pick, tuned, phenotypes, first_id):
         for k, index in enumerate(pick):
             phenotypes[first_id + int(index)] = tuned[k]
+        return X

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 from sandbox.evolution.methods.tuning import GradientTuned
 
 
@@ -9,4 +11,6 @@ class Lamarckian(GradientTuned):
     name = "lamarckian"
 
     def adopt(self, X, pick, tuned, phenotypes, first_id):
-        X.w_ih[pick], X.w_ho[pick] = tuned.w_ih, tuned.w_ho
+        w_ih, w_ho = X.w_ih.copy(), X.w_ho.copy()  # a genome's arrays are read-only: a new X
+        w_ih[pick], w_ho[pick] = tuned.w_ih, tuned.w_ho
+        return dataclasses.replace(X, w_ih=w_ih, w_ho=w_ho)

@@ -121,14 +121,15 @@ class GradientTuned(PDE):
             improved += int(np.count_nonzero(result.after > result.before))
             non_finite += int(np.count_nonzero(result.stopped_at >= 0))
             distance[pick] = np.where(result.kept, result.after, result.before)
-            self.adopt(X, pick, result.genomes, phenotypes, state.pde.next_id)
+            X = self.adopt(X, pick, result.genomes, phenotypes, state.pde.next_id)
         told = pde.tell(state.pde, X, pde.Scores(distance, valid))
         alive = set(int(i) for i in told.ids)
         phenotypes = {i: g for i, g in phenotypes.items() if i in alive}
         return TunedState(told, phenotypes, tuned, improved, non_finite), spent
 
-    def adopt(self, X, pick, tuned, phenotypes: dict, first_id: int) -> None:
-        """Take the tuned weights of children X[pick]: into the genome, or as phenotypes by id."""
+    def adopt(self, X, pick, tuned, phenotypes: dict, first_id: int):
+        """Take the tuned weights of children X[pick]: into the genome (returning the new X), or as
+        phenotypes by id (returning X)."""
         raise NotImplementedError
 
     def objectives(self, state):

@@ -60,6 +60,7 @@ def run_sweep(grid: Grid, out_dir, engine, threads_per_run: int = 1, progress: b
 def check_grid_fits(grid: Grid, workers: int) -> None:
     """Refuse, before anything is written, a grid whose runs `workers` at a time would not fit in memory."""
     from sandbox.evolution.evolve import check_fits_memory
+    from sandbox.sim.morphology import MorphologyError
     from sandbox.studies.sweep.grid import evolve_config
 
     cells = grid.cells()
@@ -67,8 +68,11 @@ def check_grid_fits(grid: Grid, workers: int) -> None:
     largest = max(cells, key=lambda c: (c.settings.get("population", 0), c.settings.get("steps", 0)))
     for cell in {largest.name: largest, cells[0].name: cells[0]}.values():  # the biggest, and the defaults'
         config = evolve_config(cell, threads=1)
-        check_fits_memory(config, f"{at_once} runs at once of population {config.method_settings().population}",
-                          at_once)
+        try:
+            check_fits_memory(config, f"{at_once} runs at once of population {config.method_settings().population}",
+                              at_once)
+        except MorphologyError:  # no simulator to measure: the cell fails by itself, into failures/
+            continue
 
 
 def _run_cells(out_dir, cells, todo, rows, engine, threads, progress, cell_fn) -> dict:
