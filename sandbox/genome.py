@@ -4,6 +4,8 @@ A genome file is an `.npz` with
   w_ih  float32 (13, 15): input-to-hidden weights; rows 0..11 are the 12 sensors, row 12 the bias
   w_ho  float32 (16, 8):  hidden-to-output weights; rows 0..14 are the hidden units, row 15 the bias
   rho   int8    (15,):    1 if the hidden unit exists, 0 if it is switched off
+  sim   str     ():       optional: the world the genome was evolved or tuned in, the JSON of its
+                          SimConfig; the commands replay it there (a file without it: the default world)
 Weights are float32 because that is what the simulator computes with: a saved genome re-simulates
 bit for bit. A batch of n genomes is the same three arrays with a leading axis n.
 
@@ -175,12 +177,17 @@ def active_mask(rho: np.ndarray) -> np.ndarray:
     return flat_weights(ih, ho)
 
 
-def save_genome(path: str | os.PathLike, genomes: Genomes, index: int = 0) -> None:
-    """Write genome `index` of the batch to `path` atomically (temporary file, then rename)."""
-    from sandbox.files import atomic_file
+def save_genome(path: str | os.PathLike, genomes: Genomes, index: int = 0, sim=None) -> None:
+    """Write genome `index` of the batch to `path` atomically (temporary file, then rename). `sim`
+    (a SimConfig) is the world the genome was evolved or tuned in: stored as JSON text in the entry
+    `sim`, so that a replay of the file uses it (`load_genome_world`)."""
+    from sandbox.files import atomic_file, to_json
 
+    entries = {"w_ih": genomes.w_ih[index], "w_ho": genomes.w_ho[index], "rho": genomes.rho[index]}
+    if sim is not None:
+        entries["sim"] = np.array(to_json(sim.to_dict(), indent=None))  # a unicode string: loads without pickle
     with atomic_file(path, "wb") as handle:
-        np.savez(handle, w_ih=genomes.w_ih[index], w_ho=genomes.w_ho[index], rho=genomes.rho[index])
+        np.savez(handle, **entries)
 
 
 def _entry(name: str, array: np.ndarray, bad: np.ndarray) -> str:
@@ -228,3 +235,29 @@ def load_genome(path: str | os.PathLike) -> Genomes:
         return Genomes(arrays["w_ih"][None], arrays["w_ho"][None], arrays["rho"][None])
     except UsageError as exc:
         raise UsageError(f"genome file {path}: {exc}") from None
+
+
+def load_genome_world(path: str | os.PathLike):
+    """The world (SimConfig) saved with a genome file, or None for a file without one (written
+    before genomes carried their world, or by hand), which replays in the default world."""
+    import json
+
+    from sandbox.sim.config import SimConfig
+
+    try:
+        with np.load(path) as data:
+            if "sim" not in data.files:
+                return None
+            text = data["sim"]
+    except Exception as exc:  # load_genome has read the file already; this is a race or a damaged entry
+        raise UsageError(f"cannot read genome file {path}: {exc}") from None
+    try:
+        settings = json.loads(str(text.item()) if text.dtype.kind == "U" and text.ndim == 0 else "")
+        if not isinstance(settings, dict):
+            raise ValueError("not a JSON object")
+    except ValueError as exc:
+        raise UsageError(f"genome file {path}: entry sim is not the JSON of a world ({exc})") from None
+    try:
+        return SimConfig.from_dict(settings)
+    except (UsageError, TypeError) as exc:
+        raise UsageError(f"genome file {path}: entry sim: {exc}") from None

@@ -14,7 +14,7 @@ import pathlib
 import numpy as np
 
 from sandbox.commands.grad import NULL_MEANS, add_estimator_arguments, estimator_from_args
-from sandbox.sim.config import add_sim_arguments, sim_config_from_args
+from sandbox.sim.config import add_sim_arguments
 from sandbox.errors import UsageError
 
 
@@ -50,7 +50,7 @@ def tape_bytes(sim, steps: int, horizon: int | None) -> int:
 
 
 def run(args) -> int:
-    from sandbox.commands.output import make_place, output_file
+    from sandbox.commands.output import genome_world, make_place, output_file
     from sandbox.grad.finetune import FinetuneConfig, finetune
     from sandbox.genome import load_genome, save_genome
     from sandbox.files import to_json, versions
@@ -61,15 +61,16 @@ def run(args) -> int:
     if args.horizon < 0 or args.clip < 0:
         raise UsageError("--horizon and --clip must be >= 0")
     steps = check_steps(args.steps)
-    sim = sim_config_from_args(args)
+    genome = load_genome(args.genome)
+    sim = genome_world(args, args.genome)
     config = FinetuneConfig(iterations=args.iterations, horizon=args.horizon or None, steps=steps, lr=args.lr,
                             optimizer=args.optimizer, clip=args.clip or None, smoothing=sim.contact_smoothing,
                             keep_best=not args.no_keep_best, estimator=estimator_from_args(args), seed=args.seed)
-    genome = load_genome(args.genome)
     check_fits(tape_bytes(sim, steps, config.horizon), f"the tapes of {steps} steps in windows of {config.horizon or steps}")
     make_place(out)
-    result = finetune(genome, config, sim.replace(contact_smoothing=0.0))
-    save_genome(pathlib.Path(args.out), result.genomes)
+    world = sim.replace(contact_smoothing=0.0)  # tuned smoothed, scored (and replayed) exact
+    result = finetune(genome, config, world)
+    save_genome(pathlib.Path(args.out), result.genomes, sim=world)
     stopped = int(result.stopped_at[0])
     report = {
         "genome": args.genome, "out": args.out, "config": dataclasses.asdict(config), "sim": sim.to_dict(),

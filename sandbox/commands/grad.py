@@ -14,7 +14,7 @@ import dataclasses
 import numpy as np
 
 from sandbox.grad.timing import GRAD_COST
-from sandbox.sim.config import add_sim_arguments, sim_config_from_args
+from sandbox.sim.config import add_sim_arguments
 from sandbox.errors import UsageError
 
 EPS_RANGE = (1e-6, 1.0)  # finite-difference steps on O(1) float32 weights
@@ -59,6 +59,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    from sandbox.commands.output import genome_world
     from sandbox.grad import estimators
     from sandbox.grad import tape
     from sandbox.genome import load_genome
@@ -73,8 +74,8 @@ def run(args) -> int:
         raise UsageError(f"--eps must be in [{EPS_RANGE[0]:g}, {EPS_RANGE[1]:g}] (float32 weights cannot resolve a "
                          f"smaller step; a larger one measures no derivative), got {args.eps}")
     config = estimator_from_args(args)
-    sim = sim_config_from_args(args)
     genome = load_genome(args.genome)
+    sim = genome_world(args, args.genome)
     check_fits(simulator_bytes(sim, 1, steps, differentiable=True), f"the tape of {steps} steps")
     est = estimators.estimate(genome, config, sim, steps, np.random.default_rng(args.seed), grad_cost=args.grad_cost)
     flat = est.flat[0]

@@ -6,7 +6,7 @@ from __future__ import annotations
 import hashlib
 import pathlib
 
-from sandbox.sim.config import add_sim_arguments, sim_config_from_args
+from sandbox.sim.config import add_sim_arguments
 from sandbox.errors import UsageError
 from sandbox.options import add_threads_argument
 
@@ -24,7 +24,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from sandbox.commands.output import wrote
+    from sandbox.commands.output import genome_world, wrote
     from sandbox.genome import load_genome
     from sandbox.files import check_output_dir
     from sandbox.sim.memory import check_fits, simulator_bytes
@@ -35,8 +35,8 @@ def run(args) -> int:
     if args.out is not None:
         check_output_dir(pathlib.Path(args.out))  # before the simulation, not after it
     steps = check_steps(args.steps)
-    base = sim_config_from_args(args)
     genome = load_genome(args.genome)
+    base = genome_world(args, args.genome)  # the conditions perturb the genome's own world
     check_fits(RECORD_COPIES * simulator_bytes(base, len(PAPER_CONDITIONS), steps, record=True),
                f"recording {len(PAPER_CONDITIONS)} conditions of {steps} steps")
     result = robustness(genome, steps=steps, base=base, conditions=PAPER_CONDITIONS, threads=args.threads)

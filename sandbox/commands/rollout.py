@@ -21,7 +21,7 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from sandbox.commands.output import make_place, output_file, wrote
+    from sandbox.commands.output import genome_world, make_place, output_file, wrote
     from sandbox.files import to_json
     from sandbox.genome import load_genome
     from sandbox.sim.memory import check_fits, simulator_bytes
@@ -29,8 +29,8 @@ def run(args) -> int:
 
     out = output_file(args.out, "--out", ".npz") if args.out is not None else None
     steps = check_steps(args.steps)
-    sim = sim_config_from_args(args)
     controller = load_genome(args.genome) if args.genome is not None else (args.gait or "zero")
+    sim = genome_world(args, args.genome) if args.genome is not None else sim_config_from_args(args)
     if out is not None:
         check_fits(RECORD_COPIES * simulator_bytes(sim, 1, steps, record=True), f"recording {steps} steps")
         make_place(out)

@@ -98,7 +98,7 @@ class Replay:
 
 def load_source(args) -> Trajectory | Replay:
     """What to show, checked: a trajectory file read as recorded, or a genome to re-simulate."""
-    from sandbox.sim.config import sim_config_from_args
+    from sandbox.commands.output import genome_world
 
     source = pathlib.Path(args.source)
     if args.member is not None and not source.is_dir():
@@ -118,7 +118,8 @@ def load_source(args) -> Trajectory | Replay:
     from sandbox.sim.rollout import check_steps
 
     steps = check_steps(DEFAULT_STEPS if steps is None else steps)
-    return Replay(load_genome(source), steps, sim_config_from_args(args, base))
+    genome = load_genome(source)
+    return Replay(genome, steps, genome_world(args, source, base))
 
 
 def check_page_size(samples: int) -> None:

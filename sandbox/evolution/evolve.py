@@ -280,8 +280,12 @@ def write_run(out_dir: str | os.PathLike, run: dict, population: Population, fig
 
 
 def _write_files(directory: pathlib.Path, run: dict, population: Population, figure: bool) -> None:
+    from sandbox.sim.config import SimConfig
+
+    sim = run["config"].get("sim")  # the run's world, saved with every genome so that a replay uses it
+    world = SimConfig.from_dict(sim) if sim is not None else SimConfig()
     for k, genome_id in enumerate(population.ids):
-        save_genome(directory / genome_path(int(genome_id)), population.X, k)
+        save_genome(directory / genome_path(int(genome_id)), population.X, k, sim=world)
     if population.records is not None:
         files.write_text(directory / "evaluations.csv", _csv_text(population.records))
     if figure:

@@ -133,7 +133,7 @@ def _write_cell(directory: pathlib.Path, cell: dict, genome) -> None:
 
     directory.parent.mkdir(parents=True, exist_ok=True)
     with files.atomic_dir(directory) as tmp:
-        save_genome(tmp / "best.npz", genome[0], genome[1])
+        save_genome(tmp / "best.npz", genome[0], genome[1], sim=SimConfig.from_dict(cell["sim"]) if cell["sim"] else None)
         files.write_json(tmp / "cell.json", cell)
 
 
