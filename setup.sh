@@ -37,16 +37,23 @@ root="$(pwd -P)"
 if [ "$(cat "$stamp" 2>/dev/null)" != "$want" ] || ! (cd / && "$root/.venv/bin/python" -c \
         "import os, sys, sandbox; sys.exit(os.path.realpath(sandbox.__file__) != '$root/sandbox/__init__.py')" \
         2>/dev/null); then
-    echo "setup.sh: installing the Python packages into .venv" >&2
     rm -f "$stamp"
-    .venv/bin/python -m pip install -q --upgrade pip
+    # pip's output (and setuptools' editable-install banner) goes to a log, shown only on failure
+    log=.venv/pip-install.log
+    quietly() { "$@" >"$log" 2>&1 || { cat "$log" >&2; echo "setup.sh: failed: $*" >&2; exit 1; }; }
+    echo "setup.sh: upgrading pip in .venv" >&2
+    quietly .venv/bin/python -m pip install -q --upgrade pip
     # torch==2.13.0 is the CPU build; constraints.txt pins every package so runs are reproducible.
-    .venv/bin/python -m pip install -q -c constraints.txt -e '.[dev]'
+    echo "setup.sh: installing the pinned Python packages into .venv (torch, warp, Jupyter and the rest;" \
+         "about 5 min on a first run, mostly downloads; pip's log: $log)" >&2
+    quietly .venv/bin/python -m pip install -q -c constraints.txt -e '.[dev]'
+    echo "setup.sh: installed the Python packages" >&2
     echo "$want" > "$stamp"
 fi
 
 # The notebooks' kernel, registered in .venv (--sys-prefix), not over the user-wide kernels.
 if [ ! -f .venv/share/jupyter/kernels/sandbox/kernel.json ]; then
+    echo "setup.sh: registering the Jupyter kernel 'sandbox' in .venv" >&2
     .venv/bin/python -m ipykernel install --sys-prefix --name sandbox --display-name "Python (sandbox)" >/dev/null
 fi
 echo "setup.sh: ready; run .venv/bin/sandbox, or activate with 'source .venv/bin/activate'"

@@ -38,7 +38,7 @@ BAD_GENOMES = {
 
 def _bad_genome(path, change):
     champion = load_genome(CHAMPION)
-    arrays = {"w_ih": champion.w_ih[0], "w_ho": champion.w_ho[0], "rho": champion.rho[0]}
+    arrays = {"w_ih": champion.w_ih[0].copy(), "w_ho": champion.w_ho[0].copy(), "rho": champion.rho[0].copy()}
     exec(change, {"nan": np.nan, "inf": np.inf, "float64": np.float64, "int64": np.int64, "str": str,
                   "zeros": np.zeros}, arrays)
     np.savez(path, **{name: arrays[name] for name in ("w_ih", "w_ho", "rho")})

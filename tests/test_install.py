@@ -160,7 +160,7 @@ def test_the_kernel_cache_is_cold_when_empty_and_warm_after_a_rollout(tmp_path):
 
 
 def test_a_cold_cache_announces_the_compile_once_and_nothing_about_cuda(tmp_path):
-    """Importing the kernels decides; the compile itself (about 20 s) is not run here."""
+    """Importing the kernels decides; the compile itself (20 s to a minute) is not run here."""
     env = subprocess_env(PYTHONPATH=str(ROOT), WARP_CACHE_PATH=str(tmp_path))
     cold = subprocess.run([sys.executable, "-c", "import sandbox.sim.kernel, sandbox.sim.simulator"], cwd=ROOT,
                           env=env, capture_output=True, text=True, timeout=300)

@@ -140,3 +140,15 @@ def test_the_runs_are_checked_against_the_sweeps_cells_of_the_same_settings_and_
                        {**paper, "mutation": 0.5, "seed": 2, "best_distance": 3.0},  # other settings: not the run
                        {**paper, "seed": 7, "best_distance": 8.0}])  # a seed the runs lack
     assert same_runs_in_sweep(config, runs, df) == {"found": 2, "identical": 1}
+
+
+def test_a_quick_report_says_it_is_a_smoke_test_at_its_top_and_on_the_console(quick, capsys):
+    from sandbox.studies.paper import PaperConfig
+    from sandbox.studies.paper.config import smoke_test_note
+
+    head = (quick / "REPORT.md").read_text().split("- command:", 1)[0]
+    assert "> **Smoke test, not the paper's study: population 8, 3 generations, 60-step episodes" in head
+    assert main(["paper", "--out", str(quick), "--quick", "--workers", "2"]) == 0  # every stage found complete
+    out = capsys.readouterr().out
+    assert out.index("sandbox paper: smoke test, not the paper's study") < out.index("claim 1:")
+    assert smoke_test_note(PaperConfig(seeds=3).to_dict()) is None  # fewer seeds at the paper's settings: no note

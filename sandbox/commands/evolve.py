@@ -63,12 +63,11 @@ def run(args: argparse.Namespace) -> int:
     config = config_from_args(args)
     files.check_output_dir(args.out)  # the cheap checks first, then the memory, before anything is written
     check_fits_memory(config, f"a population of {config.method_settings().population}")
-    with Progress(config.pde.generations, "evolve", unit="gen") as bar:
+    with Progress(config.pde.generations, "evolve gen", unit="gen") as bar:  # "evolve gen 3/20  sims ..."
         def progress(info):
             survivors = f"  survivors {info['survivors']}" if "survivors" in info else ""
-            bar.update(info["generation"] + 1, f"gen {info['generation'] + 1}/{info['generations']}  sims "
-                       f"{info['evaluations']}  best {info['best_distance']:.3f} m  front {info['front_size']}"
-                       f"{survivors}")
+            bar.update(info["generation"] + 1, f"sims {info['evaluations']}  best {info['best_distance']:.3f} m  "
+                       f"front {info['front_size']}{survivors}")
 
         result = evolve(config, progress=progress, out_dir=args.out)
     run = result.run

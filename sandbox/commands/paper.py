@@ -40,6 +40,7 @@ def run(args: argparse.Namespace) -> int:
     import dataclasses
 
     from sandbox.studies.paper import QUICK, PaperConfig, run_paper
+    from sandbox.studies.paper.config import smoke_test_note
     from sandbox.files import to_json
     from sandbox.studies.sweep import make_engine
 
@@ -52,6 +53,9 @@ def run(args: argparse.Namespace) -> int:
     command = _command(args)
     data = run_paper(config, args.out, engine, sweep_dir=args.sweep, threads=args.threads, command=command)
     verdicts = {subject: {n: c["verdict"] for n, c in claims.items()} for subject, claims in data["claims"].items()}
+    note = smoke_test_note(data["config"])
+    if note is not None:
+        print(f"sandbox paper: {note}", file=sys.stderr if args.json else sys.stdout)
     if args.json:
         print(to_json(verdicts))
     else:

@@ -315,7 +315,10 @@ def evolution_figure(run: dict):
     front.set(xlabel="active hidden units", ylabel=f"distance in {run['config']['steps']} steps [m]",
               title=f"final front ({len(members)} members)")
     front.xaxis.set_major_locator(MaxNLocator(integer=True))  # hidden units are counts
-    history.plot([h["generation"] for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")
-    history.set(xlabel="generation", ylabel="best distance [m]", title="best distance")
+    # counted from 1, as the command's progress counts them (run.json and evaluations.csv number from 0)
+    history.plot([h["generation"] + 1 for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")
+    history.set(xlabel="generations evaluated (1: the initial population)", ylabel="best distance [m]",
+                title="best distance")
+    history.xaxis.set_major_locator(MaxNLocator(integer=True))
     fig.tight_layout()
     return fig

@@ -166,6 +166,8 @@ def check_bounds(cfg: SimConfig, label=lambda field: field) -> None:
                 value == 0 or FLOAT32_TINY <= abs(value) <= FLOAT32_MAX):
             raise UsageError(f"{label(field.name)} {value:g} does not fit float32, which the simulator computes in "
                              f"(0 or a magnitude in [{FLOAT32_TINY:.3g}, {FLOAT32_MAX:.3g}])")
+    if not all(isinstance(k, (int, float)) and math.isfinite(k) and k > 0 for _, k in cfg.mass_scale):
+        return  # validate names the factor that is not a positive number
     low, high = MASS_SCALE_BOUNDS
     factors = {body: 1.0 for body in BODY_NAMES}
     for part, factor in cfg.mass_scale:

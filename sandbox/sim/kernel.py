@@ -125,5 +125,5 @@ def horizontal_distance_kernel(
         distance_out[w] = wp.sqrt(d[0] * d[0] + d[1] * d[1] + 1.0e-12)
 
 
-# The first launch compiles this module for about 20 s; say so before the silence, not after.
+# The first launch compiles this module for 20 s to about a minute; say so before the silence, not after.
 announce_compile_if_cold(wp.get_module(__name__))

@@ -7,7 +7,7 @@ Three things, each once per process:
   NVIDIA CUDA driver..." with C's fprintf. No Warp setting turns that probe off, and Python's
   `warnings` filters never see it, so `init_warp` captures file descriptor 2 around `wp.init()` and
   passes on everything else it printed.
-- The first simulation compiles the kernels for about 20 s; `announce_compile_if_cold` says so
+- The first simulation compiles the kernels for 20 s to about a minute; `announce_compile_if_cold` says so
   on stderr when the kernel cache does not hold them yet.
 """
 
@@ -20,7 +20,7 @@ import tempfile
 import warp as wp
 
 CUDA_DRIVER_MISSING = "Could not find or load the NVIDIA CUDA driver"
-COMPILE_NOTICE = "sandbox: compiling the simulator's kernels, once, about 20 s"
+COMPILE_NOTICE = "sandbox: compiling the simulator's kernels, once, 20 s to about a minute"
 CPU_BLOCK_DIM = 1  # the block size of every CPU launch (wp.launch's default on the CPU)
 
 

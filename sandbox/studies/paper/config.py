@@ -56,3 +56,16 @@ class PaperConfig:
 
 QUICK = PaperConfig(seeds=3, pde=PDEConfig(population=8, generations=3, crossover=0.2, mutation=0.1, hidden_max=15),
                     steps=60, long_steps=400, sweep_grid=QUICK_TOML)
+
+
+def smoke_test_note(config: dict) -> str | None:
+    """For a study at other run settings than the paper's (`--quick`, `QUICK`): one sentence saying that
+    its verdicts test the pipeline, not the paper's claims; None for the paper's settings (any seeds)."""
+    paper = PaperConfig().to_dict()
+    if all(config[key] == paper[key] for key in ("pde", "steps", "long_steps")):
+        return None
+    pde = config["pde"]
+    return (f"smoke test, not the paper's study: population {pde['population']}, {pde['generations']} generations, "
+            f"{config['steps']}-step episodes (the paper's: {paper['pde']['population']}, "
+            f"{paper['pde']['generations']}, {paper['steps']}); its verdicts show that the pipeline runs, "
+            "not whether the paper's claims hold")

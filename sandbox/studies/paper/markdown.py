@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 from sandbox.studies.paper import claims, measures
+from sandbox.studies.paper.config import smoke_test_note
 
 PAPER = {
     1: "The best front member of a typical run walks almost 10 m in 500 steps with 4 hidden units; the "
@@ -180,6 +181,7 @@ def report_markdown(data: dict, results: dict, runs: dict, subjects: dict) -> st
              "Teo & Abbass (2002), *Multi-Objectivity for Brain-Behavior Evolution of a Physically-Embodied "
              "Organism*, results section: every claim with the paper's words, this sandbox's measured numbers and "
              "a verdict (holds / partly / does not hold; cannot be tested only when a sweep lacks the runs).", "",
+             *([f"> **{note[0].upper()}{note[1:]}.**", ""] if (note := smoke_test_note(config)) else []),
              f"- command: `{made['command']}`, run in the directory holding this report's directory (every "
              f"other path below is relative to this report's directory)",
              f"- commit: {made['source']['commit']}" + (f" (changed files: {', '.join(made['source']['dirty'])})"
