@@ -144,11 +144,11 @@ def test_interrupted_write_leaves_no_directory_and_a_rerun_completes_it(tmp_path
     calls = []
     save = evolve_module.save_genome
 
-    def save_then_interrupt(*args):
+    def save_then_interrupt(*args, **kwargs):
         calls.append(args)
         if len(calls) == 4:
             raise KeyboardInterrupt
-        save(*args)
+        save(*args, **kwargs)
 
     monkeypatch.setattr(evolve_module, "save_genome", save_then_interrupt)
     with pytest.raises(KeyboardInterrupt):
