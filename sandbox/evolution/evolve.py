@@ -280,10 +280,7 @@ def write_run(out_dir: str | os.PathLike, run: dict, population: Population, fig
 
 
 def _write_files(directory: pathlib.Path, run: dict, population: Population, figure: bool) -> None:
-    from sandbox.sim.config import SimConfig
-
-    sim = run["config"].get("sim")  # the run's world, saved with every genome so that a replay uses it
-    world = SimConfig.from_dict(sim) if sim is not None else SimConfig()
+    world = _world(run)
     for k, genome_id in enumerate(population.ids):
         save_genome(directory / genome_path(int(genome_id)), population.X, k, sim=world)
     if population.records is not None:
@@ -291,6 +288,21 @@ def _write_files(directory: pathlib.Path, run: dict, population: Population, fig
     if figure:
         files.save_figure(evolution_figure(run), directory / "front.png")
     files.write_json(directory / "run.json", run)
+
+
+def _world(run: dict):
+    """The run's world, saved with every genome so that a replay uses it: its SimConfig (the
+    default one for sim None); None, recording nothing, for an evaluator's settings that are not a
+    simulator's (a test's fake)."""
+    from sandbox.sim.config import SimConfig
+
+    sim = run["config"].get("sim")
+    if sim is None:
+        return SimConfig()
+    try:
+        return SimConfig.from_dict(sim)
+    except (UsageError, TypeError):
+        return None
 
 
 def _csv_text(records) -> str:
