@@ -13,8 +13,13 @@ The clock's weights are separate arrays rather than more rows of w_ih and w_io, 
 arrays keep their shapes and meaning whatever else a genome carries. Output o computes
   b_o + sum_h rho_h act(a_h) w_ho[h, o] + sum_i w_io[i, o] s_i + sum_c w_co[c, o] clock_c,
 hidden unit h  a_h = w_ih[12, h] + sum_i w_ih[i, h] s_i + sum_c w_ch[c, h] clock_c.
+  sim   str     ():       optional: the world the genome was evolved or tuned in, the JSON of its
+                          SimConfig; the commands replay it there (a file without it: the default world)
 Weights are float32 because that is what the simulator computes with: a saved genome re-simulates
 bit for bit. A batch of n genomes is the same arrays with a leading axis n.
+
+A Genomes' arrays are its own copies and read-only: `g.rho[0, 0] = 7` raises ValueError, so a genome
+stays as it was checked; build a new one (`g.replace(w_ih=...)`) to change it.
 
 Validity: a file is rejected on load (one line naming the file and the entry) when a weight is not
 finite or overflows float32, a switch is not exactly 0 or 1, an array holds no real numbers, or it
@@ -53,7 +58,7 @@ def _real(name: str, values) -> np.ndarray:
 
 def _float32(array: np.ndarray) -> np.ndarray:
     with np.errstate(over="ignore"):  # beyond float32's range becomes inf: a non-finite, invalid genome
-        return np.ascontiguousarray(array, dtype=np.float32)
+        return np.array(array, dtype=np.float32, order="C")  # a copy, always
 
 
 @dataclasses.dataclass
@@ -81,8 +86,11 @@ class Genomes:
             raise UsageError(f"a genome has at most {HIDDEN_MAX} hidden units, got {hidden}")
         if not np.all((rho == 0) | (rho == 1)):  # before the cast, which would turn 0.5 into 0 and 257 into 1
             raise UsageError("genome rho must hold only 0 and 1")
+        # Own copies, read-only: the checks above hold for the genome's life (an edit in place, by the
+        # caller or by a method, would simulate weights nobody checked), and the caller's arrays
+        # stay theirs. A change is a new Genomes (`replace`).
         self.w_ih, self.w_ho = _float32(w_ih), _float32(w_ho)
-        self.rho = np.ascontiguousarray(rho, dtype=np.int8)
+        self.rho = np.array(rho, dtype=np.int8)
         shapes = extra_shapes(hidden)
         for name in EXTRAS:
             value = getattr(self, name)
@@ -93,6 +101,8 @@ class Genomes:
                 setattr(self, name, _float32(value))
         if self.w_co is not None and (self.w_io is None or self.w_ch is None):
             raise UsageError("genome w_co (clock to output) needs both w_io and w_ch")
+        for array in (self.w_ih, self.w_ho, self.rho, *self.extras().values()):
+            array.setflags(write=False)
 
     def extras(self) -> dict[str, np.ndarray]:
         """The optional arrays this batch has, name -> array, in EXTRAS order."""
@@ -101,6 +111,10 @@ class Genomes:
     @property
     def connectivity(self) -> str:
         return "direct" if self.w_io is not None else "layered"
+
+    def replace(self, **arrays) -> "Genomes":
+        """A copy with some arrays replaced (w_ih=..., w_ho=..., rho=..., or an optional one), checked again."""
+        return Genomes(**{name: arrays.get(name, getattr(self, name)) for name in ("w_ih", "w_ho", "rho", *EXTRAS)})
 
     def __len__(self) -> int:
         return self.w_ih.shape[0]
@@ -242,13 +256,17 @@ def active_mask(rho: np.ndarray, extras: tuple[str, ...] = ()) -> np.ndarray:
     return flat_weights(ih, ho, *masks)
 
 
-def save_genome(path: str | os.PathLike, genomes: Genomes, index: int = 0) -> None:
-    """Write genome `index` of the batch to `path` atomically (temporary file, then rename)."""
-    from sandbox.files import atomic_file
+def save_genome(path: str | os.PathLike, genomes: Genomes, index: int = 0, sim=None) -> None:
+    """Write genome `index` of the batch to `path` atomically (temporary file, then rename). `sim`
+    (a SimConfig) is the world the genome was evolved or tuned in: stored as JSON text in the entry
+    `sim`, so that a replay of the file uses it (`load_genome_world`)."""
+    from sandbox.files import atomic_file, to_json
 
+    entries = {"w_ih": genomes.w_ih[index], "w_ho": genomes.w_ho[index], "rho": genomes.rho[index]}
+    if sim is not None:
+        entries["sim"] = np.array(to_json(sim.to_dict(), indent=None))  # a unicode string: loads without pickle
     with atomic_file(path, "wb") as handle:
-        np.savez(handle, w_ih=genomes.w_ih[index], w_ho=genomes.w_ho[index], rho=genomes.rho[index],
-                 **{name: values[index] for name, values in genomes.extras().items()})
+        np.savez(handle, **entries, **{name: values[index] for name, values in genomes.extras().items()})
 
 
 def _entry(name: str, array: np.ndarray, bad: np.ndarray) -> str:
@@ -297,3 +315,29 @@ def load_genome(path: str | os.PathLike) -> Genomes:
                        **{name: arrays[name][None] for name in EXTRAS if name in arrays})
     except UsageError as exc:
         raise UsageError(f"genome file {path}: {exc}") from None
+
+
+def load_genome_world(path: str | os.PathLike):
+    """The world (SimConfig) saved with a genome file, or None for a file without one (written
+    before genomes carried their world, or by hand), which replays in the default world."""
+    import json
+
+    from sandbox.sim.config import SimConfig
+
+    try:
+        with np.load(path) as data:
+            if "sim" not in data.files:
+                return None
+            text = data["sim"]
+    except Exception as exc:  # load_genome has read the file already; this is a race or a damaged entry
+        raise UsageError(f"cannot read genome file {path}: {exc}") from None
+    try:
+        settings = json.loads(str(text.item()) if text.dtype.kind == "U" and text.ndim == 0 else "")
+        if not isinstance(settings, dict):
+            raise ValueError("not a JSON object")
+    except ValueError as exc:
+        raise UsageError(f"genome file {path}: entry sim is not the JSON of a world ({exc})") from None
+    try:
+        return SimConfig.from_dict(settings)
+    except (UsageError, TypeError) as exc:
+        raise UsageError(f"genome file {path}: entry sim: {exc}") from None

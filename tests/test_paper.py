@@ -151,3 +151,15 @@ def test_the_report_says_which_runs_produce_walkers_over_the_typical_runs_whole_
     moving = sum(m["still_moving"] for m in typical["front_motion"])
     assert f"| the typical run's final front | {moving} of {len(run['front'])} |" in report
     assert "| each paper-setting seed's best member | " in report and "| each sweep run's best member | " in report
+
+
+def test_a_quick_report_says_it_is_a_smoke_test_at_its_top_and_on_the_console(quick, capsys):
+    from sandbox.studies.paper import PaperConfig
+    from sandbox.studies.paper.config import smoke_test_note
+
+    head = (quick / "REPORT.md").read_text().split("- command:", 1)[0]
+    assert "> **Smoke test, not the paper's study: population 8, 3 generations, 60-step episodes" in head
+    assert main(["paper", "--out", str(quick), "--quick", "--workers", "2"]) == 0  # every stage found complete
+    out = capsys.readouterr().out
+    assert out.index("sandbox paper: smoke test, not the paper's study") < out.index("claim 1:")
+    assert smoke_test_note(PaperConfig(seeds=3).to_dict()) is None  # fewer seeds at the paper's settings: no note

@@ -144,6 +144,16 @@ class RunResult:
     population: Population | None = None
 
 
+def check_fits_memory(config: EvolveConfig, what: str, at_once: int = 1) -> None:
+    """Refuse (one line) a run whose population the machine cannot hold, before anything is written."""
+    from sandbox.sim.config import SimConfig
+    from sandbox.sim.memory import check_evolution_fits
+
+    settings = config.method_settings()
+    check_evolution_fits(config.sim if config.sim is not None else SimConfig(), settings.population, config.steps,
+                         settings.hidden_max, what, at_once)
+
+
 def simulator_evaluator(config: EvolveConfig) -> tuple[Callable, dict]:
     """The batched simulator as an evaluator, and its settings for run.json."""
     from sandbox.sim.config import SimConfig
@@ -334,13 +344,29 @@ def write_run(out_dir: str | os.PathLike, run: dict, population: Population, fig
 
 
 def _write_files(directory: pathlib.Path, run: dict, population: Population, figure: bool) -> None:
+    world = _world(run)
     for k, genome_id in enumerate(population.ids):
-        save_genome(directory / genome_path(int(genome_id)), population.X, k)
+        save_genome(directory / genome_path(int(genome_id)), population.X, k, sim=world)
     if population.records is not None:
         files.write_text(directory / "evaluations.csv", _csv_text(population.records))
     if figure:
         files.save_figure(evolution_figure(run), directory / "front.png")
     files.write_json(directory / "run.json", run)
+
+
+def _world(run: dict):
+    """The run's world, saved with every genome so that a replay uses it: its SimConfig (the
+    default one for sim None); None, recording nothing, for an evaluator's settings that are not a
+    simulator's (a test's fake)."""
+    from sandbox.sim.config import SimConfig
+
+    sim = run["config"].get("sim")
+    if sim is None:
+        return SimConfig()
+    try:
+        return SimConfig.from_dict(sim)
+    except (UsageError, TypeError):
+        return None
 
 
 def _csv_text(records) -> str:
@@ -376,7 +402,10 @@ def evolution_figure(run: dict):
               title=f"final front ({len(members)} members" + (
                   f", {sum(bool(m.get('still_moving')) for m in members)} still moving)" if measured else ")"))
     front.xaxis.set_major_locator(MaxNLocator(integer=True))  # hidden units are counts
-    history.plot([h["generation"] for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")
-    history.set(xlabel="generation", ylabel="best distance [m]", title="best distance")
+    # counted from 1, as the command's progress counts them (run.json and evaluations.csv number from 0)
+    history.plot([h["generation"] + 1 for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")
+    history.set(xlabel="generations evaluated (1: the initial population)", ylabel="best distance [m]",
+                title="best distance")
+    history.xaxis.set_major_locator(MaxNLocator(integer=True))
     fig.tight_layout()
     return fig
