@@ -36,7 +36,9 @@ def test_the_500_step_distance_is_the_papers_fitness_bit_for_bit():
 
 def test_a_non_finite_genome_is_invalid_and_not_moving():
     genomes = Genomes.random(np.random.default_rng(1), 2)
-    genomes.w_ih[1, 0, 0] = np.nan
+    w_ih = genomes.w_ih.copy()
+    w_ih[1, 0, 0] = np.nan
+    genomes = genomes.replace(w_ih=w_ih)
     motion = measure_motion(genomes)
     assert motion.valid.tolist() == [True, False]
     assert motion.distance_5000[1] == motion.last_fifth[1] == 0.0 and not motion.still_moving[1]

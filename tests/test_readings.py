@@ -167,7 +167,7 @@ def test_pde_with_direct_connections_keeps_w_io_through_tell_and_crosses_it_with
 def test_tape_gradient_covers_the_direct_weights():
     """Every hidden unit off: the entries checked are the output biases and w_io."""
     genome = tape.small_weights(Genomes.random(np.random.default_rng(7), 1, 3, connectivity="direct"), 0.3)
-    genome.rho[:] = 0
+    genome = genome.replace(rho=np.zeros_like(genome.rho))
     check = tape.check_grad(genome, steps=30, sim=SimConfig(ground=False), entries=10)
     picked = [e for e in check["entries"] if e["name"] == "w_io"]
     assert len(picked) >= 5 and any(abs(e["fd"]) > 1e-4 for e in picked)

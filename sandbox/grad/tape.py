@@ -294,7 +294,8 @@ def _entries(genome: Genomes, count: int, rng: np.random.Generator) -> list[tupl
 def perturbed(genome: Genomes, entries, eps: float) -> Genomes:
     """2 * len(entries) copies of a one-genome batch, entry k moved by +eps (row 2k) and -eps (2k+1)."""
     batch = genome[np.zeros(2 * len(entries), dtype=int)]
-    arrays = {"w_ih": batch.w_ih.copy(), "w_ho": batch.w_ho.copy()}  # a genome's own arrays are read-only
+    arrays = {"w_ih": batch.w_ih.copy(), "w_ho": batch.w_ho.copy(),  # a genome's own arrays are read-only
+              **{name: values.copy() for name, values in batch.extras().items()}}
     for k, (name, index) in enumerate(entries):
         arrays[name][(2 * k,) + index] += eps
         arrays[name][(2 * k + 1,) + index] -= eps

@@ -61,13 +61,13 @@ def check_grid_fits(grid: Grid, workers: int) -> None:
     """Refuse, before anything is written, a grid whose runs `workers` at a time would not fit in memory."""
     from sandbox.evolution.evolve import check_fits_memory
     from sandbox.sim.morphology import MorphologyError
-    from sandbox.studies.sweep.grid import evolve_config
+    from sandbox.studies.sweep.grid import cell_evolve_config
 
     cells = grid.cells()
     at_once = min(workers, len(cells))
     largest = max(cells, key=lambda c: (c.settings.get("population", 0), c.settings.get("steps", 0)))
     for cell in {largest.name: largest, cells[0].name: cells[0]}.values():  # the biggest, and the defaults'
-        config = evolve_config(cell, threads=1)
+        config = cell_evolve_config(cell, threads=1)
         try:
             check_fits_memory(config, f"{at_once} runs at once of population {config.method_settings().population}",
                               at_once)
