@@ -27,6 +27,7 @@ COMMANDS = {
     "sweep": ("sandbox.commands.sweep", "run a grid of evolve runs (the paper's 480-run study) locally or on Ray"),
     "paper": ("sandbox.commands.paper", "every experiment of the paper and a report with a verdict per claim"),
     "readings": ("sandbox.commands.readings", "the study of the readings that decide between a push and a gait"),
+    "transfer": ("sandbox.commands.transfer", "re-simulate a genome or a run's front in MuJoCo and compare the engines"),
 }
 
 

@@ -1,0 +1,212 @@
+"""A second engine: the same creature, sensors, network and servos simulated in MuJoCo.
+
+MuJoCo loads the shipped MJCF itself, so its bodies, joints, limits and velocity servos (`velocity`
+actuators, torque = clamp(kv (u - qd), forcerange), |u| <= ctrlrange) are the file's and its own
+contact and friction (elliptic cone) replace the sandbox's compliant corners. What is shared with the
+sandbox is everything around the physics:
+
+- the control step (SimConfig.control_dt = 1/60 s) split into `substeps` physics steps of MuJoCo's
+  timestep control_dt / substeps (the file's 0.00208333 s at the default 8); targets are held for
+  a control step;
+- the sensors, read at the start of each control step: the 8 joint angles (raw, or the unit
+  encoding) and 4 touches from the lower limbs' contacts with the ground: 1 while MuJoCo reports a
+  contact between the lower limb's box and the ground plane ("contact"), or the foot's normal
+  contact force over a quarter of the morphology's standing weight at 9.81 m/s^2 ("force", the
+  MJCF's touch sensors); zero for a disabled leg;
+- the network (`sandbox.sim.control.network` / `network_readings`), evaluated in NumPy float64 from
+  the genome's float32 weights: logistic (or tanh) hidden units gated by rho, the optional direct
+  weights w_io and clock weights w_ch, w_co, outputs u = v_max (2 logistic - 1);
+- the fitness: the torso's horizontal distance from its start.
+
+World settings that only the sandbox's contact model has (its stiffnesses, box friction, smoothing)
+or that this path does not rebuild (joint orientation, fixed base) are refused by
+`check_world`, one line. `mujoco` is imported here only, when a function needs it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import pathlib
+
+import numpy as np
+
+from sandbox.errors import UsageError
+from sandbox.genome import Genomes
+from sandbox.sim.config import MASS_GROUPS, SimConfig
+from sandbox.sim.morphology import BASE_DIR, BODY_NAMES, LEG_NAMES
+
+STANDARD_GRAVITY = 9.81  # [m/s^2] the force touch's scale, as the sandbox's (model.touch_scale)
+# The settings this path reproduces; every other SimConfig field must keep its default.
+REPRODUCED = ("mjcf", "control_dt", "substeps", "gravity", "friction", "mass_scale", "disabled_legs", "drop_height",
+              "start_fold", "motors", "ground", "motor_speed_scale", "motor_torque_scale", "joint_damping", "max_position",
+              "max_speed", "touch", "hidden_activation", "angle_encoding", "sensor_delay", "clock_frequency")
+
+
+def check_world(sim: SimConfig) -> None:
+    """Refuse (UsageError, one line) a world setting that the MuJoCo path cannot reproduce."""
+    default = SimConfig()
+    changed = [f.name for f in dataclasses.fields(SimConfig)
+               if f.name not in REPRODUCED and getattr(sim, f.name) != getattr(default, f.name)]
+    if changed:
+        shown = ", ".join(f"{name}={getattr(sim, name)!r}" for name in changed)
+        raise UsageError(f"the MuJoCo engine cannot reproduce the world setting {shown} (it has its own contact "
+                         f"model and rebuilds only {', '.join(REPRODUCED)})")
+
+
+def _mjcf_path(sim: SimConfig) -> pathlib.Path:
+    path = pathlib.Path(sim.mjcf)
+    return path if path.is_absolute() or path.exists() else BASE_DIR / path
+
+
+@dataclasses.dataclass
+class MujocoWorld:
+    """A MuJoCo model set up for one SimConfig, and the indices the control loop reads."""
+
+    model: object  # mujoco.MjModel
+    sim: SimConfig
+    joint_qpos: np.ndarray  # (8,) int: qpos address of each joint, in the sandbox's joint order
+    joint_range: np.ndarray  # [rad] (8, 2) each joint's lower and upper limit
+    lower_geoms: np.ndarray  # (4,) int: the lower limbs' geom ids, FL FR BL BR
+    ground_geom: int
+    leg_on: np.ndarray  # (8,) float: 1 where the joint's leg is enabled
+    v_max: np.ndarray  # [rad/s] (8,) the servos' speed limits
+    actuators: np.ndarray  # (8,) int: each joint's servo, in the sandbox's joint order
+    touch_scale: float  # [1/N] a quarter of the standing weight reads 1
+
+
+def build_world(sim: SimConfig) -> MujocoWorld:
+    """The MJCF loaded in MuJoCo with the world `sim` applied (checked first)."""
+    import mujoco
+
+    check_world(sim)
+    model = mujoco.MjModel.from_xml_path(str(_mjcf_path(sim)))
+    name = lambda kind, n: mujoco.mj_name2id(model, kind, n)  # noqa: E731
+    model.opt.timestep = sim.control_dt / sim.substeps
+    model.opt.gravity[:] = (0.0, 0.0, -sim.gravity)
+    model.geom_friction[:, 0] = sim.friction  # MuJoCo takes the larger of a pair's two: every geom carries it
+    mass = model.body_mass.copy()
+    total_mass = float(sum(mass[name(mujoco.mjtObj.mjOBJ_BODY, b)] for b in BODY_NAMES))
+    for part, factor in sim.mass_scale:  # a box's inertia scales with its mass
+        for body in MASS_GROUPS[part]:
+            b = name(mujoco.mjtObj.mjOBJ_BODY, body)
+            model.body_mass[b] *= factor
+            model.body_inertia[b] *= factor
+    joints = [f"{leg}_{j}" for leg in LEG_NAMES for j in ("hip", "knee")]
+    actuators = [name(mujoco.mjtObj.mjOBJ_ACTUATOR, j) for j in joints]
+    model.actuator_ctrlrange[actuators] *= sim.motor_speed_scale
+    model.actuator_forcerange[actuators] *= sim.motor_torque_scale
+    leg_on = np.array([0.0 if (not sim.motors or leg in sim.disabled_legs) else 1.0
+                       for leg in LEG_NAMES for _ in range(2)])
+    sensors_on = np.array([0.0 if leg in sim.disabled_legs else 1.0 for leg in LEG_NAMES for _ in range(2)])
+    for a, on in zip(actuators, leg_on):
+        if not on:  # a passive joint: no servo torque (gain and velocity bias zero), as the sandbox's
+            model.actuator_gainprm[a, 0] = 0.0
+            model.actuator_biasprm[a, 2] = 0.0
+    model.dof_damping[6:] = sim.joint_damping
+    ground = name(mujoco.mjtObj.mjOBJ_GEOM, "ground")
+    if not sim.ground:
+        model.geom_conaffinity[ground] = 0
+        model.geom_contype[ground] = 0
+    return MujocoWorld(
+        model=model, sim=sim,
+        joint_qpos=np.array([model.jnt_qposadr[name(mujoco.mjtObj.mjOBJ_JOINT, j)] for j in joints]),
+        joint_range=np.array([model.jnt_range[name(mujoco.mjtObj.mjOBJ_JOINT, j)] for j in joints]),
+        lower_geoms=np.array([name(mujoco.mjtObj.mjOBJ_GEOM, f"{leg}_lower") for leg in LEG_NAMES]),
+        ground_geom=ground, leg_on=sensors_on, actuators=np.array(actuators), v_max=model.actuator_ctrlrange[actuators, 1].copy(),
+        touch_scale=4.0 / (total_mass * STANDARD_GRAVITY))
+
+
+def read_sensors(world: MujocoWorld, data) -> np.ndarray:
+    """(12,) float64: the 8 angles, then the 4 touches, under the world's readings."""
+    import mujoco
+
+    sim = world.sim
+    angles = data.qpos[world.joint_qpos].copy()
+    if sim.angle_encoding == "unit":
+        lo, hi = world.joint_range[:, 0], world.joint_range[:, 1]
+        angles = 2.0 * (angles - lo) / (hi - lo) - 1.0
+    touch = np.zeros(4)
+    force = np.zeros(6)
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        pair = (contact.geom1, contact.geom2)
+        if world.ground_geom not in pair:
+            continue
+        other = pair[1] if pair[0] == world.ground_geom else pair[0]
+        for leg in np.flatnonzero(world.lower_geoms == other):
+            if sim.touch == "force":
+                mujoco.mj_contactForce(world.model, data, i, force)
+                touch[leg] += abs(force[0]) * world.touch_scale
+            else:
+                touch[leg] = 1.0
+    legs = world.leg_on[::2]
+    return np.concatenate([angles * world.leg_on, touch * legs])
+
+
+def logistic(x: np.ndarray) -> np.ndarray:
+    with np.errstate(over="ignore"):  # exp(-x) = inf for a very negative x gives 0, as in float32
+        return 1.0 / (1.0 + np.exp(-x))
+
+
+def network(genome: Genomes, sim: SimConfig, v_max: np.ndarray, s: np.ndarray, time: float) -> np.ndarray:
+    """[rad/s] (8,) motor targets of genome 0 from the 12 sensors `s`: `control.network_readings` in float64."""
+    on = genome.rho[0].astype(bool)
+    w_ih, w_ho = genome.w_ih[0].astype(np.float64), genome.w_ho[0].astype(np.float64)
+    clock = np.zeros(2)
+    if sim.clock_frequency > 0:
+        phase = 2.0 * np.pi * sim.clock_frequency * time
+        clock = np.array([np.sin(phase), np.cos(phase)])
+    a = w_ih[12] + s @ w_ih[:12]
+    if genome.w_ch is not None:
+        a = a + clock @ genome.w_ch[0].astype(np.float64)
+    h = np.tanh(a) if sim.hidden_activation == "tanh" else logistic(a)
+    out = w_ho[-1] + np.where(on, h, 0.0) @ np.where(on[:, None], w_ho[:-1], 0.0)
+    if genome.w_io is not None:
+        out = out + s @ genome.w_io[0].astype(np.float64)
+    if genome.w_co is not None:
+        out = out + clock @ genome.w_co[0].astype(np.float64)
+    return v_max * (2.0 * logistic(out) - 1.0)
+
+
+@dataclasses.dataclass
+class MujocoRollout:
+    distance: float  # [m] horizontal torso distance from its start; 0 if invalid
+    valid: bool  # False once the state is non-finite or beyond the world's max_position / max_speed
+    torso_path: np.ndarray  # [m] (T+1, 3) the torso centre at the start of each control step, and at the end
+
+
+def rollout(genome: Genomes | None, steps: int, sim: SimConfig | None = None) -> MujocoRollout:
+    """Simulate genome 0 of `genome` (None: hold zero targets) for `steps` control steps in MuJoCo."""
+    import mujoco
+
+    sim = sim or SimConfig()
+    if genome is not None and sim.clock_frequency > 0 and genome.w_ch is None:
+        raise UsageError("clock_frequency > 0 needs genomes with clock weights (a method's --clock-inputs on)")
+    world = build_world(sim)
+    model = world.model
+    data = mujoco.MjData(model)
+    data.qpos[2] += sim.drop_height
+    data.qpos[world.joint_qpos] = sim.start_fold * np.tile([-1.0, 1.0], 4)  # hips forward, knees back: feet flat
+    mujoco.mj_forward(model, data)
+    torso = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "torso")
+    actuators = world.actuators
+    path = np.zeros((steps + 1, 3))
+    history = []
+    valid = True
+    for t in range(steps):
+        path[t] = data.xpos[torso]
+        s = read_sensors(world, data)
+        history.append(s)
+        s = history[max(t - sim.sensor_delay, 0)]
+        u = np.zeros(8) if genome is None else network(genome, sim, world.v_max, s, t * sim.control_dt)
+        data.ctrl[actuators] = u
+        mujoco.mj_step(model, data, nstep=sim.substeps)
+        if not (np.all(np.isfinite(data.qpos)) and np.abs(data.qpos[:3]).max() <= sim.max_position
+                and np.abs(data.qvel).max() <= sim.max_speed):
+            valid = False
+            path[t + 1:] = np.nan
+            break
+    else:
+        path[steps] = data.xpos[torso]
+    distance = float(np.hypot(*(path[steps, :2] - path[0, :2]))) if valid else 0.0
+    return MujocoRollout(distance, valid, path)
