@@ -15,7 +15,8 @@ import numpy as np
 import pytest
 
 from sandbox import cli
-from sandbox.genome import load_genome
+from sandbox.genome import load_genome, save_genome
+from sandbox.sim.config import SimConfig
 from sandbox.viewer.synthetic import scripted_trot
 
 CHAMPION = pathlib.Path(__file__).resolve().parents[1] / "assets" / "champion.npz"
@@ -73,6 +74,7 @@ def make_inputs(d: pathlib.Path) -> None:
     (d / "page.html").mkdir()
     (d / "seeds_huge.toml").write_text("seeds = 1000000000\n[grid]\nsteps = [500]\n")
     (d / "population_huge.toml").write_text("seeds = 2\n[grid]\npopulation = [100000000]\n")
+    save_genome(d / "box_world.npz", champion, sim=SimConfig(friction_model="box"))  # beyond the MuJoCo path
     (d / "full").mkdir()
     (d / "full" / "keep.txt").write_text("someone's result\n")
 
@@ -83,6 +85,7 @@ GENOME_COMMANDS = {
     "grad": ["grad", "--genome", "{g}"],
     "finetune": ["finetune", "--genome", "{g}", "--out", "{out}/tuned.npz"],
     "robustness": ["robustness", "{g}", "--out", "{out}/study"],
+    "transfer": ["transfer", "{g}", "--out", "{out}/transfer"],
 }
 # world options that overflow float32, vanish in it or make an absurd world: (option values, message)
 BAD_WORLDS = {
@@ -154,6 +157,14 @@ CASES = [
     ("rollout-clock-frequency-nan", ["rollout", "--clock-frequency", "nan"], r"clock_frequency must be a non-negative"),
     ("rollout-clock-without-its-weights", ["rollout", "--genome", str(CHAMPION), "--clock-frequency", "1"],
      r"needs genomes with clock weights"),
+    ("transfer-missing", ["transfer", "{in}/absent.npz"], r"no such run directory or genome file"),
+    ("transfer-not-a-run", ["transfer", "{in}/full"], r"neither a genome file nor a run directory"),
+    ("transfer-run-without-genome-path", ["transfer", "{in}/run", "--out", "{out}/t"], r"not a run directory with a readable"),
+    ("transfer-steps-zero", ["transfer", str(CHAMPION), "--steps", "0", "--out", "{out}/t"], r"steps must be an integer"),
+    ("transfer-out-not-empty", ["transfer", str(CHAMPION), "--out", "{in}/full"], r"already exists and is not an empty"),
+    ("transfer-world-box-friction", ["transfer", "{in}/box_world.npz", "--out", "{out}/t"],
+     r"MuJoCo engine cannot reproduce the world setting friction_model='box'"),
+    ("transfer-threads-zero", ["transfer", str(CHAMPION), "--threads", "0", "--out", "{out}/t"], r"--threads"),
     ("view-html-is-a-directory", ["view", str(CHAMPION), "--html", "{in}/page.html"], r"page\.html is a directory"),
     ("view-html-parent-is-a-file", ["view", str(CHAMPION), "--html", "{in}/a_file/p.html"], r"is not a directory"),
     ("view-html-unwritable", ["view", str(CHAMPION), "--html", f"{UNWRITABLE}/p.html"], r"is not writable"),

@@ -10,7 +10,7 @@ sandbox is everything around the physics:
   a control step;
 - the sensors, read at the start of each control step: the 8 joint angles (raw, or the unit
   encoding) and 4 touches from the lower limbs' contacts with the ground: 1 while MuJoCo reports a
-  contact between the lower limb's box and the ground plane ("contact"), or the foot's normal
+  penetrating contact between the lower limb's box and the ground plane ("contact"), or the foot's normal
   contact force over a quarter of the morphology's standing weight at 9.81 m/s^2 ("force", the
   MJCF's touch sensors); zero for a disabled leg;
 - the network (`sandbox.sim.control.network` / `network_readings`), evaluated in NumPy float64 from
@@ -137,8 +137,8 @@ def read_sensors(world: MujocoWorld, data) -> np.ndarray:
             if sim.touch == "force":
                 mujoco.mj_contactForce(world.model, data, i, force)
                 touch[leg] += abs(force[0]) * world.touch_scale
-            else:
-                touch[leg] = 1.0
+            elif contact.dist < 0:  # penetrating, as the sandbox's "a corner below the ground" (MuJoCo
+                touch[leg] = 1.0  # also reports the start pose's feet at z = 0 exactly, which the sandbox reads 0)
     legs = world.leg_on[::2]
     return np.concatenate([angles * world.leg_on, touch * legs])
 

@@ -1,0 +1,119 @@
+"""The second engine: controllers re-simulated in MuJoCo (`sandbox.sim.mujoco_engine`, `sandbox transfer`).
+
+Measured first (MuJoCo 4.0.1, the shipped MJCF, the default world): the shipped champion walks
+5.8278 m in 500 steps in MuJoCo against 5.7696 m in the sandbox (ratio 1.010), along the same
+heading (-x); over 5000 steps it walks 32.43 m in MuJoCo against 62.98 m (ratio 0.515): it keeps
+walking, upright (torso at 2.18 m), at about half the sandbox's pace after the first 500 steps.
+docs/physics.md, "A second engine: MuJoCo".
+"""
+
+import json
+import pathlib
+
+import numpy as np
+import pytest
+
+from sandbox import cli
+from sandbox.errors import UsageError
+from sandbox.genome import load_genome
+from sandbox.sim import mujoco_engine
+from sandbox.sim.config import SimConfig
+from sandbox.sim.rollout import rollout
+
+CHAMPION = pathlib.Path(__file__).resolve().parents[1] / "assets" / "champion.npz"
+# The champion's 500-step MuJoCo distance must be at least this share of the sandbox's: measured
+# 1.010; 0.8 leaves room for another platform's rounding (the gait is chaotic over hundreds of
+# steps) but fails a controller that merely shuffles or walks off in another engine's way.
+CHAMPION_SHARE_500 = 0.8
+
+
+def test_the_champion_walks_in_mujoco_most_of_its_sandbox_distance_in_500_steps():
+    genome = load_genome(CHAMPION)
+    sandbox = rollout(genome, 500, record=True)
+    mujoco = mujoco_engine.rollout(genome, 500)
+    assert mujoco.valid
+    assert mujoco.distance >= CHAMPION_SHARE_500 * sandbox.distance, (mujoco.distance, sandbox.distance)
+    heading = lambda path: (path[-1, :2] - path[0, :2]) / np.linalg.norm(path[-1, :2] - path[0, :2])  # noqa: E731
+    assert heading(mujoco.torso_path) @ heading(sandbox.trajectory.torso_pos) > 0.95  # the same way
+
+
+@pytest.mark.slow
+def test_the_champion_keeps_walking_in_mujoco_over_5000_steps_at_a_slower_pace():
+    """Measured 32.43 m in MuJoCo against 62.98 m in the sandbox (0.515): it walks on, upright, at
+    about half the pace; 0.4 is the share asserted (the measurement less the 500-step margin)."""
+    genome = load_genome(CHAMPION)
+    mujoco = mujoco_engine.rollout(genome, 5000)
+    sandbox = rollout(genome, 5000, record=False)
+    assert mujoco.valid and mujoco.distance >= 0.4 * sandbox.distance, (mujoco.distance, sandbox.distance)
+    assert np.nanmin(mujoco.torso_path[-1000:, 2]) > 1.8  # still on its legs (standing: 2.5 m)
+
+
+def test_the_network_gives_the_sandboxs_motor_targets_from_the_same_readings():
+    """The NumPy float64 network against the simulator's float32 one, fed the sandbox's recorded
+    readings of the first control steps."""
+    genome = load_genome(CHAMPION)
+    sandbox = rollout(genome, 3, record=True)
+    world = mujoco_engine.build_world(SimConfig())
+    for t in range(3):
+        s = np.concatenate([sandbox.trajectory.joint_angle[t], sandbox.trajectory.touch[t]])
+        u = mujoco_engine.network(genome, SimConfig(), world.v_max, s, t / 60)
+        np.testing.assert_allclose(u, sandbox.motor_u[t], rtol=0, atol=1e-4)
+
+
+def test_the_start_pose_reads_no_touch_in_either_engine():
+    """The feet start exactly on the ground, not below it: both engines' first touch reading is 0."""
+    import mujoco
+
+    world = mujoco_engine.build_world(SimConfig())
+    data = mujoco.MjData(world.model)
+    mujoco.mj_forward(world.model, data)
+    assert np.all(mujoco_engine.read_sensors(world, data)[8:] == 0)
+    assert np.all(rollout(load_genome(CHAMPION), 1, record=True).trajectory.touch[0] == 0)
+
+
+def test_the_standing_creature_reads_every_touch_in_both_readings():
+    import mujoco
+
+    for touch in ("contact", "force"):
+        world = mujoco_engine.build_world(SimConfig(touch=touch))
+        data = mujoco.MjData(world.model)
+        mujoco.mj_step(world.model, data, nstep=100)
+        s = mujoco_engine.read_sensors(world, data)
+        np.testing.assert_allclose(s[8:], 1.0, atol=0.01 if touch == "force" else 0)
+        assert np.abs(s[:8]).max() < 1e-3
+
+
+def test_dropped_and_with_motors_off_both_engines_end_at_the_same_height():
+    """Zero targets after a 1 m drop: both stand at 2.5 m; motors off (the off gait's 0.01 rad
+    fold): both collapse to about 1.5 m (measured 1.508 m sandbox, 1.500 m MuJoCo)."""
+    dropped = SimConfig(drop_height=1.0)
+    assert abs(mujoco_engine.rollout(None, 500, dropped).torso_path[-1, 2] - 2.5) < 0.01
+    assert abs(rollout("zero", 500, dropped).final_torso[2] - 2.5) < 0.01
+    off_mujoco = mujoco_engine.rollout(None, 500, SimConfig(motors=False, start_fold=0.01)).torso_path[-1, 2]
+    off_sandbox = rollout("off", 500).final_torso[2]
+    assert off_mujoco < 2.0 and abs(off_mujoco - off_sandbox) < 0.05, (off_mujoco, off_sandbox)
+
+
+def test_world_settings_beyond_mujoco_are_refused():
+    for change in ({"joint_orientation": "both"}, {"contact_stiffness": 1000.0}, {"fixed_base": True}):
+        with pytest.raises(UsageError, match="cannot reproduce"):
+            mujoco_engine.check_world(SimConfig(**change))
+    mujoco_engine.check_world(SimConfig(gravity=3.71, mass_scale=(("front_legs", 2.0),), disabled_legs=("BL",)))
+
+
+@pytest.mark.slow
+def test_a_fronts_transfer_table_from_a_tiny_run(tmp_path, capsys):
+    run = tmp_path / "run"
+    assert cli.main(["evolve", "--population", "6", "--generations", "2", "--steps", "20", "--out", str(run)]) == 0
+    out = tmp_path / "transfer"
+    assert cli.main(["transfer", str(run), "--out", str(out)]) == 0
+    front = json.loads((run / "run.json").read_text())["front"]
+    table = json.loads((out / "transfer.json").read_text())
+    assert table["steps"] == 20 and len(table["members"]) == len(front)
+    by_genome = {m["genome"]: m["distance"] for m in front}
+    for row in table["members"]:
+        assert row["sandbox_distance"] == pytest.approx(by_genome[row["member"]], rel=1e-6)
+        assert row["mujoco_valid"] and row["mujoco_distance"] >= 0
+        if row["sandbox_distance"] > 0:
+            assert row["ratio"] == pytest.approx(row["mujoco_distance"] / row["sandbox_distance"])
+    assert (out / "paths.png").stat().st_size > 0 and "| member |" in (out / "transfer.md").read_text()
