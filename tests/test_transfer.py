@@ -117,3 +117,10 @@ def test_a_fronts_transfer_table_from_a_tiny_run(tmp_path, capsys):
         if row["sandbox_distance"] > 0:
             assert row["ratio"] == pytest.approx(row["mujoco_distance"] / row["sandbox_distance"])
     assert (out / "paths.png").stat().st_size > 0 and "| member |" in (out / "transfer.md").read_text()
+
+
+def test_the_sine_gait_gives_the_sandboxs_targets():
+    sandbox = rollout("sine", 5, record=True)
+    v_max = mujoco_engine.build_world(SimConfig()).v_max
+    expected = np.array([mujoco_engine.sine_gait(v_max, t / 60) for t in range(5)])
+    np.testing.assert_allclose(expected, sandbox.motor_u, rtol=0, atol=1e-5)

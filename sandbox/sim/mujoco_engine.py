@@ -33,6 +33,7 @@ import numpy as np
 from sandbox.errors import UsageError
 from sandbox.genome import Genomes
 from sandbox.sim.config import MASS_GROUPS, SimConfig
+from sandbox.sim.control import SINE_FREQUENCY, SINE_KNEE_LEAD
 from sandbox.sim.morphology import BASE_DIR, BODY_NAMES, LEG_NAMES
 
 STANDARD_GRAVITY = 9.81  # [m/s^2] the force touch's scale, as the sandbox's (model.touch_scale)
@@ -175,12 +176,20 @@ class MujocoRollout:
     torso_path: np.ndarray  # [m] (T+1, 3) the torso centre at the start of each control step, and at the end
 
 
-def rollout(genome: Genomes | None, steps: int, sim: SimConfig | None = None) -> MujocoRollout:
-    """Simulate genome 0 of `genome` (None: hold zero targets) for `steps` control steps in MuJoCo."""
+def sine_gait(v_max: np.ndarray, time: float) -> np.ndarray:
+    """[rad/s] (8,) the built-in open-loop trot, as `sandbox.sim.control.sine_gait`."""
+    phase = 2.0 * np.pi * SINE_FREQUENCY * time + np.array([0.0, np.pi, np.pi, 0.0])  # FL BR with, FR BL against
+    u = np.stack([-np.sin(phase), np.sin(phase + SINE_KNEE_LEAD)], axis=1).reshape(8)
+    return v_max * u
+
+
+def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = None) -> MujocoRollout:
+    """Simulate genome 0 of `genome` (None or "zero": hold zero targets; "sine": the built-in trot)
+    for `steps` control steps in MuJoCo."""
     import mujoco
 
     sim = sim or SimConfig()
-    if genome is not None and sim.clock_frequency > 0 and genome.w_ch is None:
+    if isinstance(genome, Genomes) and sim.clock_frequency > 0 and genome.w_ch is None:
         raise UsageError("clock_frequency > 0 needs genomes with clock weights (a method's --clock-inputs on)")
     world = build_world(sim)
     model = world.model
@@ -198,7 +207,10 @@ def rollout(genome: Genomes | None, steps: int, sim: SimConfig | None = None) ->
         s = read_sensors(world, data)
         history.append(s)
         s = history[max(t - sim.sensor_delay, 0)]
-        u = np.zeros(8) if genome is None else network(genome, sim, world.v_max, s, t * sim.control_dt)
+        if isinstance(genome, Genomes):
+            u = network(genome, sim, world.v_max, s, t * sim.control_dt)
+        else:
+            u = sine_gait(world.v_max, t * sim.control_dt) if genome == "sine" else np.zeros(8)
         data.ctrl[actuators] = u
         mujoco.mj_step(model, data, nstep=sim.substeps)
         if not (np.all(np.isfinite(data.qpos)) and np.abs(data.qpos[:3]).max() <= sim.max_position
