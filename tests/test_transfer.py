@@ -124,3 +124,14 @@ def test_the_sine_gait_gives_the_sandboxs_targets():
     v_max = mujoco_engine.build_world(SimConfig()).v_max
     expected = np.array([mujoco_engine.sine_gait(v_max, t / 60) for t in range(5)])
     np.testing.assert_allclose(expected, sandbox.motor_u, rtol=0, atol=1e-5)
+
+
+@pytest.mark.slow
+def test_the_agreement_script_prints_its_table(capsys):
+    import runpy
+
+    script = pathlib.Path(__file__).resolve().parents[1] / "scripts" / "engine_agreement.py"
+    main = runpy.run_path(str(script))["main"]
+    assert main(["--genomes", "4", "--steps", "20"]) == 0
+    out = capsys.readouterr().out
+    assert "| shipped champion |" in out and "4 random genomes: Spearman rank correlation" in out

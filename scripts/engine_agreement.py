@@ -1,0 +1,65 @@
+"""The engines' agreement check of docs/physics.md ("A second engine: MuJoCo"): the creature standing,
+dropped, with motors off and with the sine trot, the shipped champion, and the rank correlation of
+the two engines' distances over random genomes (the paper's N(0, 1) initial population, seed 0).
+
+    .venv/bin/python scripts/engine_agreement.py                         # about 2 minutes
+    .venv/bin/python scripts/engine_agreement.py --genomes 3 --steps 20  # seconds
+
+Prints a Markdown table; writes nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+
+def _row(what: str, sandbox, mujoco_path) -> str:
+    """A table row: a sandbox RolloutResult and a MuJoCo torso path (T+1, 3)."""
+    moved = lambda p: float(np.hypot(*(p[-1, :2] - p[0, :2])))  # noqa: E731
+    return (f"| {what} | {moved(sandbox.trajectory.torso_pos):.4f} m, z {sandbox.final_torso[2]:.4f} m "
+            f"| {moved(mujoco_path):.4f} m, z {mujoco_path[-1, 2]:.4f} m |")
+
+
+def main(argv: list[str] | None = None) -> int:
+    from sandbox.commands.transfer import transfer_table
+    from sandbox.genome import Genomes, load_genome
+    from sandbox.sim import mujoco_engine
+    from sandbox.sim.config import SimConfig
+    from sandbox.sim.morphology import ASSETS_DIR
+    from sandbox.sim.rollout import OFF_GAIT_FOLD, rollout
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--genomes", type=int, default=100, help="random genomes (default 100)")
+    parser.add_argument("--steps", type=int, default=500, help="control steps (default 500)")
+    args = parser.parse_args(argv)
+    steps, champion = args.steps, load_genome(ASSETS_DIR / "champion.npz")
+    cases = [("standing, zero targets", "zero", SimConfig(), SimConfig()),
+             ("dropped from 1 m, zero targets", "zero", SimConfig(drop_height=1.0), SimConfig(drop_height=1.0)),
+             ("motors off", "off", SimConfig(), SimConfig(motors=False, start_fold=OFF_GAIT_FOLD)),
+             ("sine trot", "sine", SimConfig(), SimConfig()),
+             ("shipped champion", champion, SimConfig(), SimConfig())]
+    print(f"{steps} control steps; horizontal torso distance from the start, final torso height\n")
+    print("| what | sandbox | MuJoCo |\n|---|---|---|")
+    for what, controller, sandbox_sim, mujoco_sim in cases:
+        mujoco_controller = "zero" if isinstance(controller, str) and controller == "off" else controller
+        print(_row(what, rollout(controller, steps, sandbox_sim),
+                   mujoco_engine.rollout(mujoco_controller, steps, mujoco_sim).torso_path))
+    n = args.genomes
+    table = transfer_table(Genomes.random(np.random.default_rng(0), n), [str(i) for i in range(n)], steps, SimConfig())
+    sandbox = np.array([r["sandbox_distance"] for r in table["members"]])
+    mujoco = np.array([r["mujoco_distance"] for r in table["members"]])
+    moving = sandbox > 0.5
+    print(f"\n{n} random genomes: Spearman rank correlation "
+          f"{'undefined' if table['rank_correlation'] is None else format(table['rank_correlation'], '.3f')}, median MuJoCo / sandbox "
+          f"{np.median(mujoco[moving] / sandbox[moving]) if moving.any() else float('nan'):.3f} over the "
+          f"{int(moving.sum())} moving more than 0.5 m; invalid: sandbox "
+          f"{sum(not r['sandbox_valid'] for r in table['members'])}, MuJoCo "
+          f"{sum(not r['mujoco_valid'] for r in table['members'])}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
