@@ -16,6 +16,16 @@ import sys
 import numpy as np
 
 
+def _worlds() -> dict:
+    from sandbox.sim.config import SimConfig
+
+    return {"friction 5": SimConfig(friction=5.0), "friction 0": SimConfig(friction=0.0),
+            "Moon gravity": SimConfig(gravity=1.62), "Jupiter gravity": SimConfig(gravity=24.79),
+            "front legs' masses x2": SimConfig(mass_scale=(("front_legs", 2.0),)),
+            "back-left leg disabled": SimConfig(disabled_legs=("BL",)),
+            "touch = force": SimConfig(touch="force"), "sensor delay 2 steps": SimConfig(sensor_delay=2)}
+
+
 def _row(what: str, sandbox, mujoco_path) -> str:
     """A table row: a sandbox RolloutResult and a MuJoCo torso path (T+1, 3)."""
     moved = lambda p: float(np.hypot(*(p[-1, :2] - p[0, :2])))  # noqa: E731
@@ -47,6 +57,11 @@ def main(argv: list[str] | None = None) -> int:
         mujoco_controller = "zero" if isinstance(controller, str) and controller == "off" else controller
         print(_row(what, rollout(controller, steps, sandbox_sim),
                    mujoco_engine.rollout(mujoco_controller, steps, mujoco_sim).torso_path))
+    print(f"\nthe shipped champion, {steps} steps, in changed worlds (distance)\n")
+    print("| world | sandbox | MuJoCo |\n|---|---:|---:|")
+    for what, sim in _worlds().items():
+        print(f"| {what} | {rollout(champion, steps, sim, record=False).distance:.3f} m "
+              f"| {mujoco_engine.rollout(champion, steps, sim).distance:.3f} m |")
     n = args.genomes
     table = transfer_table(Genomes.random(np.random.default_rng(0), n), [str(i) for i in range(n)], steps, SimConfig())
     sandbox = np.array([r["sandbox_distance"] for r in table["members"]])

@@ -135,3 +135,17 @@ def test_the_agreement_script_prints_its_table(capsys):
     assert main(["--genomes", "4", "--steps", "20"]) == 0
     out = capsys.readouterr().out
     assert "| shipped champion |" in out and "4 random genomes: Spearman rank correlation" in out
+
+
+def test_a_disabled_leg_reads_zero_and_its_servos_give_no_torque_in_mujoco():
+    import mujoco
+
+    world = mujoco_engine.build_world(SimConfig(disabled_legs=("FR",)))
+    data = mujoco.MjData(world.model)
+    data.qpos[world.joint_qpos] = 0.1
+    data.ctrl[:] = 3.0
+    mujoco.mj_step(world.model, data, nstep=10)
+    s = mujoco_engine.read_sensors(world, data)
+    assert np.all(s[2:4] == 0) and s[9] == 0 and np.all(s[[0, 1, 4, 5, 6, 7]] != 0)
+    assert np.all(data.actuator_force[world.actuators[2:4]] == 0)
+    assert np.all(np.abs(data.actuator_force[world.actuators[[0, 1, 4, 5, 6, 7]]]) > 0)
