@@ -149,3 +149,21 @@ def test_a_disabled_leg_reads_zero_and_its_servos_give_no_torque_in_mujoco():
     assert np.all(s[2:4] == 0) and s[9] == 0 and np.all(s[[0, 1, 4, 5, 6, 7]] != 0)
     assert np.all(data.actuator_force[world.actuators[2:4]] == 0)
     assert np.all(np.abs(data.actuator_force[world.actuators[[0, 1, 4, 5, 6, 7]]]) > 0)
+
+
+def test_mujoco_is_imported_only_when_transfer_runs():
+    import subprocess
+    import sys
+
+    code = ("import sys; from sandbox import cli; cli.build_parser(); import sandbox.commands.transfer; "
+            "assert 'mujoco' not in sys.modules")
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_without_mujoco_transfer_says_how_to_install_it(tmp_path, capsys, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # `import mujoco` raises ImportError
+    assert cli.main(["transfer", str(CHAMPION), "--out", str(tmp_path / "t")]) == 2
+    assert "pip install 'sandbox[mujoco]'" in capsys.readouterr().err
+    assert not (tmp_path / "t").exists()
