@@ -75,16 +75,15 @@ def _spearman(a: np.ndarray, b: np.ndarray) -> float | None:
 
 def transfer_table(genomes, names: list[str], steps: int, sim, threads: int = 1) -> dict:
     """Both engines' distances of every genome, the ratio and the rank correlation, and both paths."""
-    from sandbox.genome import Genomes
     from sandbox.sim import mujoco_engine
 
     sandbox_distance, sandbox_valid, sandbox_path = _sandbox_paths(genomes, steps, sim, threads)
     with concurrent.futures.ThreadPoolExecutor(threads) as pool:  # mj_step releases the GIL
         runs = list(pool.map(lambda i: mujoco_engine.rollout(genomes[i], steps, sim), range(len(genomes))))
-    rows = []
+    rows, hidden_units = [], genomes.hidden_units
     for i, name in enumerate(names):
         d_sb, d_mj = float(sandbox_distance[i]), runs[i].distance
-        rows.append({"member": name, "hidden_units": int(Genomes.hidden_units.fget(genomes[i])[0]),
+        rows.append({"member": name, "hidden_units": int(hidden_units[i]),
                      "sandbox_distance": d_sb, "mujoco_distance": d_mj,
                      "ratio": d_mj / d_sb if d_sb > 0 else None,
                      "sandbox_valid": bool(sandbox_valid[i]), "mujoco_valid": runs[i].valid})
