@@ -4,6 +4,8 @@ the two engines' distances over random genomes (the paper's N(0, 1) initial popu
 
     .venv/bin/python scripts/engine_agreement.py                         # about 2 minutes
     .venv/bin/python scripts/engine_agreement.py --genomes 3 --steps 20  # seconds
+    .venv/bin/python scripts/engine_agreement.py --runs 10               # and 10 default evolve runs' final
+                                                                         # populations (about 5 minutes more)
 
 Prints a Markdown table; writes nothing.
 """
@@ -44,6 +46,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--genomes", type=int, default=100, help="random genomes (default 100)")
     parser.add_argument("--steps", type=int, default=500, help="control steps (default 500)")
+    parser.add_argument("--runs", type=int, default=0,
+                        help="default evolve runs (the paper's settings, seeds 0..N-1) whose final populations "
+                             "are re-simulated (default 0)")
     args = parser.parse_args(argv)
     steps, champion = args.steps, load_genome(ASSETS_DIR / "champion.npz")
     cases = [("standing, zero targets", "zero", SimConfig(), SimConfig()),
@@ -73,7 +78,32 @@ def main(argv: list[str] | None = None) -> int:
           f"{int(moving.sum())} moving more than 0.5 m; invalid: sandbox "
           f"{sum(not r['sandbox_valid'] for r in table['members'])}, MuJoCo "
           f"{sum(not r['mujoco_valid'] for r in table['members'])}")
+    if args.runs > 0:
+        _runs(args.runs, steps)
     return 0
+
+
+def _runs(count: int, steps: int) -> None:
+    """The rank correlation of the engines' distances over each run's final population, and pooled."""
+    from sandbox.commands.transfer import transfer_table
+    from sandbox.evolution.evolve import evolve, evolve_config
+    from sandbox.sim.config import SimConfig
+
+    print("\n| seed | final population | Spearman | median MuJoCo / sandbox |\n|---:|---:|---:|---:|")
+    pooled = []
+    for seed in range(count):
+        population = evolve(evolve_config(seed=seed, steps=steps)).population.X
+        table = transfer_table(population, [str(i) for i in range(len(population))], steps, SimConfig())
+        d = np.array([[r["sandbox_distance"], r["mujoco_distance"]] for r in table["members"]])
+        pooled.append(d)
+        ratio = np.median(d[d[:, 0] > 0, 1] / d[d[:, 0] > 0, 0])
+        rho = table["rank_correlation"]
+        print(f"| {seed} | {len(population)} | {'-' if rho is None else f'{rho:.3f}'} | {ratio:.3f} |")
+    from scipy.stats import spearmanr
+
+    d = np.concatenate(pooled)
+    print(f"\npooled over {len(d)} creatures: Spearman {spearmanr(d[:, 0], d[:, 1]).statistic:.3f}, "
+          f"median MuJoCo / sandbox {np.median(d[d[:, 0] > 0, 1] / d[d[:, 0] > 0, 0]):.3f}")
 
 
 if __name__ == "__main__":
