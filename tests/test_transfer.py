@@ -132,9 +132,10 @@ def test_the_agreement_script_prints_its_table(capsys):
 
     script = pathlib.Path(__file__).resolve().parents[1] / "scripts" / "engine_agreement.py"
     main = runpy.run_path(str(script))["main"]
-    assert main(["--genomes", "4", "--steps", "20"]) == 0
+    assert main(["--genomes", "4", "--steps", "20", "--runs", "1"]) == 0
     out = capsys.readouterr().out
     assert "| shipped champion |" in out and "4 random genomes: Spearman rank correlation" in out
+    assert "| 0 | 30 |" in out and "pooled over 30 creatures" in out
 
 
 def test_a_disabled_leg_reads_zero_and_its_servos_give_no_torque_in_mujoco():
