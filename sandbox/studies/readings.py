@@ -264,16 +264,17 @@ def run_readings_study(out: str | os.PathLike, study: ReadingsConfig, names: tup
 
     out = pathlib.Path(out)
     record = dataclasses.asdict(study)
+    source = files.source_state()  # the code this run computes with, read before any cell (not at the end)
     with files.study_directory(out, "study.json", record, "a readings study") as opened:
         if opened.stored is None:
             files.write_json(out / "study.json", record)
         total, done = len(names) * (len(seeds) + 1), 0
         for name in names:
             r = reading(name)
-            source = screen_source(r)
-            screen, timing = ensure(out, study, source, None, threads)
+            screened = screen_source(r)
+            screen, timing = ensure(out, study, screened, None, threads)
             done += 1
-            log(f"[{done}/{total}] {name} screen{'' if source is r else f' (as {source.name})'}: "
+            log(f"[{done}/{total}] {name} screen{'' if screened is r else f' (as {screened.name})'}: "
                 f"{screen['still_moving']}/{screen['genomes']} still moving ({timing['seconds']:.1f} s)")
             for seed in seeds:
                 cell, timing = ensure(out, study, r, seed, threads)
@@ -284,7 +285,7 @@ def run_readings_study(out: str | os.PathLike, study: ReadingsConfig, names: tup
                     f"{'still moving' if best['still_moving'] else 'stopped'} "
                     f"({timing['evolve_seconds'] + timing['resimulate_seconds']:.1f} s)")
         summary = summarize(out, study)
-        summary.update(source=files.source_state(), versions=files.versions(), threads=threads)
+        summary.update(source=source, versions=files.versions(), threads=threads)  # of this run's cells
         files.write_json(out / "readings.json", summary)
         files.write_text(out / "readings.md", markdown(summary))
     return summary
