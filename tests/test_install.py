@@ -98,6 +98,9 @@ def test_a_plain_install_runs_rollout_and_evolve_from_an_empty_directory(venv, t
     assert (tmp_path / "empty" / "x" / "run.json").is_file()
 
 
+OPTIONAL_IMPORTS = {"mujoco": "mujoco"}  # import name -> the extra that installs it (pip install 'sandbox[mujoco]')
+
+
 def third_party_imports() -> set[str]:
     """Top-level names of every non-standard module the package imports, lazily or not."""
     names = set()
@@ -135,9 +138,12 @@ def test_every_module_the_commands_import_comes_with_a_plain_install(wheel):
         meta = email.message_from_bytes(zf.read("sandbox-0.1.0.dist-info/METADATA"))
     installed = runtime_closure(meta.get_all("Requires-Dist"))
     provider = importlib.metadata.packages_distributions()
-    missing = {name: provider.get(name) for name in third_party_imports()
+    missing = {name: provider.get(name) for name in third_party_imports() - set(OPTIONAL_IMPORTS)
                if not {canonicalize_name(d) for d in provider.get(name, [])} & installed}
     assert "scipy" in installed and missing == {}, f"imported but only in the dev extras or nowhere: {missing}"
+    # an optional engine is its own extra (imported only by the command that needs it; tests/test_transfer.py
+    # checks the one-line error without it), never only a dev dependency
+    assert set(OPTIONAL_IMPORTS.values()) <= set(meta.get_all("Provides-Extra"))
 
 
 def test_the_cuda_filter_drops_only_the_missing_driver_line(capfd):
