@@ -53,6 +53,7 @@ def test_bad_input_exits_non_zero_with_one_line(tmp_path, capsys):
         assert capsys.readouterr().err.count("\n") == 1
 
 
+@pytest.mark.slow
 def test_a_new_method_is_one_class_and_one_registry_line(tmp_path, monkeypatch):
     """The proof that adding a method to `compare` needs nothing else: the README's toy 'mutate only'
     PDE, with a setting of its own."""
@@ -152,6 +153,7 @@ def test_the_local_engine_gives_the_serial_cells(tmp_path, capsys):
     assert cli.main([*base, "--workers", "2", "--out", str(tmp_path / "x")]) == 2  # --workers needs an engine
 
 
+@pytest.mark.slow
 def test_grad_cost_defaults_to_the_measured_constant_and_is_measured_only_when_asked_and_needed(tmp_path, monkeypatch):
     """Same command, same budgets: no --grad-cost means GRAD_COST; 'measure' measures, but not for
     methods that never take a gradient."""

@@ -40,6 +40,7 @@ def test_other_os_errors_are_not_called_a_full_disk(tmp_path, monkeypatch):
         files.write_text(tmp_path / "a.txt", "x")
 
 
+@pytest.mark.slow
 def test_evolve_on_a_full_disk_keeps_its_checkpoint_and_resumes(tmp_path, monkeypatch, capsys, fake_simulator):
     replace, calls = os.replace, []
 

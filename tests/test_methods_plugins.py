@@ -7,6 +7,8 @@ import pathlib
 import subprocess
 import sys
 
+import pytest
+
 NETWORK = {"connectivity": "layered", "init_scale": 1.0, "clock_inputs": "off"}  # every method's network settings
 
 TOY = '''\
@@ -51,6 +53,7 @@ def sandbox(env, *args) -> subprocess.CompletedProcess:
                           timeout=600)
 
 
+@pytest.mark.slow
 def test_an_installed_method_runs_in_evolve_and_compare_with_its_own_option(tmp_path):
     (tmp_path / "site").mkdir()
     env = install_toy(tmp_path / "site")

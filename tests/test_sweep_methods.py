@@ -53,6 +53,7 @@ def test_a_setting_its_method_lacks_or_a_bad_value_is_refused_when_the_grid_is_r
         parse_grid(text)
 
 
+@pytest.mark.slow
 def test_a_sweep_of_pde_and_a_hybrid_writes_a_run_per_cell_with_its_method(tmp_path):
     (tmp_path / "grid.toml").write_text('seeds = 1\n[grid]\nmethod = ["pde", "lamarckian"]\npopulation = [4]\n'
                                         'generations = [2]\nsteps = [20]\n[grid.lamarckian]\n'

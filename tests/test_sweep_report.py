@@ -2,6 +2,7 @@
 
 import numpy as np
 import pandas as pd
+import pytest
 
 from sandbox.studies.sweep import cells, report
 
@@ -18,6 +19,7 @@ def test_the_median_grid_is_the_median_over_seeds_with_gaps_where_no_run_is():
     assert report.populations(df) == [(20, 30), (30, 20)]
 
 
+@pytest.mark.slow
 def test_the_report_writes_figures_tables_and_one_verdict_per_claim(tmp_path):
     df = synthetic_table(paper_like_quality, paper_like_spread)
     df["cell"] = [f"c{k}" for k in range(len(df))]
@@ -40,6 +42,7 @@ def test_an_empty_table_gives_a_report_that_says_so(tmp_path):
                                                                      if c not in cells.METHOD_SETTINGS]
 
 
+@pytest.mark.slow
 def test_the_walker_share_per_setting_is_the_share_of_measured_runs_and_old_cells_are_not_measured(tmp_path):
     """A tiny real sweep: each cell's best member re-simulated for 5000 steps, the report's share per
     setting; a cell written before the measurement (no motion keys) is left out and said so."""

@@ -105,12 +105,15 @@ class Simulator:
         position and distance at that step (`checkpoint_torso`, `checkpoint_distance`): a long
         episode measured at a few steps without recording every step."""
         world_count, steps = check_positive_int("world_count", world_count), check_positive_int("steps", steps)
-        configs = _configs(sim, world_count)
+        # One SimConfig for every world is replicated only after the memory check: a list of 10^9
+        # references alone is 8 GB.
+        given = None if isinstance(sim, SimConfig) else _configs(sim, world_count)
         if world_count > 2 or steps > 2:  # not the tiny simulators that the estimate itself measures
             from sandbox.sim.memory import check_fits, simulator_bytes
 
-            check_fits(simulator_bytes(configs[0], world_count, steps, differentiable, record),
+            check_fits(simulator_bytes(sim if given is None else given[0], world_count, steps, differentiable, record),
                        f"a simulator of {world_count} worlds and {steps} steps")
+        configs = _configs(sim, world_count) if given is None else given
         if steps_per_launch is not None and steps_per_launch < 1:
             raise ValueError(f"steps_per_launch must be at least 1, got {steps_per_launch}")
         self.config = configs[0]
