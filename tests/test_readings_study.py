@@ -35,7 +35,7 @@ def _cell(out, name, seed):
 def test_the_tiny_study_writes_one_row_per_reading_from_its_cells(tiny):
     out, summary = tiny
     rows = summary["choice"]
-    assert [r["reading"] for r in rows] == ["default", CHANGED] and summary["confirm"] == []
+    assert [r["reading"] for r in rows] == ["original", CHANGED] and summary["confirm"] == []
     for row in rows:
         assert row["seeds"] == [0, 1]
         cells = [_cell(out, row["reading"], s) for s in (0, 1)]
@@ -49,18 +49,18 @@ def test_the_tiny_study_writes_one_row_per_reading_from_its_cells(tiny):
         assert row["screen"][1] == readings.TINY.screen_genomes
     assert rows[0]["p_distance"] is None and 0 < rows[1]["p_distance"] <= 1
     table = (out / "readings.md").read_text()
-    assert f"| {CHANGED} | allowed |" in table and "| default | original |" in table
+    assert f"| {CHANGED} | allowed |" in table and "| original | original |" in table
 
 
 @pytest.mark.slow
 def test_a_readings_settings_reach_the_simulation(tiny):
     out, _ = tiny
     for seed in (0, 1):
-        default, changed = _cell(out, "default", seed), _cell(out, CHANGED, seed)
+        original, changed = _cell(out, "original", seed), _cell(out, CHANGED, seed)
         assert changed["config"]["sim"]["motor_torque_scale"] == pytest.approx(1 / 6)
-        assert default["config"]["sim"]["motor_torque_scale"] == 1.0
+        assert original["config"]["sim"]["motor_torque_scale"] == 1.0
         # the same seed draws the same initial population, so only the physics can differ
-        assert [m["distance"] for m in changed["front"]] != [m["distance"] for m in default["front"]]
+        assert [m["distance"] for m in changed["front"]] != [m["distance"] for m in original["front"]]
 
 
 @pytest.mark.slow
@@ -94,15 +94,15 @@ def test_a_removed_cell_is_recomputed_alone_to_the_same_bytes(tiny):
 
 def test_the_registry_names_each_reading_once_with_its_text_and_a_baseline_it_holds():
     names = readings.READING_NAMES
-    assert len(set(names)) == len(names) and names[0] == "default"
-    assert readings.reading("default").sim == () and readings.reading("default").method == ()
+    assert len(set(names)) == len(names) and names[0] == "original"
+    assert readings.reading("original").sim == () and readings.reading("original").method == ()
     for r in readings.READINGS:
         assert r.text in readings.TEXT and r.baseline in names and r.why
     for combination in ("force_tanh", "force_direct", "force_direct_tanh", "direct_tanh", "clock_direct"):
         assert combination in names
     assert readings.reading("init_scale_3").text == "excluded" and readings.reading("clock_direct").text == "beyond"
     # the rates decide nothing before the first generation: a search reading shares its start's screen
-    assert readings.screen_source(readings.reading("search_cr0.5_mr0.2")).name == "default"
+    assert readings.screen_source(readings.reading("search_cr0.5_mr0.2")).name == "original"
     assert readings.screen_source(readings.reading("force_tanh_cr0.5_mr0.2")).name == "force_tanh"
     assert readings.screen_source(readings.reading("init_scale_3")).name == "init_scale_3"
 
@@ -116,7 +116,7 @@ def test_a_reading_whose_setting_the_sandbox_lacks_is_named_before_any_work():
 
 def test_confirmation_runs_seeds_10_to_29_with_the_baselines():
     names, seeds = readings.plan((CHANGED,), None, confirm=True)
-    assert names == ("default", CHANGED) and seeds == range(10, 30)
+    assert names == ("original", CHANGED) and seeds == range(10, 30)
     assert readings.plan(("search_cr0.5_mr0.2",), 3, confirm=False)[1] == range(3)
     with pytest.raises(UsageError, match="unknown reading 'nope'"):
         readings.plan(("nope",), None, confirm=False)

@@ -16,7 +16,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="the study's directory (new, empty, or a readings study to resume and extend)")
     parser.add_argument("--readings", default=None, metavar="NAMES",
-                        help="comma-separated subset (default all; default is always included): "
+                        help="comma-separated subset (default all; original is always included): "
                              f"{', '.join(READING_NAMES)}")
     parser.add_argument("--seeds", type=positive_int, default=None, metavar="N",
                         help="seeds 0..N-1 per reading, N <= 10 (default 10; --tiny 2); with --confirm, seeds 10..9+N "

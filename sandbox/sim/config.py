@@ -18,13 +18,16 @@ from sandbox.sim.morphology import BODY_NAMES, DEFAULT_MJCF, LEG_NAMES
 FRICTION_MODELS = ("cone", "box")  # index = the kernel's Contact.friction_model
 GRAVITY_PRESETS = {"moon": 1.62, "mars": 3.71, "earth": 9.81, "jupiter": 24.79}
 # The readings of the sensors and the network that the paper leaves open (docs/paper-choices.md,
-# "Readings that decide between a push and a gait"); the first choice of each is the original.
+# "Readings that decide between a push and a gait"); the first choice of each is the original one.
+# The defaults are the readings study's choice (force touch, tanh hidden units); ORIGINAL_READINGS
+# is what the sandbox read before it, one setting away.
 TOUCH_READINGS = ("contact", "force")
 HIDDEN_ACTIVATIONS = ("logistic", "tanh")
 ANGLE_ENCODINGS = ("raw", "unit")
 JOINT_ORIENTATIONS = ("paper", "front_back", "left_right", "both")
 READING_CHOICES = {"touch": TOUCH_READINGS, "hidden_activation": HIDDEN_ACTIVATIONS,
                    "angle_encoding": ANGLE_ENCODINGS, "joint_orientation": JOINT_ORIENTATIONS}
+ORIGINAL_READINGS = (("touch", "contact"), ("hidden_activation", "logistic"))
 SENSOR_DELAY_MAX = 10_000  # [control steps] a bound on the delay line, far beyond any episode of interest
 
 # Named groups of bodies for mass scaling; every body and leg name is a part too.
@@ -81,14 +84,15 @@ class SimConfig:
     # A creature is invalid (scores nothing) once its state is non-finite or beyond these.
     max_position: float = 1.0e4  # [m]
     max_speed: float = 1.0e3  # [m/s] or [rad/s]
-    # Readings the paper leaves open; each default is the original reading (docs/paper-choices.md).
+    # Readings the paper leaves open (docs/paper-choices.md). touch and hidden_activation default to
+    # the readings study's choice ("force", "tanh": docs/walking.md); the others to the original reading.
     # Touch sensors: "contact" reads 1 while a corner of the lower limb is below the ground, else 0;
     # "force" reads the foot's normal spring force, contact_stiffness * sum over its 8 corners of
     # max(0, -z) [N] (the damping term left out, so it is not velocity noise), over a quarter of the
     # morphology's weight at 9.81 m/s^2 (its total mass from the MJCF, unscaled, whatever the world's
     # gravity): 1.0 for a foot that carries a quarter of the standing creature. [1]
-    touch: str = "contact"
-    hidden_activation: str = "logistic"  # hidden units: "logistic" (0, 1) or "tanh" (-1, 1); outputs stay logistic
+    touch: str = "force"
+    hidden_activation: str = "tanh"  # hidden units: "logistic" (0, 1) or "tanh" (-1, 1); outputs stay logistic
     # Angle sensors: "raw" [rad], or "unit": 2 (q - lo) / (hi - lo) - 1, so each joint's range is [-1, 1].
     angle_encoding: str = "raw"
     # Legs whose joints turn the other way, each range [lo, hi] becoming [-hi, -lo] (hinge axes kept):

@@ -36,7 +36,7 @@ import numpy as np
 
 from sandbox import files
 from sandbox.errors import UsageError
-from sandbox.sim.config import SimConfig
+from sandbox.sim.config import ORIGINAL_READINGS, SimConfig
 
 TEXT = {  # what the paper's text says of a reading (docs/paper-choices.md, decision rule 1)
     "original": "the sandbox's original reading",
@@ -54,7 +54,7 @@ class Reading:
     text: str  # a key of TEXT
     sim: tuple[tuple[str, object], ...] = ()  # SimConfig fields and their values
     method: tuple[tuple[str, object], ...] = ()  # PDE settings (option keys) and their values
-    baseline: str = "default"  # the reading its paired p is taken against
+    baseline: str = "original"  # the reading its paired p is taken against
 
     def record(self) -> dict:
         return {"sim": [list(c) for c in self.sim], "method": [list(c) for c in self.method],
@@ -65,7 +65,7 @@ SEARCH = (("crossover", 0.5), ("mutation", 0.2))  # the champion's rates, inside
 FORCE, TANH, DIRECT = ("touch", "force"), ("hidden_activation", "tanh"), ("connectivity", "direct")
 CLOCK, CLOCK_INPUTS = ("clock_frequency", 1.0), ("clock_inputs", "on")  # the clock's signal and its weights
 READINGS = (
-    Reading("default", "the original readings: binary touch, logistic hidden units, layered network", "original"),
+    Reading("original", "the original readings: binary touch, logistic hidden units, layered network", "original"),
     Reading("search_cr0.5_mr0.2", "CR 0.5, MR 0.2: another point of the paper's high-quality band", "allowed",
             method=SEARCH),
     Reading("touch_force", "touch reads the foot's normal force over a quarter of the standing weight", "allowed",
@@ -148,7 +148,9 @@ TINY = ReadingsConfig(population=6, generations=2, steps=20, screen_genomes=6)
 
 
 def sim_config(r: Reading) -> SimConfig:
-    return SimConfig().replace(**dict(r.sim))
+    """A reading's world: its changes on top of the original readings (not the current defaults,
+    which are this study's choice), so the study measures the same worlds whatever the defaults."""
+    return SimConfig().replace(**{**dict(ORIGINAL_READINGS), **dict(r.sim)})
 
 
 def evolve_settings(study: ReadingsConfig, r: Reading, seed: int, threads: int, population: int | None = None,
@@ -247,7 +249,7 @@ def plan(names: tuple[str, ...] | None, seeds: int | None, confirm: bool) -> tup
         raise UsageError(f"--seeds must be in [1, {CHOICE_SEEDS}] (seeds 0-{CHOICE_SEEDS - 1} choose), not {seeds}")
     if seeds is not None and seeds < 1:
         raise UsageError(f"--seeds must be at least 1, not {seeds}")
-    needed = list(dict.fromkeys(["default", *(r.baseline for r in chosen), *(r.name for r in chosen)]))
+    needed = list(dict.fromkeys(["original", *(r.baseline for r in chosen), *(r.name for r in chosen)]))
     lacking = {n: missing_settings(reading(n)) for n in needed}
     for n, missing in lacking.items():
         if missing:
