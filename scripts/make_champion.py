@@ -30,6 +30,7 @@ import numpy as np
 
 from sandbox.files import write_json
 from sandbox.options import add_threads_argument
+from sandbox.sim.config import SimConfig
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -38,6 +39,10 @@ def evolve_command(seed: int, args, out: pathlib.Path) -> list[str]:
     return ["sandbox", "evolve", "--population", str(args.population), "--generations", str(args.generations),
             "--crossover", str(args.crossover), "--mutation", str(args.mutation),
             "--steps", str(args.steps), "--seed", str(seed), "--threads", str(args.threads), "--out", str(out)]
+
+
+def _world(sim: dict) -> dict:
+    return {k: v for k, v in sim.items() if k != "mjcf"}  # the morphology's path differs between checkouts
 
 
 def run_seed(seed: int, args, work: pathlib.Path) -> tuple[list[str], dict, pathlib.Path]:
@@ -49,8 +54,9 @@ def run_seed(seed: int, args, work: pathlib.Path) -> tuple[list[str], dict, path
         run = json.loads(run_json.read_text())
         pde = run["config"]["pde"]
         same = (pde["population"], pde["generations"], pde["seed"], pde["crossover"], pde["mutation"],
-                run["config"]["steps"]) == (args.population, args.generations, seed, args.crossover,
-                                            args.mutation, args.steps)
+                run["config"]["steps"], _world(run["config"]["sim"])) == (
+                    args.population, args.generations, seed, args.crossover, args.mutation, args.steps,
+                    _world(SimConfig().to_dict()))  # the defaults' world: a run from older defaults is not reused
         if same:
             return command, run, out
         raise SystemExit(f"{out} holds a run with other settings; choose another --work")

@@ -12,7 +12,9 @@ from sandbox.errors import UsageError
 from sandbox.grad.estimators import EstimatorConfig, estimate
 from sandbox.genome import Genomes, active_mask, flatten
 
-FREE = SimConfig(ground=False)
+# Free flight at the original readings: its 20 steps are smooth there (with tanh hidden units the
+# same small weights drive legs into their limits, and a smoothed estimate's cosine drops to 0.5)
+FREE = SimConfig(ground=False, touch="contact", hidden_activation="logistic")
 
 
 def toy_genome(units: int, seed: int = 0) -> Genomes:

@@ -8,12 +8,15 @@ import torch
 
 from sandbox import cli
 from sandbox.grad import tape
-from sandbox.sim.config import SimConfig
+from sandbox.sim.config import ORIGINAL_READINGS, SimConfig
 from sandbox.grad.finetune import FinetuneConfig, finetune, planned_cost
 from sandbox.genome import Genomes, load_genome, save_genome
 from sandbox.sim.rollout import evaluate_genomes
 from sandbox.grad.torch_bridge import TorchRollout
 
+
+ORIGINAL = SimConfig().replace(**dict(ORIGINAL_READINGS))  # where these genomes' gradients explode
+ORIGINAL_OPTIONS = ["--touch", "contact", "--hidden-activation", "logistic"]
 
 def random_genome(seed=3):
     return Genomes.random(np.random.default_rng(seed), 1)
@@ -76,15 +79,15 @@ def strict_json(text: str):
 
 
 def exploding_genomes():
-    """Random genomes x 0.1 over 200 steps: #0 has a gradient norm of 1e20 (its float32 square
-    overflows), #1 a non-finite gradient (docs/gradients.md)."""
+    """Random genomes x 0.1 over 200 steps at the original readings (ORIGINAL): #0 has a gradient
+    norm of 1e20 (its float32 square overflows), #1 a non-finite gradient (docs/gradients.md)."""
     return tape.small_weights(Genomes.random(np.random.default_rng(0), 6), 0.1)[[1, 4]]
 
 
 def test_a_non_finite_gradient_stops_that_genomes_tuning_and_a_huge_finite_one_still_steps():
     X = exploding_genomes()
     config = FinetuneConfig(iterations=2, horizon=None, steps=200, lr=0.02, clip=1.0, keep_best=False)
-    result = finetune(X, config)
+    result = finetune(X, config, ORIGINAL)
     assert list(result.stopped_at) == [-1, 0]
     assert np.array_equal(result.genomes.w_ih[1], X.w_ih[1]) and np.array_equal(result.genomes.w_ho[1], X.w_ho[1])
     assert np.isnan(result.grad_norms[:, 1]).all() and result.summary()["stopped_at"] == [None, 0]
@@ -109,10 +112,10 @@ def test_finetune_takes_an_estimator_setting():
 def test_commands_print_strict_json_with_null_for_non_finite_values(tmp_path, capsys):
     path = tmp_path / "g.npz"
     save_genome(path, exploding_genomes(), index=1)
-    assert cli.main(["grad", "--genome", str(path), "--steps", "200", "--json"]) == 0
+    assert cli.main(["grad", "--genome", str(path), "--steps", "200", *ORIGINAL_OPTIONS, "--json"]) == 0
     report = strict_json(capsys.readouterr().out)
     assert report["finite"] is False and report["grad_norm"] is None and "null" in report["null_means"]
     assert cli.main(["finetune", "--genome", str(path), "--iterations", "2", "--horizon", "0", "--steps", "200",
-                     "--out", str(tmp_path / "t.npz"), "--json"]) == 0
+                     *ORIGINAL_OPTIONS, "--out", str(tmp_path / "t.npz"), "--json"]) == 0
     report = strict_json(capsys.readouterr().out)
     assert report["non_finite_gradient"] is True and report["stopped_at"] == 0 and report["grad_norms"] == [None, None]

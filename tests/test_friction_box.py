@@ -128,7 +128,10 @@ def test_box_gradients_agree_with_central_differences_on_smoothed_contact(mu):
     """The box's clamps keep the tape finite and, with softened contact, it agrees with central
     differences as well as the cone does (a cone at the same settings: relative error 0.11-0.14)."""
     genome = tape.small_weights(Genomes.random(np.random.default_rng(1), 1, 15), 0.1)
-    cfg = SimConfig(friction_model="box", friction=mu, contact_smoothing=0.01)
+    # binary touch: force touch feeds 1 mm of depth back as about 0.4 of a touch input, a loop whose
+    # central differences are noise at any eps (docs/gradients.md); this test is the friction's
+    cfg = SimConfig(friction_model="box", friction=mu, contact_smoothing=0.01, touch="contact",
+                    hidden_activation="logistic")
     check = tape.check_grad(genome, steps=30, sim=cfg, entries=8)
     assert np.isfinite(check["relative_error"]) and check["relative_error"] < 0.2 and check["cosine"] > 0.99
 

@@ -7,7 +7,7 @@ import pytest
 
 from sandbox.errors import UsageError
 from sandbox.genome import Genomes, load_genome
-from sandbox.sim.config import SimConfig
+from sandbox.sim.config import ORIGINAL_READINGS, SimConfig
 from sandbox.sim.motion import STILL_MOVING_M, measure_motion
 from sandbox.sim.objectives import Objective
 from sandbox.sim.rollout import evaluate_genomes
@@ -16,15 +16,17 @@ from sandbox.sim.simulator import Controller, Simulator
 CHAMPION = "assets/champion.npz"
 
 
-def test_the_champion_still_moves_and_random_genomes_do_not():
-    """The shipped champion walks through steps 4000-5000; none of a random batch does (they lunge and stop)."""
-    genomes = Genomes.concatenate([load_genome(CHAMPION), Genomes.random(np.random.default_rng(0), 12)])
-    motion = measure_motion(genomes, threads=2)
-    assert motion.still_moving[0] and motion.last_fifth[0] > 10.0
-    assert motion.distance_5000[0] > 50.0
-    assert not motion.still_moving[1:].any()
-    assert (motion.last_fifth[1:] < STILL_MOVING_M).all()
-    assert (motion.distance_500[1:] > 0).all()  # they did move at first: a push, not nothing
+def test_the_champion_still_moves_and_random_genomes_at_the_original_readings_do_not():
+    """The shipped champion walks through steps 4000-5000; none of a random batch at the original
+    readings does (they lunge and stop: 0 of 300 in docs/walking.md's screen)."""
+    champion = measure_motion(load_genome(CHAMPION), threads=2)
+    assert champion.still_moving[0] and champion.last_fifth[0] > 10 * STILL_MOVING_M
+    assert champion.distance_5000[0] > 3 * champion.distance_500[0]  # it walks on, not only at first
+    original = SimConfig().replace(**dict(ORIGINAL_READINGS))
+    motion = measure_motion(Genomes.random(np.random.default_rng(0), 12), sim=original, threads=2)
+    assert not motion.still_moving.any()
+    assert (motion.last_fifth < STILL_MOVING_M).all()
+    assert (motion.distance_500 > 0).all()  # they did move at first: a push, not nothing
 
 
 def test_the_500_step_distance_is_the_papers_fitness_bit_for_bit():

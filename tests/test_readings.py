@@ -14,7 +14,7 @@ from sandbox.errors import UsageError
 from sandbox.evolution import pde
 from sandbox.genome import OUTPUT_COUNT, SENSOR_COUNT, Genomes, Scores, load_genome, save_genome
 from sandbox.grad import tape
-from sandbox.sim.config import SimConfig
+from sandbox.sim.config import ORIGINAL_READINGS, SimConfig
 from sandbox.sim.rollout import evaluate_genomes
 from sandbox.sim.simulator import Controller, Simulator
 
@@ -47,18 +47,21 @@ def run(sim: SimConfig, genomes: Genomes, steps: int, joint_q=None):
     return simulator.records(), np.array(simulator.model.motor_v_max, dtype=np.float64)
 
 
-def test_defaults_are_the_original_readings():
+def test_defaults_are_the_chosen_readings_and_the_original_ones_one_setting_away():
     sim = SimConfig()
     assert (sim.touch, sim.hidden_activation, sim.angle_encoding, sim.joint_orientation, sim.sensor_delay,
-            sim.clock_frequency) == ("contact", "logistic", "raw", "paper", 0, 0.0)
+            sim.clock_frequency) == ("force", "tanh", "raw", "paper", 0, 0.0)
+    original = sim.replace(**dict(ORIGINAL_READINGS))
+    assert (original.touch, original.hidden_activation) == ("contact", "logistic")
     assert Genomes.random(np.random.default_rng(0), 3).extras() == {}
 
 
 @pytest.mark.parametrize("reading", READINGS, ids=lambda r: "-".join(f"{k}={v}" for k, v in r.items()))
 def test_each_reading_changes_the_distance_of_random_genomes(reading):
     genomes = Genomes.random(np.random.default_rng(3), 4)
-    base = evaluate_genomes(genomes, steps=STEPS).distance
-    switched = evaluate_genomes(genomes, steps=STEPS, sim=SimConfig().replace(**reading)).distance
+    original = SimConfig().replace(**dict(ORIGINAL_READINGS))  # each reading is a change from the original
+    base = evaluate_genomes(genomes, steps=STEPS, sim=original).distance
+    switched = evaluate_genomes(genomes, steps=STEPS, sim=original.replace(**reading)).distance
     assert not np.array_equal(base, switched)
 
 

@@ -114,9 +114,12 @@ def test_tape_gradient_wrt_network_weights_matches_finite_differences():
     entries = [(0, 15, 0), (0, 15, 4), (0, 2, 0), (0, 7, 4)]
     for component in (0, 4):  # FL_hip and BL_hip angles
         pairs = tape_and_fd(sim, make, genome.w_ho, entries, eps=1e-2, observe=("joint_q", component))
+        # 1 % of each difference, or of 1 % of the largest one: an entry that barely couples to
+        # this joint (another leg's weight through the pinned torso) is at float32's noise floor
+        floor = 1e-2 * max(abs(fd) for fd, _, _ in pairs)
         for fd, device, index in pairs:
             tape = device.w_ho.grad.numpy()[index]
-            assert abs(tape - fd) <= 1e-2 * max(abs(fd), 1e-4), (component, index, tape, fd)
+            assert abs(tape - fd) <= 1e-2 * max(abs(fd), floor, 1e-4), (component, index, tape, fd)
         assert max(abs(fd) for fd, _, _ in pairs) > 1e-3  # not a vacuous zero gradient
 
 

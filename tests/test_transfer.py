@@ -1,9 +1,10 @@
 """The second engine: controllers re-simulated in MuJoCo (`sandbox.sim.mujoco_engine`, `sandbox transfer`).
 
 Measured first (MuJoCo 4.0.1, the shipped MJCF, the default world): the shipped champion walks
-5.8278 m in 500 steps in MuJoCo against 5.7696 m in the sandbox (ratio 1.010), along the same
-heading (-x); over 5000 steps it walks 32.43 m in MuJoCo against 62.98 m (ratio 0.515): it keeps
-walking, upright (torso at 2.18 m), at about half the sandbox's pace after the first 500 steps.
+5.481 m in 500 steps in MuJoCo against 8.121 m in the sandbox (ratio 0.675), along the same
+heading (-x, the headings' cosine 0.9995); over 5000 steps it walks 11.89 m in MuJoCo against
+42.52 m (ratio 0.280), still moving (1.34 m over the last 1000 steps against the sandbox's 9.33 m)
+with its torso lower (at least 1.00 m over the last 1000 steps against 1.47 m; standing: 2.5 m).
 docs/physics.md, "A second engine: MuJoCo".
 """
 
@@ -18,13 +19,14 @@ from sandbox.errors import UsageError
 from sandbox.genome import load_genome
 from sandbox.sim import mujoco_engine
 from sandbox.sim.config import SimConfig
+from sandbox.sim.motion import STILL_MOVING_M
 from sandbox.sim.rollout import rollout
 
 CHAMPION = pathlib.Path(__file__).resolve().parents[1] / "assets" / "champion.npz"
 # The champion's 500-step MuJoCo distance must be at least this share of the sandbox's: measured
-# 1.010; 0.8 leaves room for another platform's rounding (the gait is chaotic over hundreds of
+# 0.675; 0.5 leaves room for another platform's rounding (the gait is chaotic over hundreds of
 # steps) but fails a controller that merely shuffles or walks off in another engine's way.
-CHAMPION_SHARE_500 = 0.8
+CHAMPION_SHARE_500 = 0.5
 
 
 def test_the_champion_walks_in_mujoco_most_of_its_sandbox_distance_in_500_steps():
@@ -39,24 +41,29 @@ def test_the_champion_walks_in_mujoco_most_of_its_sandbox_distance_in_500_steps(
 
 @pytest.mark.slow
 def test_the_champion_keeps_walking_in_mujoco_over_5000_steps_at_a_slower_pace():
-    """Measured 32.43 m in MuJoCo against 62.98 m in the sandbox (0.515): it walks on, upright, at
-    about half the pace; 0.4 is the share asserted (the measurement less the 500-step margin)."""
+    """Measured 11.89 m in MuJoCo against 42.52 m in the sandbox (0.280): it walks on at about a
+    quarter of the pace; 0.2 is the share asserted (the measurement less the 500-step margin)."""
     genome = load_genome(CHAMPION)
     mujoco = mujoco_engine.rollout(genome, 5000)
     sandbox = rollout(genome, 5000, record=False)
-    assert mujoco.valid and mujoco.distance >= 0.4 * sandbox.distance, (mujoco.distance, sandbox.distance)
-    assert np.nanmin(mujoco.torso_path[-1000:, 2]) > 1.8  # still on its legs (standing: 2.5 m)
+    assert mujoco.valid and mujoco.distance >= 0.2 * sandbox.distance, (mujoco.distance, sandbox.distance)
+    path = mujoco.torso_path
+    assert np.linalg.norm(path[-1, :2] - path[-1001, :2]) > STILL_MOVING_M  # it has not stopped
+    assert np.nanmin(path[-1000:, 2]) > 0.8  # on its legs (standing: 2.5 m; the torso lying: 0.5 m)
 
 
-def test_the_network_gives_the_sandboxs_motor_targets_from_the_same_readings():
+@pytest.mark.parametrize("activation", ["tanh", "logistic"])
+def test_the_network_gives_the_sandboxs_motor_targets_from_the_same_readings(activation):
     """The NumPy float64 network against the simulator's float32 one, fed the sandbox's recorded
-    readings of the first control steps."""
+    readings of the first control steps (binary touch, which the record holds, so the recorded
+    touch is the sensor the network read)."""
     genome = load_genome(CHAMPION)
-    sandbox = rollout(genome, 3, record=True)
-    world = mujoco_engine.build_world(SimConfig())
+    sim = SimConfig(touch="contact", hidden_activation=activation)
+    sandbox = rollout(genome, 3, sim=sim, record=True)
+    world = mujoco_engine.build_world(sim)
     for t in range(3):
         s = np.concatenate([sandbox.trajectory.joint_angle[t], sandbox.trajectory.touch[t]])
-        u = mujoco_engine.network(genome, SimConfig(), world.v_max, s, t / 60)
+        u = mujoco_engine.network(genome, sim, world.v_max, s, t / 60)
         np.testing.assert_allclose(u, sandbox.motor_u[t], rtol=0, atol=1e-4)
 
 
