@@ -7,8 +7,11 @@ it to assets/champion.npz and record how it was made in assets/champion.json.
 
 Selection: each distinct front genome is re-simulated alone for --watch-steps (5000) steps; a
 member is "still moving" when its torso travels more than --moving-min (1 m) horizontally over
-the last --moving-window (1000) steps. The farthest still-moving member at --watch-steps wins
-(the smaller network on a tie); if none is still moving, the farthest at --watch-steps wins.
+the last --moving-window (1000) steps. A gait must not be an artefact of the integration step, so
+each still-moving member is watched again with the physics step halved (twice the substeps) and
+is "step-converged" when it still moves there too. The farthest step-converged member at
+--watch-steps wins (the smaller network on a tie); if there is none, the farthest still-moving
+one; if none is still moving, the farthest at --watch-steps.
 
 Run it again whenever the simulator changes (tests/test_champion.py then fails: the recorded
 distance no longer re-simulates). A run directory already in --work made with the same settings is
@@ -69,16 +72,22 @@ def run_seed(seed: int, args, work: pathlib.Path) -> tuple[list[str], dict, path
     return command, evolve(config, out_dir=out).run, out
 
 
-def watch(genome_path: pathlib.Path, args) -> dict:
+def watch(genome_path: pathlib.Path, args, sim: SimConfig | None = None) -> dict:
     """Re-simulate one genome alone for --watch-steps: distances at 500 and at the end, and how far
     the torso moved over the last --moving-window steps."""
     from sandbox.genome import load_genome
     from sandbox.sim.rollout import rollout
 
-    torso = rollout(load_genome(genome_path), steps=args.watch_steps).trajectory.torso_pos[:, :2]
+    torso = rollout(load_genome(genome_path), steps=args.watch_steps, sim=sim).trajectory.torso_pos[:, :2]
     return {"distance_500": float(np.linalg.norm(torso[500] - torso[0])),
             "distance_watch": float(np.linalg.norm(torso[-1] - torso[0])),
             "moved_last_window": float(np.linalg.norm(torso[-1] - torso[-1 - args.moving_window]))}
+
+
+def watch_half_step(genome_path: pathlib.Path, args) -> float:
+    """[m] torso travel over the last --moving-window steps with the physics step halved."""
+    half = SimConfig().replace(substeps=2 * SimConfig().substeps)
+    return watch(genome_path, args, half)["moved_last_window"]
 
 
 def watch_front(run: dict, out: pathlib.Path, args) -> list[dict]:
@@ -89,13 +98,17 @@ def watch_front(run: dict, out: pathlib.Path, args) -> list[dict]:
         key = (out / entry["genome"]).read_bytes()
         if key not in seen:
             seen[key] = watch(out / entry["genome"], args)
-        members.append({**entry, **seen[key], "still_moving": seen[key]["moved_last_window"] > args.moving_min})
+            moving = seen[key]["moved_last_window"] > args.moving_min
+            seen[key]["still_moving"] = moving
+            seen[key]["moved_last_window_half_step"] = watch_half_step(out / entry["genome"], args) if moving else None
+            seen[key]["step_converged"] = moving and seen[key]["moved_last_window_half_step"] > args.moving_min
+        members.append({**entry, **seen[key]})
     return members
 
 
 def selection_key(member: dict) -> tuple:
-    """Still moving first, then the farthest at --watch-steps, then the smaller network."""
-    return (member["still_moving"], member["distance_watch"], -member["hidden_units"])
+    """Step-converged first, then still moving, then the farthest at --watch-steps, then the smaller network."""
+    return (member["step_converged"], member["still_moving"], member["distance_watch"], -member["hidden_units"])
 
 
 def recheck(genome: pathlib.Path, steps: int) -> dict:
@@ -137,7 +150,8 @@ def main() -> int:
         member = max(watch_front(run, out, args), key=selection_key)
         tried.append({"seed": seed, "command": " ".join(command), "run": run, "out": out, "member": member})
         print(f"seed {seed}: pick {member['distance_watch']:.3f} m at {args.watch_steps} steps "
-              f"({member['moved_last_window']:.3f} m in the last {args.moving_window}), "
+              f"({member['moved_last_window']:.3f} m in the last {args.moving_window}, "
+              f"step-converged: {member['step_converged']}), "
               f"{member['hidden_units']} hidden units")
     best = max(tried, key=lambda t: selection_key(t["member"]))
     member = best["member"]
@@ -151,7 +165,8 @@ def main() -> int:
         "member": f"RUN_DIR/{member['genome']} (run.json front id {member['id']})",
         "selection": (f"every final-front member of every seed watched alone for {args.watch_steps} steps; the "
                       f"farthest at {args.watch_steps} among those moving > {args.moving_min} m over the last "
-                      f"{args.moving_window} steps (else the farthest), the smaller network on a tie"),
+                      f"{args.moving_window} steps both at the default physics step and at half of it (else "
+                      f"among those moving at the default step, else all), the smaller network on a tie"),
         "seed": best["seed"],
         "evolve_config": best["run"]["config"],
         "hidden_units": member["hidden_units"],
@@ -165,10 +180,13 @@ def main() -> int:
         "moved_last_window": member["moved_last_window"],  # [m] torso travel over the watch's last steps
         "moving_window": args.moving_window,
         "still_moving": member["still_moving"],
+        "moved_last_window_half_step": member["moved_last_window_half_step"],  # [m] with twice the substeps
+        "step_converged": member["step_converged"],
         "recheck_command": f"sandbox rollout --genome assets/champion.npz --steps {args.steps} --json",
         "front": [{"hidden_units": e["hidden_units"], "distance": e["distance"]} for e in best["run"]["front"]],
         "seeds_tried": {str(t["seed"]): {k: t["member"][k] for k in (
-            "hidden_units", "distance", "distance_500", "distance_watch", "moved_last_window", "still_moving")}
+            "hidden_units", "distance", "distance_500", "distance_watch", "moved_last_window", "still_moving",
+            "moved_last_window_half_step", "step_converged")}
             for t in tried},
         # The work directory does not change the result; named WORK_DIR (as the run is RUN_DIR) so that
         # the record holds no directory of the machine it was made on.
