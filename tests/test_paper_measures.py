@@ -126,3 +126,14 @@ def test_the_typical_run_is_the_lower_median_and_the_smaller_seed_on_a_tie(best,
     from sandbox.studies.paper.stages import typical_seed
 
     assert typical_seed(_runs(best)) == typical
+
+
+@pytest.mark.parametrize("best,moving,typical", [
+    ({0: 3.0, 1: 1.0, 2: 4.0, 3: 2.0, 4: 5.0}, {0: True, 1: False, 2: True, 3: False, 4: True}, 2),  # walkers 3, 4, 5 m
+    ({0: 3.0, 1: 1.0, 2: 4.0, 3: 2.0}, {0: False, 1: True, 2: True, 3: False}, 1),  # lower middle of 1 and 4 m
+    ({0: 3.0, 1: 1.0, 2: 4.0}, {0: False, 1: False, 2: False}, 0),  # no walker: the median of all
+])
+def test_the_typical_walker_is_the_median_among_the_runs_whose_best_member_still_moves(best, moving, typical):
+    from sandbox.studies.paper.stages import typical_seed
+
+    assert typical_seed(_runs(best), "walker", moving) == typical

@@ -25,7 +25,7 @@ __all__ = ["PaperConfig", "QUICK", "run_paper"]
 def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int = 1, progress: bool = True,
               command: str = "") -> dict:
     """Run every stage not yet in DIR, then write DIR/REPORT.md; return paper.json's content."""
-    from sandbox.files import source_state, study_directory, write_json
+    from sandbox.files import read_json, source_state, study_directory, write_json
     from sandbox.studies.paper import stages
     from sandbox.studies.paper.report import write_paper_report
 
@@ -39,8 +39,8 @@ def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int
         write_json(out_dir / "config.json", config.to_dict())
         df, sweep_source = stages.sweep_table(config, out_dir, engine, sweep_dir, progress)
         runs = stages.seed_runs(config, out_dir, engine, progress)
-        stages.typical_stage(config, out_dir, runs, threads)
-        typical = stages.typical_seed(runs)
+        typical = read_json(stages.typical_stage(config, out_dir, runs, threads) / "typical.json", "typical-run file",
+                            {"seed": int})["seed"]
         best = max(runs[typical]["front"], key=lambda m: m["distance"])
         stages.champion_stage(config, out_dir, threads)
         stages.robustness_stage("typical", stages.run_dir(out_dir, typical) / best["genome"], config, out_dir, threads)

@@ -44,6 +44,10 @@ class PaperConfig:
     long_steps: int = 5000  # [control steps] of every analysis (paths, correlations, robustness)
     sweep_grid: str = PAPER_TOML  # TOML of the parameter study, unless an existing sweep is given
     champion: str = CHAMPION  # the shipped champion's genome, analysed beside the typical run
+    # Which run is "typical" (stages.TYPICAL_RULES): "walker", the median run among those whose best
+    # member still walks at step 5000 (the paper analyses a walking controller: its Figure 4 paths
+    # are sustained), or "median", the median of all runs whatever they do.
+    typical: str = "walker"
 
     def champion_path(self) -> pathlib.Path:
         """The champion's genome file (see CHAMPION)."""

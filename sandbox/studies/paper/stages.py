@@ -106,11 +106,35 @@ def run_dir(out_dir: pathlib.Path, seed: int) -> pathlib.Path:
     return out_dir / "seeds" / "runs" / f"seed={seed}"
 
 
-def typical_seed(runs: dict[int, dict]) -> int:
-    """The rule: the seed whose best distance is the median of the seeds' (the lower middle one for
-    an even count, so that it is a run that happened), the smaller seed on a tie."""
-    ranked = sorted(runs, key=lambda s: (runs[s]["history"][-1]["best_distance"], s))
+TYPICAL_RULES = {
+    "walker": "among the seeds whose best member still moves over steps 4000-5000 of a 5000-step re-simulation "
+              "(sandbox.sim.motion; all seeds if none does), the one whose best distance at the runs' episode "
+              "length is the median (the lower middle one for an even count), the smaller seed on a tie",
+    "median": "the seed whose best distance at the runs' episode length is the median over the seeds (the lower "
+              "middle one for an even count), the smaller seed on a tie",
+}
+
+
+def typical_seed(runs: dict[int, dict], rule: str = "median", still_moving: dict[int, bool] | None = None) -> int:
+    """The seed `TYPICAL_RULES[rule]` names: the lower median so that it is a run that happened.
+    "walker" needs `still_moving` (seed -> whether its best member still moves)."""
+    pool = list(runs)
+    if rule == "walker":
+        pool = [s for s in runs if still_moving[s]] or pool
+    ranked = sorted(pool, key=lambda s: (runs[s]["history"][-1]["best_distance"], s))
     return ranked[(len(ranked) - 1) // 2]
+
+
+def best_members_motion(out_dir: pathlib.Path, runs: dict[int, dict], threads: int) -> dict[int, dict]:
+    """Every seed's farthest front member re-simulated for 5000 steps (one batch): is it still moving?"""
+    from sandbox.genome import Genomes, load_genome
+    from sandbox.sim.motion import measure_motion
+
+    seeds = sorted(runs)
+    best = {s: max(runs[s]["front"], key=lambda m: m["distance"]) for s in seeds}
+    motion = measure_motion(Genomes.concatenate([load_genome(run_dir(out_dir, s) / best[s]["genome"]) for s in seeds]),
+                            threads=threads)
+    return {s: {"id": best[s]["id"], **motion.member(k)} for k, s in enumerate(seeds)}
 
 
 def one_per_size(front: list[dict]) -> list[dict]:
@@ -153,7 +177,8 @@ def typical_stage(config, out_dir: pathlib.Path, runs: dict[int, dict], threads:
     if stage.is_dir():
         return stage
     start = time.perf_counter()
-    seed = typical_seed(runs)
+    best_motion = best_members_motion(out_dir, runs, threads) if config.typical == "walker" else None
+    seed = typical_seed(runs, config.typical, best_motion and {s: m["still_moving"] for s, m in best_motion.items()})
     members = one_per_size(runs[seed]["front"])
     genomes = Genomes.concatenate([load_genome(run_dir(out_dir, seed) / m["genome"]) for m in members])
     records = simulate(genomes, config.long_steps, threads)
@@ -161,9 +186,8 @@ def typical_stage(config, out_dir: pathlib.Path, runs: dict[int, dict], threads:
     with atomic_dir(stage) as tmp:
         _save_records(tmp / "records.npz", records)
         write_json(tmp / "typical.json", {
-            "rule": "the seed whose best distance at the runs' episode length is the median over the seeds (the "
-                    "lower middle one for an even count), the smaller seed on a tie",
-            "seed": seed, "run": relative(run_dir(out_dir, seed), out_dir),
+            "rule": TYPICAL_RULES[config.typical], "typical": config.typical, "seed": seed,
+            **({"best_motion": {str(s): m for s, m in best_motion.items()}} if best_motion else {}), "run": relative(run_dir(out_dir, seed), out_dir),
             "best_distances": {str(s): runs[s]["history"][-1]["best_distance"] for s in sorted(runs)},
             "members": [{**m, f"distance_{config.long_steps}": float(d), "valid": bool(v)}
                         for m, d, v in zip(members, records["distance"], records["valid"])],
