@@ -44,5 +44,6 @@ def add_objective_argument(parser) -> None:
                         help="what a rollout scores: distance (default: the paper's), last_window[:L] (displacement "
                              "over the last L steps, default 100), weighted_windows[:K] (K windows, later ones weighted "
                              "more, default 5), min_windows[:K] (K times the smallest of K windows' displacements), "
-                             "long_episode[:S] (distance over S steps, default 2500; costs S creature-steps); formulas "
-                             "in docs/evolution.md")
+                             "long_episode[:S] (distance over S steps, default 2500; costs S creature-steps), "
+                             "transfer_min (also transfer-min: the smaller of the sandbox's and MuJoCo's distances; "
+                             "needs sandbox[mujoco]); formulas in docs/evolution.md")

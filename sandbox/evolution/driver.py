@@ -56,6 +56,12 @@ class Evaluator:
             raise ValueError(f"the evaluator must return distance and valid of shape ({len(X)},)")
         return scores
 
+    def cost(self, count: int) -> Cost:
+        """What evaluating `count` genomes spends: `steps` sandbox creature-steps each, and an
+        objective's MuJoCo ones (transfer_min) apart."""
+        mujoco = 0 if self.objective is None else self.objective.mujoco_steps(self.steps)
+        return Cost(forward_steps=count * self.steps, mujoco_steps=count * mujoco)
+
 
 def evaluator_for(steps: int, sim=None, threads: int = 1, objective=None) -> Evaluator:
     """The simulator's evaluator of `objective` (None or distance: the paper's) on `steps`-step episodes."""
@@ -63,7 +69,7 @@ def evaluator_for(steps: int, sim=None, threads: int = 1, objective=None) -> Eva
         return Evaluator(steps=steps, sim=sim, threads=threads)
     if objective.is_distance:  # long_episode: the distance of a longer episode, costed as such
         return Evaluator(steps=objective.episode_steps(steps), sim=sim, threads=threads)
-    return Evaluator(steps=steps, sim=sim, threads=threads, objective=objective.check(steps))
+    return Evaluator(steps=steps, sim=sim, threads=threads, objective=objective.check(steps, sim))
 
 
 @dataclasses.dataclass
@@ -96,7 +102,7 @@ def run(method: Method, evaluator: Evaluator, termination: Termination, seed: in
         X = method.ask(state.rng, state.method_state)
         scores = evaluator(X)
         state.method_state, spent = method.tell(state.rng, state.method_state, X, scores, evaluator)
-        state.spent = state.spent + Cost(forward_steps=len(X) * evaluator.steps) + spent
+        state.spent = state.spent + evaluator.cost(len(X)) + spent
         state.evaluations += len(X)
         state.wall_seconds = time.perf_counter() - start
         state.history.append(history_entry(method, state))

@@ -89,7 +89,7 @@ class EvolveConfig:
     def __post_init__(self):
         from sandbox.sim.objectives import Objective
 
-        Objective.parse(self.objective).check(self.steps)
+        Objective.parse(self.objective).check(self.steps, self.sim)
         if self.motion not in MOTION:
             raise UsageError(f"motion must be one of {', '.join(MOTION)}, not {self.motion!r}")
         if self.steps < 1:
@@ -245,6 +245,7 @@ def _evolve(config, method, evaluator, run_config, progress, partial, resume, mo
         "front": _with_motion(_front(method, state, population), population, motion, config),
         "history": [_run_history(h) for h in final.history],
         "evaluations": final.evaluations,
+        **final.spent.engine_record(),  # transfer_min's creature-steps per engine; nothing otherwise
         "wall_seconds": final.wall_seconds,
         "versions": files.versions(),
     }

@@ -35,6 +35,7 @@ from sandbox.genome import Genomes
 from sandbox.sim.config import MASS_GROUPS, SimConfig
 from sandbox.sim.control import SINE_FREQUENCY, SINE_KNEE_LEAD
 from sandbox.sim.morphology import BASE_DIR, BODY_NAMES, LEG_NAMES
+from sandbox.sim.trajectory import Trajectory
 
 STANDARD_GRAVITY = 9.81  # [m/s^2] the force touch's scale, as the sandbox's (model.touch_scale)
 # The settings this path reproduces; every other SimConfig field must keep its default.
@@ -174,6 +175,8 @@ class MujocoRollout:
     distance: float  # [m] horizontal torso distance from its start; 0 if invalid
     valid: bool  # False once the state is non-finite or beyond the world's max_position / max_speed
     torso_path: np.ndarray  # [m] (T+1, 3) the torso centre at the start of each control step, and at the end
+    # the sandbox's recording (`sandbox.sim.trajectory`), up to the last valid sample; None unless asked for
+    trajectory: Trajectory | None = None
 
 
 def sine_gait(v_max: np.ndarray, time: float) -> np.ndarray:
@@ -183,15 +186,17 @@ def sine_gait(v_max: np.ndarray, time: float) -> np.ndarray:
     return v_max * u
 
 
-def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = None) -> MujocoRollout:
+def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = None, world: MujocoWorld | None = None,
+            record: bool = False) -> MujocoRollout:
     """Simulate genome 0 of `genome` (None or "zero": hold zero targets; "sine": the built-in trot)
-    for `steps` control steps in MuJoCo."""
+    for `steps` control steps in MuJoCo; in `world` if given (it is only read, so threads may share
+    one), else one built for `sim`. `record` keeps every sample as a `Trajectory`."""
     import mujoco
 
-    sim = sim or SimConfig()
+    sim = world.sim if world is not None else (sim or SimConfig())
     if isinstance(genome, Genomes) and sim.clock_frequency > 0 and genome.w_ch is None:
         raise UsageError("clock_frequency > 0 needs genomes with clock weights (a method's --clock-inputs on)")
-    world = build_world(sim)
+    world = world or build_world(sim)
     model = world.model
     data = mujoco.MjData(model)
     data.qpos[2] += sim.drop_height
@@ -200,10 +205,13 @@ def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = No
     torso = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "torso")
     actuators = world.actuators
     path = np.zeros((steps + 1, 3))
+    recorder = _Recorder(world, steps) if record else None
     history = []
     valid = True
     for t in range(steps):
         path[t] = data.xpos[torso]
+        if recorder is not None:
+            recorder.sample(t, data)
         s = read_sensors(world, data)
         history.append(s)
         s = history[max(t - sim.sensor_delay, 0)]
@@ -220,5 +228,55 @@ def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = No
             break
     else:
         path[steps] = data.xpos[torso]
+        if recorder is not None:
+            recorder.sample(steps, data)
     distance = float(np.hypot(*(path[steps, :2] - path[0, :2]))) if valid else 0.0
-    return MujocoRollout(distance, valid, path)
+    return MujocoRollout(distance, valid, path, recorder.trajectory(sim.control_dt) if recorder is not None else None)
+
+
+def rollouts(genomes: Genomes, steps: int, sim: SimConfig, threads: int = 1, record: bool = False) -> list[MujocoRollout]:
+    """Every genome's `rollout`, `threads` at a time in one shared world. mj_step releases the GIL
+    (the network and the sensors, in Python, do not), so threads overlap the physics; each genome's
+    result does not depend on `threads`."""
+    import concurrent.futures
+
+    world = build_world(sim)
+    if threads == 1 or len(genomes) < 2:
+        return [rollout(genomes[i], steps, world=world, record=record) for i in range(len(genomes))]
+    with concurrent.futures.ThreadPoolExecutor(threads) as pool:
+        return list(pool.map(lambda i: rollout(genomes[i], steps, world=world, record=record), range(len(genomes))))
+
+
+class _Recorder:
+    """The sandbox's trajectory arrays, filled one sample at a time: box centres (the geoms'
+    positions; every box geom sits unrotated in its body), the bodies' orientations, the joint
+    angles and the feet's contacts (as the "contact" reading: 1 while penetrating the ground)."""
+
+    def __init__(self, world: MujocoWorld, steps: int):
+        import mujoco
+
+        model = world.model
+        self.world = world
+        self.geoms = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, b) for b in BODY_NAMES])
+        self.bodies = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in BODY_NAMES])
+        self.body_pos = np.zeros((steps + 1, len(BODY_NAMES), 3))
+        self.body_quat = np.zeros((steps + 1, len(BODY_NAMES), 4))
+        self.joint_angle = np.zeros((steps + 1, 8))
+        self.touch = np.zeros((steps + 1, 4))
+        self.samples = 0
+
+    def sample(self, t: int, data) -> None:
+        self.body_pos[t] = data.geom_xpos[self.geoms]
+        self.body_quat[t] = data.xquat[self.bodies][:, [1, 2, 3, 0]]  # MuJoCo's (w, x, y, z) to (x, y, z, w)
+        self.joint_angle[t] = data.qpos[self.world.joint_qpos]
+        for i in range(data.ncon):
+            contact = data.contact[i]
+            if self.world.ground_geom in (contact.geom1, contact.geom2) and contact.dist < 0:
+                self.touch[t, np.isin(self.world.lower_geoms, (contact.geom1, contact.geom2))] = 1.0
+        self.samples = t + 1
+
+    def trajectory(self, control_dt: float) -> Trajectory:
+        n = self.samples
+        return Trajectory(t=np.arange(n) * control_dt, torso_pos=self.body_pos[:n, 0].copy(),
+                          body_pos=self.body_pos[:n], body_quat=self.body_quat[:n],
+                          joint_angle=self.joint_angle[:n], touch=self.touch[:n])

@@ -22,7 +22,12 @@ min_windows:K      K * min_k d_k (default K = 5): zero for anything that stops i
                    straight constant-speed walk scores its distance.
 long_episode:S     |p(S) - p(0)| over an episode of S steps instead of T (default 2500): every
                    evaluation costs S creature-steps, and budgets count them (`episode_steps`).
-Window boundaries are k*T//K (integer steps); K must not exceed T.
+transfer_min       min(|p(T) - p(0)| in the sandbox, the same in MuJoCo), beyond the paper (after Koos,
+                   Mouret & Doncieux 2013, `sandbox.sim.transfer_min`): the only objective that
+                   simulates a second engine, at T MuJoCo creature-steps per evaluation besides the
+                   sandbox's T; needs the `mujoco` extra. Also spelt transfer-min.
+Window boundaries are k*T//K (integer steps); K must not exceed T. A name may be spelt with
+hyphens for underscores (min-windows:5); the spec recorded is the underscored one.
 """
 
 from __future__ import annotations
@@ -34,7 +39,7 @@ import numpy as np
 from sandbox.errors import UsageError
 
 DEFAULT_PARAMETER = {"distance": None, "last_window": 100, "weighted_windows": 5, "min_windows": 5,
-                     "long_episode": 2500}
+                     "long_episode": 2500, "transfer_min": None}
 OBJECTIVES = tuple(DEFAULT_PARAMETER)
 PARAMETER_MEANING = {"last_window": "window length L [steps]", "weighted_windows": "window count K",
                      "min_windows": "window count K", "long_episode": "episode length S [steps]"}
@@ -50,12 +55,13 @@ class Objective:
     def parse(spec: str) -> "Objective":
         """`NAME` (its default parameter) or `NAME:N`; a bad spec is a `UsageError`."""
         name, _, given = str(spec).partition(":")
+        name = name.replace("-", "_")
         if name not in DEFAULT_PARAMETER:
             raise UsageError(f"unknown objective {name!r}; choose from {', '.join(OBJECTIVES)}")
-        if name == "distance":
+        if DEFAULT_PARAMETER[name] is None:
             if given:
-                raise UsageError("the distance objective takes no parameter")
-            return Objective()
+                raise UsageError(f"the {name} objective takes no parameter")
+            return Objective(name)
         try:
             parameter = int(given) if given else DEFAULT_PARAMETER[name]
         except ValueError:
@@ -75,12 +81,26 @@ class Objective:
         """Scored as the paper's distance by the simulator's kernel (long_episode too, over S steps)."""
         return self.name in ("distance", "long_episode")
 
+    @property
+    def uses_mujoco(self) -> bool:
+        """Also simulated in MuJoCo (transfer_min): scored by `sandbox.sim.transfer_min`, not `score`."""
+        return self.name == "transfer_min"
+
+    def mujoco_steps(self, steps: int) -> int:
+        """MuJoCo control steps one evaluation simulates (and costs, apart from the sandbox's)."""
+        return steps if self.uses_mujoco else 0
+
     def episode_steps(self, steps: int) -> int:
         """Control steps one evaluation simulates (and costs)."""
         return self.parameter if self.name == "long_episode" else steps
 
-    def check(self, steps: int) -> "Objective":
-        """This objective, if it fits a `steps`-step episode; else a `UsageError`."""
+    def check(self, steps: int, sim=None) -> "Objective":
+        """This objective, if it fits a `steps`-step episode (and, for transfer_min, MuJoCo is
+        installed and can rebuild the world `sim`, None: the default one); else a `UsageError`."""
+        if self.uses_mujoco:
+            from sandbox.sim.transfer_min import check_available
+
+            check_available(sim)
         if self.name == "last_window" and self.parameter > steps:
             raise UsageError(f"objective last_window:{self.parameter} needs episodes of at least {self.parameter} "
                              f"steps, not {steps}")

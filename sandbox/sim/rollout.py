@@ -97,7 +97,8 @@ def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None =
     """Distance and validity of every genome, each in its own world of one batched simulation.
 
     `objective` (`sandbox.sim.objectives.Objective`; None: the paper's distance) replaces the
-    distance by what it scores; long_episode simulates its own episode length instead of `steps`."""
+    distance by what it scores; long_episode simulates its own episode length instead of `steps`,
+    transfer_min each genome in MuJoCo too."""
     from sandbox.sim.simulator import Controller, Simulator
 
     if not isinstance(genomes, Genomes):
@@ -114,6 +115,10 @@ def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None =
         return _scored_where_finite(genomes, steps, sim, threads, objective)
     if len(genomes) == 0:
         return Scores(np.zeros(0), np.zeros(0, dtype=bool))
+    if objective is not None and objective.uses_mujoco:  # a second engine: sandbox.sim.transfer_min
+        from sandbox.sim.transfer_min import transfer_min_scores
+
+        return transfer_min_scores(genomes, steps, sim or SimConfig(), threads)
     path = () if objective is None else objective.check(steps).path_steps(steps)
     simulator = Simulator(sim or SimConfig(), world_count=len(genomes), steps=steps, checkpoints=path[1:-1])
     batch = simulator.run(Controller.network(genomes), threads=threads)

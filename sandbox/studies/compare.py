@@ -87,7 +87,7 @@ class CompareConfig:
         CreatureStepBudget(self.budget, 1.0 if self.grad_cost is None else self.grad_cost)  # checks both
         from sandbox.sim.objectives import Objective
 
-        Objective.parse(self.objective).check(self.steps)
+        Objective.parse(self.objective).check(self.steps, self.sim)
 
     @property
     def uses_gradients(self) -> bool:
@@ -163,6 +163,7 @@ def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_co
         "generations": counters["generations"],
         "spent": spent, "budget": config.budget, "grad_cost": grad_cost,
         "forward_steps": final.spent.forward_steps, "differentiated_steps": final.spent.differentiated_steps,
+        **final.spent.engine_record(),  # transfer_min's MuJoCo creature-steps, outside the budget
         "wall_seconds": wall,
         "history": [{k: h[k] for k in HISTORY_FIELDS} for h in history],
         **(_best_motion(X, distance, ordinary, threads) if config.motion else {}),
