@@ -12,7 +12,6 @@ DIR/paths.png       the torso's path in both engines, top view
 
 from __future__ import annotations
 
-import concurrent.futures
 import json
 import pathlib
 
@@ -78,8 +77,7 @@ def transfer_table(genomes, names: list[str], steps: int, sim, threads: int = 1)
     from sandbox.sim import mujoco_engine
 
     sandbox_distance, sandbox_valid, sandbox_path = _sandbox_paths(genomes, steps, sim, threads)
-    with concurrent.futures.ThreadPoolExecutor(threads) as pool:  # mj_step releases the GIL
-        runs = list(pool.map(lambda i: mujoco_engine.rollout(genomes[i], steps, sim), range(len(genomes))))
+    runs = mujoco_engine.rollouts(genomes, steps, sim, threads)  # mj_step releases the GIL: threads overlap it
     rows, hidden_units = [], genomes.hidden_units
     for i, name in enumerate(names):
         d_sb, d_mj = float(sandbox_distance[i]), runs[i].distance
