@@ -2,13 +2,15 @@
 
     sandbox view (GENOME.npz | RUN_DIR [--member K] | TRAJ.npz) [--steps N] [--friction ...]
                  [--gravity ...] [--mass-scale PART=K ...] [--disable-leg LEG ...]
-                 (--html OUT.html | --serve [--host H])
+                 [--compare-engine mujoco] (--html OUT.html | --serve [--host H])
 
 A genome is re-simulated deterministically under the given options (the frames are those of
 `sandbox rollout --genome GENOME.npz --out` with the same options). RUN_DIR is a `sandbox evolve`
 output: `--member K` picks the K-th member (from 0) of its final front sorted by hidden units, and
 the run's own simulator settings are the base that the options change. A trajectory file
 (`sandbox rollout --out`) is shown as recorded, so it takes no simulator option.
+`--compare-engine mujoco` replays a genome in MuJoCo as well (`sandbox.viewer.engines`): both
+creatures in one scene, side by side, the MuJoCo one tinted.
 """
 
 from __future__ import annotations
@@ -45,6 +47,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--host", default=None,
                         help="with --serve: the address to listen on (default 127.0.0.1, this machine only; "
                              "0.0.0.0 for every interface)")
+    parser.add_argument("--compare-engine", choices=("mujoco",), default=None,
+                        help="also re-simulate the genome in MuJoCo and show that creature beside the sandbox's, "
+                             "tinted, in the same scene and in step (needs sandbox[mujoco])")
     parser.add_argument("--duration", type=float, default=None, help=argparse.SUPPRESS)  # --serve for N s (tests)
 
 
@@ -133,6 +138,19 @@ def check_page_size(samples: int) -> None:
     check_fits(PAGE_BUILD_BYTES + samples * PAGE_BUILD_BYTES_PER_SAMPLE, f"a viewer page of {samples} samples")
 
 
+def _check_compare_engine(source) -> None:
+    """A genome to re-simulate, in a world MuJoCo can rebuild, on a machine with MuJoCo; else one line."""
+    if isinstance(source, Trajectory):
+        raise UsageError("--compare-engine re-simulates a genome in both engines; a trajectory file is shown as recorded")
+    from sandbox.sim.mujoco_engine import check_world
+
+    check_world(source.sim)
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        raise UsageError("--compare-engine mujoco needs MuJoCo: pip install 'sandbox[mujoco]'") from None
+
+
 def run(args) -> int:
     from sandbox.commands.output import make_place, output_file, wrote
     from sandbox.viewer.scene import creature_views
@@ -141,14 +159,23 @@ def run(args) -> int:
     if args.host is not None and not args.serve:
         raise UsageError("--host is an option of --serve (an HTML page is a file, served by nothing)")
     source = load_source(args)
-    check_page_size(len(source.t) if isinstance(source, Trajectory) else source.steps + 1)
+    if args.compare_engine is not None:
+        _check_compare_engine(source)
+    creatures = 1 if args.compare_engine is None else 2
+    check_page_size(creatures * (len(source.t) if isinstance(source, Trajectory) else source.steps + 1))
     if html is not None:
         make_place(html)
-    if isinstance(source, Replay):
-        from sandbox.viewer.notebook import replay
+    if args.compare_engine is not None:
+        from sandbox.viewer.engines import engine_trajectories, engine_views
 
-        source = replay(source.genome, steps=source.steps, sim=source.sim)
-    views = creature_views([source])
+        source, mujoco = engine_trajectories(source.genome, source.steps, source.sim)
+        views = engine_views(source, mujoco)
+    else:
+        if isinstance(source, Replay):
+            from sandbox.viewer.notebook import replay
+
+            source = replay(source.genome, steps=source.steps, sim=source.sim)
+        views = creature_views([source])
     if args.serve:
         from sandbox.viewer.serve import serve
 

@@ -41,6 +41,7 @@ class CreatureView:
     colour: int = PATH_COLOURS[0]  # 0xRRGGBB of its path and label
     label: str | None = None  # text sign above it, or none
     offset: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(3))  # [m] (3,) added to every position
+    tint: int | None = None  # 0xRRGGBB mixed half and half into every box's MJCF colour; None: the MJCF's
 
 
 def creature_views(trajectories: list[Trajectory], labels: list[str] | None = None,
@@ -64,13 +65,21 @@ def rgb_hex(rgba: np.ndarray) -> int:
     return int(r) << 16 | int(g) << 8 | int(b)
 
 
-def add_creature(vis, morph: Morphology, name: str) -> None:
-    """The nine boxes from the morphology's meshes, in the MJCF colours, and the feet's shells."""
+def tinted(colour: int, tint: int | None) -> int:
+    """0xRRGGBB halfway between `colour` and `tint` (channel by channel, rounded down); `colour` if no tint."""
+    if tint is None:
+        return colour
+    return sum(((colour >> shift & 0xFF) + (tint >> shift & 0xFF)) // 2 << shift for shift in (16, 8, 0))
+
+
+def add_creature(vis, morph: Morphology, name: str, tint: int | None = None) -> None:
+    """The nine boxes from the morphology's meshes, in the MJCF colours (mixed with `tint`, if
+    given), and the feet's shells."""
     import meshcat.geometry as g
 
     for body, mesh in body_meshes(morph).items():
         geometry = g.StlMeshGeometry.from_stream(io.BytesIO(stl_bytes(mesh)))
-        colour = rgb_hex(morph.body_rgba[BODY_NAMES.index(body)])
+        colour = tinted(rgb_hex(morph.body_rgba[BODY_NAMES.index(body)]), tint)
         vis[f"{name}/bodies/{body}"].set_object(geometry, g.MeshPhongMaterial(color=colour))
     for leg in LEG_NAMES:
         foot = BODY_NAMES.index(f"{leg}_lower")
@@ -171,7 +180,7 @@ def build_scene(vis, views: list[CreatureView], morph: Morphology) -> None:
     """Every static object of the scene; `animation.build_animation` then moves them."""
     add_ground_grid(vis, views)
     for view in views:
-        add_creature(vis, morph, view.name)
+        add_creature(vis, morph, view.name, view.tint)
         add_path(vis, view)
         if view.label:
             add_label(vis, view)
