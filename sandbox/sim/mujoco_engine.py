@@ -69,6 +69,7 @@ class MujocoWorld:
     joint_qpos: np.ndarray  # (8,) int: qpos address of each joint, in the sandbox's joint order
     joint_range: np.ndarray  # [rad] (8, 2) each joint's lower and upper limit
     lower_geoms: np.ndarray  # (4,) int: the lower limbs' geom ids, FL FR BL BR
+    leg_of_geom: np.ndarray  # (model.ngeom,) int: the leg (0..3) whose lower limb a geom is, else -1
     ground_geom: int
     leg_on: np.ndarray  # (8,) float: 1 where the joint's leg is enabled
     v_max: np.ndarray  # [rad/s] (8,) the servos' speed limits
@@ -109,11 +110,14 @@ def build_world(sim: SimConfig) -> MujocoWorld:
     if not sim.ground:
         model.geom_conaffinity[ground] = 0
         model.geom_contype[ground] = 0
+    lower_geoms = np.array([name(mujoco.mjtObj.mjOBJ_GEOM, f"{leg}_lower") for leg in LEG_NAMES])
+    leg_of_geom = np.full(model.ngeom, -1)
+    leg_of_geom[lower_geoms] = np.arange(len(LEG_NAMES))
     return MujocoWorld(
         model=model, sim=sim,
         joint_qpos=np.array([model.jnt_qposadr[name(mujoco.mjtObj.mjOBJ_JOINT, j)] for j in joints]),
         joint_range=np.array([model.jnt_range[name(mujoco.mjtObj.mjOBJ_JOINT, j)] for j in joints]),
-        lower_geoms=np.array([name(mujoco.mjtObj.mjOBJ_GEOM, f"{leg}_lower") for leg in LEG_NAMES]),
+        lower_geoms=lower_geoms, leg_of_geom=leg_of_geom,
         ground_geom=ground, leg_on=sensors_on, actuators=np.array(actuators), v_max=model.actuator_ctrlrange[actuators, 1].copy(),
         touch_scale=4.0 / (total_mass * STANDARD_GRAVITY))
 
@@ -129,17 +133,18 @@ def read_sensors(world: MujocoWorld, data) -> np.ndarray:
         angles = 2.0 * (angles - lo) / (hi - lo) - 1.0
     touch = np.zeros(4)
     force = np.zeros(6)
-    for i in range(data.ncon):
-        contact = data.contact[i]
-        pair = (contact.geom1, contact.geom2)
-        if world.ground_geom not in pair:
-            continue
-        other = pair[1] if pair[0] == world.ground_geom else pair[0]
-        for leg in np.flatnonzero(world.lower_geoms == other):
+    if data.ncon:  # the contact list's arrays at once: a wrapper per contact costs more than the physics
+        contacts = data.contact
+        geom1, geom2 = contacts.geom1, contacts.geom2
+        for i in np.flatnonzero((geom1 == world.ground_geom) | (geom2 == world.ground_geom)):
+            other = geom2[i] if geom1[i] == world.ground_geom else geom1[i]
+            leg = world.leg_of_geom[other]
+            if leg < 0:  # a contact of the ground with a box that is no lower limb
+                continue
             if sim.touch == "force":
                 mujoco.mj_contactForce(world.model, data, i, force)
                 touch[leg] += abs(force[0]) * world.touch_scale
-            elif contact.dist < 0:  # penetrating, as the sandbox's "a corner below the ground" (MuJoCo
+            elif contacts.dist[i] < 0:  # penetrating, as the sandbox's "a corner below the ground" (MuJoCo
                 touch[leg] = 1.0  # also reports the start pose's feet at z = 0 exactly, which the sandbox reads 0)
     legs = world.leg_on[::2]
     return np.concatenate([angles * world.leg_on, touch * legs])
@@ -152,22 +157,34 @@ def logistic(x: np.ndarray) -> np.ndarray:
 
 def network(genome: Genomes, sim: SimConfig, v_max: np.ndarray, s: np.ndarray, time: float) -> np.ndarray:
     """[rad/s] (8,) motor targets of genome 0 from the 12 sensors `s`: `control.network_readings` in float64."""
-    on = genome.rho[0].astype(bool)
-    w_ih, w_ho = genome.w_ih[0].astype(np.float64), genome.w_ho[0].astype(np.float64)
-    clock = np.zeros(2)
-    if sim.clock_frequency > 0:
-        phase = 2.0 * np.pi * sim.clock_frequency * time
-        clock = np.array([np.sin(phase), np.cos(phase)])
-    a = w_ih[12] + s @ w_ih[:12]
-    if genome.w_ch is not None:
-        a = a + clock @ genome.w_ch[0].astype(np.float64)
-    h = np.tanh(a) if sim.hidden_activation == "tanh" else logistic(a)
-    out = w_ho[-1] + np.where(on, h, 0.0) @ np.where(on[:, None], w_ho[:-1], 0.0)
-    if genome.w_io is not None:
-        out = out + s @ genome.w_io[0].astype(np.float64)
-    if genome.w_co is not None:
-        out = out + clock @ genome.w_co[0].astype(np.float64)
-    return v_max * (2.0 * logistic(out) - 1.0)
+    return Network(genome)(sim, v_max, s, time)
+
+
+class Network:
+    """Genome 0's weights in float64, converted once per rollout rather than at every control step."""
+
+    def __init__(self, genome: Genomes):
+        as64 = lambda w: None if w is None else w[0].astype(np.float64)  # noqa: E731
+        self.on = genome.rho[0].astype(bool)
+        self.w_ih, w_ho = as64(genome.w_ih), as64(genome.w_ho)
+        self.w_ho_bias, self.w_ho_on = w_ho[-1], np.where(self.on[:, None], w_ho[:-1], 0.0)
+        self.w_ch, self.w_io, self.w_co = as64(genome.w_ch), as64(genome.w_io), as64(genome.w_co)
+
+    def __call__(self, sim: SimConfig, v_max: np.ndarray, s: np.ndarray, time: float) -> np.ndarray:
+        clock = np.zeros(2)
+        if sim.clock_frequency > 0:
+            phase = 2.0 * np.pi * sim.clock_frequency * time
+            clock = np.array([np.sin(phase), np.cos(phase)])
+        a = self.w_ih[12] + s @ self.w_ih[:12]
+        if self.w_ch is not None:
+            a = a + clock @ self.w_ch
+        h = np.tanh(a) if sim.hidden_activation == "tanh" else logistic(a)
+        out = self.w_ho_bias + np.where(self.on, h, 0.0) @ self.w_ho_on
+        if self.w_io is not None:
+            out = out + s @ self.w_io
+        if self.w_co is not None:
+            out = out + clock @ self.w_co
+        return v_max * (2.0 * logistic(out) - 1.0)
 
 
 @dataclasses.dataclass
@@ -206,6 +223,7 @@ def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = No
     actuators = world.actuators
     path = np.zeros((steps + 1, 3))
     recorder = _Recorder(world, steps) if record else None
+    net = Network(genome) if isinstance(genome, Genomes) else None
     history = []
     valid = True
     for t in range(steps):
@@ -215,8 +233,8 @@ def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = No
         s = read_sensors(world, data)
         history.append(s)
         s = history[max(t - sim.sensor_delay, 0)]
-        if isinstance(genome, Genomes):
-            u = network(genome, sim, world.v_max, s, t * sim.control_dt)
+        if net is not None:
+            u = net(sim, world.v_max, s, t * sim.control_dt)
         else:
             u = sine_gait(world.v_max, t * sim.control_dt) if genome == "sine" else np.zeros(8)
         data.ctrl[actuators] = u
