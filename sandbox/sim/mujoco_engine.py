@@ -18,9 +18,13 @@ sandbox is everything around the physics:
   weights w_io and clock weights w_ch, w_co, outputs u = v_max (2 logistic - 1);
 - the fitness: the torso's horizontal distance from its start.
 
+`rollouts` simulates a batch of genomes, threads at a time on one shared model (the
+transfer_min objective, `sandbox transfer`); `rollout(..., record=True)` also returns the frames
+in the sandbox's `Trajectory` layout (`sandbox view --compare-engine mujoco`).
+
 World settings that only the sandbox's contact model has (its stiffnesses, box friction, smoothing)
 or that this path does not rebuild (joint orientation, fixed base) are refused by
-`check_world`, one line. `mujoco` is imported here only, when a function needs it.
+`check_world`, one line. `mujoco` is imported inside the functions that need it, never at import.
 """
 
 from __future__ import annotations
@@ -192,7 +196,7 @@ class MujocoRollout:
     distance: float  # [m] horizontal torso distance from its start; 0 if invalid
     valid: bool  # False once the state is non-finite or beyond the world's max_position / max_speed
     torso_path: np.ndarray  # [m] (T+1, 3) the torso centre at the start of each control step, and at the end
-    # the sandbox's recording (`sandbox.sim.trajectory`), up to the last valid sample; None unless asked for
+    # every sample in the sandbox's `Trajectory` layout, up to the last valid one; None unless recorded
     trajectory: Trajectory | None = None
 
 
@@ -213,7 +217,7 @@ def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = No
     sim = world.sim if world is not None else (sim or SimConfig())
     if isinstance(genome, Genomes) and sim.clock_frequency > 0 and genome.w_ch is None:
         raise UsageError("clock_frequency > 0 needs genomes with clock weights (a method's --clock-inputs on)")
-    world = world or build_world(sim)
+    world = world if world is not None else build_world(sim)
     model = world.model
     data = mujoco.MjData(model)
     data.qpos[2] += sim.drop_height
