@@ -18,9 +18,13 @@ sandbox is everything around the physics:
   weights w_io and clock weights w_ch, w_co, outputs u = v_max (2 logistic - 1);
 - the fitness: the torso's horizontal distance from its start.
 
+`rollouts` simulates a batch of genomes, threads at a time on one shared model (the
+transfer_min objective, `sandbox transfer`); `rollout(..., record=True)` also returns the frames
+in the sandbox's `Trajectory` layout (`sandbox view --compare-engine mujoco`).
+
 World settings that only the sandbox's contact model has (its stiffnesses, box friction, smoothing)
 or that this path does not rebuild (joint orientation, fixed base) are refused by
-`check_world`, one line. `mujoco` is imported here only, when a function needs it.
+`check_world`, one line. `mujoco` is imported inside the functions that need it, never at import.
 """
 
 from __future__ import annotations
@@ -35,6 +39,7 @@ from sandbox.genome import Genomes
 from sandbox.sim.config import MASS_GROUPS, SimConfig
 from sandbox.sim.control import SINE_FREQUENCY, SINE_KNEE_LEAD
 from sandbox.sim.morphology import BASE_DIR, BODY_NAMES, LEG_NAMES
+from sandbox.sim.trajectory import Trajectory
 
 STANDARD_GRAVITY = 9.81  # [m/s^2] the force touch's scale, as the sandbox's (model.touch_scale)
 # The settings this path reproduces; every other SimConfig field must keep its default.
@@ -68,6 +73,7 @@ class MujocoWorld:
     joint_qpos: np.ndarray  # (8,) int: qpos address of each joint, in the sandbox's joint order
     joint_range: np.ndarray  # [rad] (8, 2) each joint's lower and upper limit
     lower_geoms: np.ndarray  # (4,) int: the lower limbs' geom ids, FL FR BL BR
+    leg_of_geom: np.ndarray  # (model.ngeom,) int: the leg (0..3) whose lower limb a geom is, else -1
     ground_geom: int
     leg_on: np.ndarray  # (8,) float: 1 where the joint's leg is enabled
     v_max: np.ndarray  # [rad/s] (8,) the servos' speed limits
@@ -108,11 +114,14 @@ def build_world(sim: SimConfig) -> MujocoWorld:
     if not sim.ground:
         model.geom_conaffinity[ground] = 0
         model.geom_contype[ground] = 0
+    lower_geoms = np.array([name(mujoco.mjtObj.mjOBJ_GEOM, f"{leg}_lower") for leg in LEG_NAMES])
+    leg_of_geom = np.full(model.ngeom, -1)
+    leg_of_geom[lower_geoms] = np.arange(len(LEG_NAMES))
     return MujocoWorld(
         model=model, sim=sim,
         joint_qpos=np.array([model.jnt_qposadr[name(mujoco.mjtObj.mjOBJ_JOINT, j)] for j in joints]),
         joint_range=np.array([model.jnt_range[name(mujoco.mjtObj.mjOBJ_JOINT, j)] for j in joints]),
-        lower_geoms=np.array([name(mujoco.mjtObj.mjOBJ_GEOM, f"{leg}_lower") for leg in LEG_NAMES]),
+        lower_geoms=lower_geoms, leg_of_geom=leg_of_geom,
         ground_geom=ground, leg_on=sensors_on, actuators=np.array(actuators), v_max=model.actuator_ctrlrange[actuators, 1].copy(),
         touch_scale=4.0 / (total_mass * STANDARD_GRAVITY))
 
@@ -128,17 +137,18 @@ def read_sensors(world: MujocoWorld, data) -> np.ndarray:
         angles = 2.0 * (angles - lo) / (hi - lo) - 1.0
     touch = np.zeros(4)
     force = np.zeros(6)
-    for i in range(data.ncon):
-        contact = data.contact[i]
-        pair = (contact.geom1, contact.geom2)
-        if world.ground_geom not in pair:
-            continue
-        other = pair[1] if pair[0] == world.ground_geom else pair[0]
-        for leg in np.flatnonzero(world.lower_geoms == other):
+    if data.ncon:  # the contact list's arrays at once: a wrapper per contact costs more than the physics
+        contacts = data.contact
+        geom1, geom2 = contacts.geom1, contacts.geom2
+        for i in np.flatnonzero((geom1 == world.ground_geom) | (geom2 == world.ground_geom)):
+            other = geom2[i] if geom1[i] == world.ground_geom else geom1[i]
+            leg = world.leg_of_geom[other]
+            if leg < 0:  # a contact of the ground with a box that is no lower limb
+                continue
             if sim.touch == "force":
                 mujoco.mj_contactForce(world.model, data, i, force)
                 touch[leg] += abs(force[0]) * world.touch_scale
-            elif contact.dist < 0:  # penetrating, as the sandbox's "a corner below the ground" (MuJoCo
+            elif contacts.dist[i] < 0:  # penetrating, as the sandbox's "a corner below the ground" (MuJoCo
                 touch[leg] = 1.0  # also reports the start pose's feet at z = 0 exactly, which the sandbox reads 0)
     legs = world.leg_on[::2]
     return np.concatenate([angles * world.leg_on, touch * legs])
@@ -151,22 +161,34 @@ def logistic(x: np.ndarray) -> np.ndarray:
 
 def network(genome: Genomes, sim: SimConfig, v_max: np.ndarray, s: np.ndarray, time: float) -> np.ndarray:
     """[rad/s] (8,) motor targets of genome 0 from the 12 sensors `s`: `control.network_readings` in float64."""
-    on = genome.rho[0].astype(bool)
-    w_ih, w_ho = genome.w_ih[0].astype(np.float64), genome.w_ho[0].astype(np.float64)
-    clock = np.zeros(2)
-    if sim.clock_frequency > 0:
-        phase = 2.0 * np.pi * sim.clock_frequency * time
-        clock = np.array([np.sin(phase), np.cos(phase)])
-    a = w_ih[12] + s @ w_ih[:12]
-    if genome.w_ch is not None:
-        a = a + clock @ genome.w_ch[0].astype(np.float64)
-    h = np.tanh(a) if sim.hidden_activation == "tanh" else logistic(a)
-    out = w_ho[-1] + np.where(on, h, 0.0) @ np.where(on[:, None], w_ho[:-1], 0.0)
-    if genome.w_io is not None:
-        out = out + s @ genome.w_io[0].astype(np.float64)
-    if genome.w_co is not None:
-        out = out + clock @ genome.w_co[0].astype(np.float64)
-    return v_max * (2.0 * logistic(out) - 1.0)
+    return Network(genome)(sim, v_max, s, time)
+
+
+class Network:
+    """Genome 0's weights in float64, converted once per rollout rather than at every control step."""
+
+    def __init__(self, genome: Genomes):
+        as64 = lambda w: None if w is None else w[0].astype(np.float64)  # noqa: E731
+        self.on = genome.rho[0].astype(bool)
+        self.w_ih, w_ho = as64(genome.w_ih), as64(genome.w_ho)
+        self.w_ho_bias, self.w_ho_on = w_ho[-1], np.where(self.on[:, None], w_ho[:-1], 0.0)
+        self.w_ch, self.w_io, self.w_co = as64(genome.w_ch), as64(genome.w_io), as64(genome.w_co)
+
+    def __call__(self, sim: SimConfig, v_max: np.ndarray, s: np.ndarray, time: float) -> np.ndarray:
+        clock = np.zeros(2)
+        if sim.clock_frequency > 0:
+            phase = 2.0 * np.pi * sim.clock_frequency * time
+            clock = np.array([np.sin(phase), np.cos(phase)])
+        a = self.w_ih[12] + s @ self.w_ih[:12]
+        if self.w_ch is not None:
+            a = a + clock @ self.w_ch
+        h = np.tanh(a) if sim.hidden_activation == "tanh" else logistic(a)
+        out = self.w_ho_bias + np.where(self.on, h, 0.0) @ self.w_ho_on
+        if self.w_io is not None:
+            out = out + s @ self.w_io
+        if self.w_co is not None:
+            out = out + clock @ self.w_co
+        return v_max * (2.0 * logistic(out) - 1.0)
 
 
 @dataclasses.dataclass
@@ -174,6 +196,8 @@ class MujocoRollout:
     distance: float  # [m] horizontal torso distance from its start; 0 if invalid
     valid: bool  # False once the state is non-finite or beyond the world's max_position / max_speed
     torso_path: np.ndarray  # [m] (T+1, 3) the torso centre at the start of each control step, and at the end
+    # every sample in the sandbox's `Trajectory` layout, up to the last valid one; None unless recorded
+    trajectory: Trajectory | None = None
 
 
 def sine_gait(v_max: np.ndarray, time: float) -> np.ndarray:
@@ -183,15 +207,17 @@ def sine_gait(v_max: np.ndarray, time: float) -> np.ndarray:
     return v_max * u
 
 
-def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = None) -> MujocoRollout:
+def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = None, world: MujocoWorld | None = None,
+            record: bool = False) -> MujocoRollout:
     """Simulate genome 0 of `genome` (None or "zero": hold zero targets; "sine": the built-in trot)
-    for `steps` control steps in MuJoCo."""
+    for `steps` control steps in MuJoCo; in `world` if given (it is only read, so threads may share
+    one), else one built for `sim`. `record` keeps every sample as a `Trajectory`."""
     import mujoco
 
-    sim = sim or SimConfig()
+    sim = world.sim if world is not None else (sim or SimConfig())
     if isinstance(genome, Genomes) and sim.clock_frequency > 0 and genome.w_ch is None:
         raise UsageError("clock_frequency > 0 needs genomes with clock weights (a method's --clock-inputs on)")
-    world = build_world(sim)
+    world = world if world is not None else build_world(sim)
     model = world.model
     data = mujoco.MjData(model)
     data.qpos[2] += sim.drop_height
@@ -200,15 +226,19 @@ def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = No
     torso = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "torso")
     actuators = world.actuators
     path = np.zeros((steps + 1, 3))
+    recorder = _Recorder(world, steps) if record else None
+    net = Network(genome) if isinstance(genome, Genomes) else None
     history = []
     valid = True
     for t in range(steps):
         path[t] = data.xpos[torso]
+        if recorder is not None:
+            recorder.sample(t, data)
         s = read_sensors(world, data)
         history.append(s)
         s = history[max(t - sim.sensor_delay, 0)]
-        if isinstance(genome, Genomes):
-            u = network(genome, sim, world.v_max, s, t * sim.control_dt)
+        if net is not None:
+            u = net(sim, world.v_max, s, t * sim.control_dt)
         else:
             u = sine_gait(world.v_max, t * sim.control_dt) if genome == "sine" else np.zeros(8)
         data.ctrl[actuators] = u
@@ -220,5 +250,55 @@ def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = No
             break
     else:
         path[steps] = data.xpos[torso]
+        if recorder is not None:
+            recorder.sample(steps, data)
     distance = float(np.hypot(*(path[steps, :2] - path[0, :2]))) if valid else 0.0
-    return MujocoRollout(distance, valid, path)
+    return MujocoRollout(distance, valid, path, recorder.trajectory(sim.control_dt) if recorder is not None else None)
+
+
+def rollouts(genomes: Genomes, steps: int, sim: SimConfig, threads: int = 1, record: bool = False) -> list[MujocoRollout]:
+    """Every genome's `rollout`, `threads` at a time in one shared world. mj_step releases the GIL
+    (the network and the sensors, in Python, do not), so threads overlap the physics; each genome's
+    result does not depend on `threads`."""
+    import concurrent.futures
+
+    world = build_world(sim)
+    if threads == 1 or len(genomes) < 2:
+        return [rollout(genomes[i], steps, world=world, record=record) for i in range(len(genomes))]
+    with concurrent.futures.ThreadPoolExecutor(threads) as pool:
+        return list(pool.map(lambda i: rollout(genomes[i], steps, world=world, record=record), range(len(genomes))))
+
+
+class _Recorder:
+    """The sandbox's trajectory arrays, filled one sample at a time: box centres (the geoms'
+    positions; every box geom sits unrotated in its body), the bodies' orientations, the joint
+    angles and the feet's contacts (as the "contact" reading: 1 while penetrating the ground)."""
+
+    def __init__(self, world: MujocoWorld, steps: int):
+        import mujoco
+
+        model = world.model
+        self.world = world
+        self.geoms = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, b) for b in BODY_NAMES])
+        self.bodies = np.array([mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, b) for b in BODY_NAMES])
+        self.body_pos = np.zeros((steps + 1, len(BODY_NAMES), 3))
+        self.body_quat = np.zeros((steps + 1, len(BODY_NAMES), 4))
+        self.joint_angle = np.zeros((steps + 1, 8))
+        self.touch = np.zeros((steps + 1, 4))
+        self.samples = 0
+
+    def sample(self, t: int, data) -> None:
+        self.body_pos[t] = data.geom_xpos[self.geoms]
+        self.body_quat[t] = data.xquat[self.bodies][:, [1, 2, 3, 0]]  # MuJoCo's (w, x, y, z) to (x, y, z, w)
+        self.joint_angle[t] = data.qpos[self.world.joint_qpos]
+        for i in range(data.ncon):
+            contact = data.contact[i]
+            if self.world.ground_geom in (contact.geom1, contact.geom2) and contact.dist < 0:
+                self.touch[t, np.isin(self.world.lower_geoms, (contact.geom1, contact.geom2))] = 1.0
+        self.samples = t + 1
+
+    def trajectory(self, control_dt: float) -> Trajectory:
+        n = self.samples
+        return Trajectory(t=np.arange(n) * control_dt, torso_pos=self.body_pos[:n, 0].copy(),
+                          body_pos=self.body_pos[:n], body_quat=self.body_quat[:n],
+                          joint_angle=self.joint_angle[:n], touch=self.touch[:n])
