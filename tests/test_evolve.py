@@ -9,6 +9,7 @@ import pytest
 
 from sandbox import cli
 from sandbox.evolution import evolve as evolve_module
+from sandbox.evolution import results as results_module
 from sandbox.evolution import pde
 from sandbox.errors import UsageError
 from sandbox.evolution.evolve import EvolveConfig, evolve
@@ -159,7 +160,7 @@ def test_a_second_run_into_the_same_directory_fails_at_once(tmp_path):
 
 def test_interrupted_write_leaves_no_directory_and_a_rerun_completes_it(tmp_path, monkeypatch):
     calls = []
-    save = evolve_module.save_genome
+    save = results_module.save_genome
 
     def save_then_interrupt(*args, **kwargs):
         calls.append(args)
@@ -167,11 +168,11 @@ def test_interrupted_write_leaves_no_directory_and_a_rerun_completes_it(tmp_path
             raise KeyboardInterrupt
         save(*args, **kwargs)
 
-    monkeypatch.setattr(evolve_module, "save_genome", save_then_interrupt)
+    monkeypatch.setattr(results_module, "save_genome", save_then_interrupt)
     with pytest.raises(KeyboardInterrupt):
         evolve(TINY, FakeEvaluator(), out_dir=tmp_path / "run")
     assert not (tmp_path / "run").exists()
-    monkeypatch.setattr(evolve_module, "save_genome", save)
+    monkeypatch.setattr(results_module, "save_genome", save)
     evaluator = FakeEvaluator()
     evolve(TINY, evaluator, out_dir=tmp_path / "run")
     assert evaluator.calls == 0  # every generation was checkpointed; only the files were missing

@@ -1,25 +1,7 @@
 """One evolution run: `sandbox.evolution.driver.run` with a method of the registry (PDE by default)
-for G generations, and its run directory.
+for G generations, and its run directory (what it holds: `sandbox.evolution.results`).
 
-DIR/run.json        config (every setting: `method`, the method's settings under its name with the
-                    run's generations and seed (for pde: the PDEConfig), steps, threads, the
-                    simulator's), front, history, evaluations, wall_seconds, versions; keys sorted,
-                    so one seed gives one file apart from `wall_seconds`
-DIR/genomes/        the final population (the creatures the method would field: a Baldwinian
-                    run's tuned phenotypes), one `<id>.npz` genome file each
-DIR/evaluations.csv one row per simulated individual: generation, id, parent_ids (space-separated
-                    alpha_1 alpha_2 alpha_3), hidden_units, distance, valid, survived (into the
-                    next generation; for the last one: would survive); written by the methods
-                    built on PDE, which keep these records (not random_search or nsga2, whose
-                    genomes are numbered in the final population's order)
-DIR/front.png       the final front (still-moving members filled) and the best distance over
-                    generations
-
-Sustained motion (`motion`, `sandbox.sim.motion`): "front" re-simulates every final front member
-for 5000 steps and adds to its run.json entry `distance_500`, `distance_5000`, `last_fifth` (the
-torso's displacement between steps 4000 and 5000) and `still_moving`; "best" does so for the
-farthest member only (a sweep's cells), "none" (the library default) skips it. The objective
-(`objective`, `sandbox.sim.objectives`) is recorded in the config only when it is not the paper's
+The objective (`objective`, `sandbox.sim.objectives`) is recorded in the config only when it is not the paper's
 distance, so a default run's run.json keeps its form.
 
 Nothing is lost to an interruption. DIR is built in a hidden sibling, `.DIR.partial`, locked
@@ -43,36 +25,32 @@ gives random search that same count).
 
 from __future__ import annotations
 
-import csv
 import dataclasses
-import io as text_io
 import os
 import pathlib
 from collections.abc import Callable
-
-import numpy as np
 
 from sandbox import checkpoint as signed, files
 from sandbox.evolution import pde
 from sandbox.evolution.driver import Evaluator, RunState, run as drive
 from sandbox.errors import UsageError
-from sandbox.genome import Genomes, save_genome
 from sandbox.evolution.methods import method_class
 from sandbox.evolution.methods.base import Method
 from sandbox.evolution.methods.pde import PDE
 from sandbox.evolution.methods.settings import config_dict, make_config
-from sandbox.evolution.pareto import non_dominated
+from sandbox.evolution.results import (CSV_FIELDS, RUN_SHAPE, Population, evolution_figure, front, genome_path,
+                                       pde_state, population_of, still_moving_count, summary, with_motion,
+                                       write_files, write_run)
 from sandbox.evolution.termination import MaxGenerations
 
-CSV_FIELDS = ("generation", "id", "parent_ids", "hidden_units", "distance", "valid", "survived")
+# the run's outputs, imported from here by the commands, the studies and the tests
+__all__ = ["CSV_FIELDS", "RUN_SHAPE", "EvolveConfig", "Population", "RunResult", "build_method", "check_fits_memory",
+           "evolution_figure", "evolve", "evolve_config", "genome_path", "partial_dir", "simulator_evaluator",
+           "still_moving_count", "summary", "write_run"]
+
 HISTORY_FIELDS = ("generation", "front_size", "best_distance", "hypervolume", "evaluations")  # run.json's
 CHECKPOINT = "checkpoint.pkl"
 MOTION = ("front", "best", "none")  # whose 5000-step motion a run measures: every front member, the farthest, nobody
-# what a reader of run.json relies on (a sweep's table, the paper's stages): `files.read_json`'s check
-RUN_SHAPE = {"config": {"steps": int, "threads": int, "method": str},
-             "front": files.Items({"hidden_units": int, "distance": files.NUMBER, "genome": str}, least=1),
-             "history": files.Items({"best_distance": files.MAYBE_NUMBER, "hypervolume": files.MAYBE_NUMBER}, least=1),
-             "evaluations": int, "wall_seconds": files.MAYBE_NUMBER}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -125,15 +103,6 @@ def evolve_config(method: str = PDE.name, settings: dict | None = None, generati
                             objective=objective, motion=motion)
     return EvolveConfig(pde=pde.PDEConfig(generations=generations, seed=seed), steps=steps, threads=threads, sim=sim,
                         method=method, settings=config, objective=objective, motion=motion)
-
-
-@dataclasses.dataclass
-class Population:
-    """What a run directory is written from: the final creatures, their ids and the PDE records."""
-
-    X: Genomes  # the method's controllers (for a Baldwinian run: the tuned phenotypes)
-    ids: np.ndarray  # int64 (n,): PDE's ids; the population's order for methods without them
-    records: tuple | None  # PDE's one dict per evaluated individual (evaluations.csv); None: not kept
 
 
 @dataclasses.dataclass
@@ -200,7 +169,7 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
                                load=_read_checkpoint, scratch=True) as build:
         resume = build.stored["run"] if build.stored is not None else None
         result = _evolve(config, method, evaluator, run_config, progress, partial, resume, motion)
-        _write_files(partial, result.run, result.population, figure=True)
+        write_files(partial, result.run, result.population, figure=True)
         files.check_output_dir(out_dir)
         (partial / CHECKPOINT).unlink(missing_ok=True)
         build.lock.move(out_dir)  # one rename: DIR appears complete; its lock is removed on release
@@ -229,7 +198,7 @@ def partial_dir(out_dir: pathlib.Path) -> pathlib.Path:
 def _evolve(config, method, evaluator, run_config, progress, partial, resume, motion="none") -> RunResult:
     def report(state: RunState):
         if progress is not None:
-            survivors = _pde_state(state.method_state)
+            survivors = pde_state(state.method_state)
             progress({**_run_history(state.history[-1]), "generations": config.pde.generations,
                       **({} if survivors is None else {"survivors": int(survivors.survived.sum())})})
 
@@ -239,30 +208,16 @@ def _evolve(config, method, evaluator, run_config, progress, partial, resume, mo
     final = drive(method, evaluator, MaxGenerations(config.pde.generations), config.pde.seed,
                   progress=report, checkpoint=checkpoint if partial is not None else None, resume=resume)
     state = final.method_state
-    population = _population(method, state)
+    population = population_of(method, state)
     run = {
         "config": run_config,
-        "front": _with_motion(_front(method, state, population), population, motion, config),
+        "front": with_motion(front(method, state, population), population, motion, config),
         "history": [_run_history(h) for h in final.history],
         "evaluations": final.evaluations,
         "wall_seconds": final.wall_seconds,
         "versions": files.versions(),
     }
     return RunResult(state=state, run=run, out_dir=None, population=population)
-
-
-def _pde_state(state) -> pde.PDEState | None:
-    """The PDEState of a method built on PDE (pde itself, the hybrids, guided), else None."""
-    inner = getattr(state, "pde", state)
-    return inner if isinstance(inner, pde.PDEState) else None
-
-
-def _population(method: Method, state) -> Population:
-    X = method.controllers(state)
-    inner = _pde_state(state)
-    if inner is None:
-        return Population(X, np.arange(len(X), dtype=np.int64), None)
-    return Population(X, inner.ids, inner.records)
 
 
 def _run_history(entry: dict) -> dict:
@@ -282,130 +237,3 @@ def _read_checkpoint(path: pathlib.Path) -> dict:
     return stored
 
 
-def genome_path(genome_id: int) -> str:
-    return f"genomes/{genome_id:06d}.npz"
-
-
-def _front(method: Method, state, population: Population) -> list[dict]:
-    """The final non-dominated set, by hidden units, then farthest first, then id."""
-    inner = _pde_state(state)
-    if inner is not None:
-        mask, distance = pde.front_mask(inner), inner.distance
-    else:
-        F = method.objectives(state)
-        mask, distance = non_dominated(F), -F[:, 0]
-    hidden, ids = population.X.hidden_units, population.ids
-    rows = np.flatnonzero(mask)
-    rows = rows[np.lexsort((ids[rows], -distance[rows], hidden[rows]))]
-    return [
-        {"id": int(ids[k]), "hidden_units": int(hidden[k]), "distance": float(distance[k]),
-         "genome": genome_path(int(ids[k]))}
-        for k in rows
-    ]
-
-
-def _with_motion(front: list[dict], population: Population, which: str, config: EvolveConfig) -> list[dict]:
-    """The front, its members (`which`: "front" all, "best" the farthest) with their sustained motion."""
-    if which == "none" or not front:
-        return front
-    from sandbox.sim.config import SimConfig
-    from sandbox.sim.motion import measure_motion
-
-    members = front if which == "front" else [max(front, key=lambda m: m["distance"])]
-    row = {int(genome_id): k for k, genome_id in enumerate(population.ids)}
-    motion = measure_motion(population.X[np.array([row[m["id"]] for m in members])],
-                            config.sim if config.sim is not None else SimConfig(), config.threads)
-    for k, member in enumerate(members):
-        member.update(motion.member(k))
-    return front
-
-
-def still_moving_count(run: dict) -> tuple[int, int] | None:
-    """(still moving, measured) over the front members whose motion was measured; None if none was."""
-    measured = [m for m in run["front"] if "still_moving" in m]
-    return (sum(m["still_moving"] for m in measured), len(measured)) if measured else None
-
-
-def summary(run: dict) -> dict:
-    """What `sandbox evolve --json` prints: the front and the last generation's figures."""
-    last = run["history"][-1]
-    return {
-        "front": run["front"], "evaluations": run["evaluations"], "wall_seconds": run["wall_seconds"],
-        "generations": len(run["history"]), "best_distance": last["best_distance"],
-        "hypervolume": last["hypervolume"], "front_size": last["front_size"],
-    }
-
-
-def write_run(out_dir: str | os.PathLike, run: dict, population: Population, figure: bool = False) -> None:
-    """Write DIR atomically: everything into a temporary sibling, then one rename. `figure` adds
-    front.png (about 0.2 s of matplotlib, which a sweep of hundreds of runs may not want)."""
-    with files.atomic_dir(out_dir) as tmp:
-        _write_files(tmp, run, population, figure)
-
-
-def _write_files(directory: pathlib.Path, run: dict, population: Population, figure: bool) -> None:
-    world = _world(run)
-    for k, genome_id in enumerate(population.ids):
-        save_genome(directory / genome_path(int(genome_id)), population.X, k, sim=world)
-    if population.records is not None:
-        files.write_text(directory / "evaluations.csv", _csv_text(population.records))
-    if figure:
-        files.save_figure(evolution_figure(run), directory / "front.png")
-    files.write_json(directory / "run.json", run)
-
-
-def _world(run: dict):
-    """The run's world, saved with every genome so that a replay uses it: its SimConfig (the
-    default one for sim None); None, recording nothing, for an evaluator's settings that are not a
-    simulator's (a test's fake)."""
-    from sandbox.sim.config import SimConfig
-
-    sim = run["config"].get("sim")
-    if sim is None:
-        return SimConfig()
-    try:
-        return SimConfig.from_dict(sim)
-    except (UsageError, TypeError):
-        return None
-
-
-def _csv_text(records) -> str:
-    handle = text_io.StringIO(newline="")
-    writer = csv.DictWriter(handle, fieldnames=CSV_FIELDS)
-    writer.writeheader()
-    for record in records:
-        writer.writerow({**record, "parent_ids": " ".join(str(p) for p in record["parent_ids"]),
-                         "valid": int(record["valid"]), "survived": int(record["survived"])})
-    return handle.getvalue()
-
-
-def evolution_figure(run: dict):
-    """The final front (distance against hidden units) and the best distance over generations."""
-    import matplotlib.figure
-    from matplotlib.ticker import MaxNLocator
-
-    fig = matplotlib.figure.Figure(figsize=(9, 3.5))  # no pyplot: leaves a notebook's backend alone
-    front, history = fig.add_subplot(1, 2, 1), fig.add_subplot(1, 2, 2)
-    members = sorted(run["front"], key=lambda m: m["hidden_units"])
-    front.step([m["hidden_units"] for m in members], [m["distance"] for m in members], "-", where="post")
-    measured = any("still_moving" in m for m in members)
-    for moving, face, label in ((True, "C0", "still moving at steps 4000-5000"), (False, "white", "stopped"),
-                                (None, "C0" if not measured else "lightgray", "not measured" if measured else None)):
-        shown = [m for m in members if m.get("still_moving") is moving]
-        if shown:
-            front.plot([m["hidden_units"] for m in shown], [m["distance"] for m in shown], "o", color="C0",
-                       markerfacecolor=face, label=label)
-    if measured:
-        front.legend(fontsize="small")
-    scored = run["config"].get("objective", "distance")
-    front.set(xlabel="active hidden units", ylabel=f"{scored} in {run['config']['steps']} steps [m]",
-              title=f"final front ({len(members)} members" + (
-                  f", {sum(bool(m.get('still_moving')) for m in members)} still moving)" if measured else ")"))
-    front.xaxis.set_major_locator(MaxNLocator(integer=True))  # hidden units are counts
-    # counted from 1, as the command's progress counts them (run.json and evaluations.csv number from 0)
-    history.plot([h["generation"] + 1 for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")
-    history.set(xlabel="generations evaluated (1: the initial population)", ylabel="best distance [m]",
-                title="best distance")
-    history.xaxis.set_major_locator(MaxNLocator(integer=True))
-    fig.tight_layout()
-    return fig
