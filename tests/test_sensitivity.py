@@ -100,7 +100,7 @@ def test_motor_scales_multiply_the_mjcfs_speed_and_torque_limits():
     base = build_model(SimConfig())
     scaled = build_model(SimConfig(motor_speed_scale=0.5, motor_torque_scale=2.0))
     assert np.allclose(np.array(scaled.motor_v_max), 0.5 * np.array(base.motor_v_max))
-    assert np.allclose(np.array(scaled.motor_tau_max), 2.0 * np.array(base.motor_tau_max))
+    assert np.allclose(scaled.motor_tau_max.numpy(), 2.0 * base.motor_tau_max.numpy())
     # A free-hanging leg driven at +-3 rad/s: the halved speed limit clamps it at 1.5 rad/s, and
     # a doubled torque limit doubles its saturated acceleration from rest (over a first control
     # step of 1/480 s, short enough that the servo stays saturated under both limits).

@@ -2,7 +2,7 @@
 
 Per-world arrays follow one rule: an array of leading size 1 is shared by every world, one of
 leading size W holds a value per world; kernels read `p[w % p.shape[0]]`. Perturbation
-experiments (friction, gravity, masses, disabled legs) therefore cost no extra code.
+experiments (friction, gravity, masses, disabled legs, motor torque) therefore cost no extra code.
 """
 
 from __future__ import annotations
@@ -53,9 +53,9 @@ class Model:
     joint_lower: vec8  # [rad]
     joint_upper: vec8  # [rad]
     motor_kv: vec8  # [N m s/rad]
-    motor_tau_max: vec8  # [N m]
     motor_v_max: vec8  # [rad/s]
     # Per world (leading size 1 or W).
+    motor_tau_max: wp.array(dtype=vec8)  # [N m] (Wt,) the servos' torque limits (MJCF forcerange x motor_torque_scale)
     body_mass: wp.array2d(dtype=float)  # [kg] (Wm, 9)
     body_inertia: wp.array2d(dtype=wp.vec3)  # [kg m^2] (Wm, 9) principal moments, body frame
     gravity: wp.array(dtype=wp.vec3)  # [m/s^2] (Wg,) gravity vector
@@ -89,7 +89,7 @@ SCALAR_FIELDS = ("substeps", "limit_stiffness", "limit_damping", "joint_damping"
                  "fixed_base", "motors") + CONTACT_FIELDS
 # Settings that are scalars in the kernel but not copied as they are (a name becomes an index, a
 # factor multiplies the MJCF's limits): they too must agree across worlds.
-SHARED_FIELDS = ("control_dt", "mjcf", "friction_model", "motor_speed_scale", "motor_torque_scale") + SCALAR_FIELDS
+SHARED_FIELDS = ("control_dt", "mjcf", "friction_model", "motor_speed_scale") + SCALAR_FIELDS
 READING_FIELDS = ("touch", "hidden_activation", "angle_encoding", "joint_orientation", "sensor_delay", "clock_frequency")
 SHARED_FIELDS += READING_FIELDS
 STANDARD_GRAVITY = 9.81  # [m/s^2] the force sensor's scale: a constant of the creature, not of the world
@@ -162,7 +162,6 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
     m.joint_lower = vec8(*joint_range[:, 0])
     m.joint_upper = vec8(*joint_range[:, 1])
     m.motor_kv = vec8(*morph.motor_kv)
-    m.motor_tau_max = vec8(*(morph.motor_tau_max * cfg.motor_torque_scale))
     m.motor_v_max = vec8(*(morph.motor_v_max * cfg.motor_speed_scale))
 
     factors = [mass_scale_factors(c) for c in configs]
@@ -175,6 +174,8 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
     m.friction = wp.array(_per_world([np.array(c.friction) for c in configs]).reshape(-1), dtype=float)
     enabled = [np.array([0.0 if leg in c.disabled_legs else 1.0 for leg in LEG_NAMES]) for c in configs]
     m.leg_enabled = wp.array(_per_world(enabled), dtype=float)
+    # float32 of the same float64 product as when it was one shared vector: bitwise the same limits
+    m.motor_tau_max = wp.array(_per_world([morph.motor_tau_max * c.motor_torque_scale for c in configs]), dtype=vec8)
 
     m.sim_dt = cfg.sim_dt
     contact = Contact()

@@ -101,6 +101,7 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
     row_l = wg % model.leg_enabled.shape[0]
     mu = model.friction[wg % model.friction.shape[0]]
     g = model.gravity[wg % model.gravity.shape[0]]
+    tau_max = model.motor_tau_max[wg % model.motor_tau_max.shape[0]]
     identity = wp.identity(n=3, dtype=float)
 
     # 1. Kinematics and composite inertias; the torso's velocity from the momentum.
@@ -188,10 +189,10 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
         motor_on = float(model.motors) * model.leg_enabled[row_l, l]
         jh = 2 * l
         jk = 2 * l + 1
-        tau_h, d_h = joint_drive(q[jh], qd[jh], u[jh], motor_on, model.motor_kv[jh], model.motor_tau_max[jh],
+        tau_h, d_h = joint_drive(q[jh], qd[jh], u[jh], motor_on, model.motor_kv[jh], tau_max[jh],
                                  model.joint_lower[jh], model.joint_upper[jh], model.limit_stiffness,
                                  model.limit_damping, model.joint_damping, dt)
-        tau_k, d_k = joint_drive(q[jk], qd[jk], u[jk], motor_on, model.motor_kv[jk], model.motor_tau_max[jk],
+        tau_k, d_k = joint_drive(q[jk], qd[jk], u[jk], motor_on, model.motor_kv[jk], tau_max[jk],
                                  model.joint_lower[jk], model.joint_upper[jk], model.limit_stiffness,
                                  model.limit_damping, model.joint_damping, dt)
         r_h = tau_h - wp.dot(sh, f_up)
