@@ -46,3 +46,30 @@ def add_objective_argument(parser) -> None:
                              "more, default 5), min_windows[:K] (K times the smallest of K windows' displacements), "
                              "long_episode[:S] (distance over S steps, default 2500; costs S creature-steps); formulas "
                              "in docs/evolution.md")
+
+
+def aggregate_spec(text: str) -> str:
+    """An argparse type: an aggregate of `sandbox.sim.worlds` (mean, min, quantile:Q), checked there."""
+    from sandbox.errors import UsageError
+    from sandbox.sim.worlds import Aggregate  # numpy and the SimConfig only: no Warp
+
+    try:
+        return Aggregate.parse(text).spec
+    except UsageError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def add_world_arguments(parser, test: bool = False) -> None:
+    """Evolution over a set of worlds, asked for alike by evolve, compare and sweep (`test`: and the
+    held-out set the final front is re-scored in)."""
+    group = parser.add_argument_group("a set of worlds (docs/robust.md)")
+    group.add_argument("--worlds", metavar="SET", default=None,
+                       help="score every genome in each world of SET, in one batch, changed from the run's world: "
+                            "paper (the robustness study's 14 perturbed worlds), random:N (N worlds drawn from the "
+                            "seed), or a TOML file of [[world]] tables; every world's creature-steps count")
+    group.add_argument("--aggregate", metavar="mean|min|quantile:Q", type=aggregate_spec, default="mean",
+                       help="a genome's fitness over the worlds: their mean (default), their min, or their Q-quantile")
+    if test:
+        group.add_argument("--test-worlds", metavar="SET", default=None,
+                           help="re-score every final front member in each world of SET (held out: no world of "
+                                "--worlds), over the run's episode; run.json gets each one's distances")

@@ -14,7 +14,7 @@ import sys
 
 from sandbox.evolution import pde
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
-from sandbox.options import add_objective_argument, add_threads_argument
+from sandbox.options import add_objective_argument, add_threads_argument, add_world_arguments
 
 PDE = pde.PDEConfig()  # the defaults
 
@@ -44,6 +44,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                             "4000-5000 (about 2 %% of a paper-setting run per member)")
     add_method_arguments(parser, METHODS.values())  # pde's are the paper's settings and its ambiguous choices
     add_sim_arguments(parser)
+    add_world_arguments(parser, test=True)
     add_threads_argument(parser, run.threads)
     parser.add_argument("--out", required=True, metavar="DIR",
                         help="run directory to create (new or empty); an interrupted run into DIR is resumed")
@@ -58,7 +59,8 @@ def config_from_args(args: argparse.Namespace):
     given = given_settings(args, METHODS.values())
     return evolve_config(args.method, given, generations=args.generations, seed=args.seed, steps=args.steps,
                          threads=args.threads, sim=sim_config_from_args(args), where=f"--method {args.method}",
-                         objective=args.objective, motion=args.motion)
+                         objective=args.objective, motion=args.motion, worlds=args.worlds, aggregate=args.aggregate,
+                         test_worlds=args.test_worlds)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -92,7 +94,23 @@ def run(args: argparse.Namespace) -> int:
 
         print(f"{moving[0]} of {moving[1]} front members measured still move over steps 4000-5000 of a 5000-step "
               f"re-simulation (more than {STILL_MOVING_M} m)", file=sys.stderr)
-    print(f"wrote {result.out_dir} ({run['evaluations']} simulations in {run['wall_seconds']:.1f} s; front.png "
+    held_out = held_out_line(run)
+    if held_out:
+        print(held_out, file=sys.stderr)
+    each = f" in each of {len(config.worlds)} worlds" if config.worlds is not None else ""
+    print(f"wrote {result.out_dir} ({run['evaluations']} simulations{each} in {run['wall_seconds']:.1f} s; front.png "
           f"shows the front); watch the farthest walker: sandbox view {result.out_dir} --member {best}",
           file=sys.stderr)
     return 0
+
+
+def held_out_line(run: dict) -> str | None:
+    """How the farthest front member fares in the held-out test worlds, if the run measured them."""
+    best = max(run["front"], key=lambda m: m["distance"])
+    if "test_distance" not in best:
+        return None
+    test = run["config"]["test_worlds"]
+    kept = sum(d >= 0.5 * best["base_distance"] for d in best["test_distance"].values())
+    return (f"held-out worlds ({test['set']}, {test['steps']} steps): the farthest member keeps at least half its "
+            f"distance in the run's world ({best['base_distance']:.3f} m) in {kept} of {len(best['test_distance'])}; "
+            "run.json has every member's")

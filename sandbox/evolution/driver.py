@@ -40,12 +40,33 @@ class Evaluator:
     # episode (long_episode's S steps) is built into `steps` by `evaluator_for`, so every cost
     # count (creature-steps) and every hybrid's own simulation use the episode actually simulated.
     objective: object = None
+    # A set of worlds (`sandbox.sim.worlds`): one SimConfig per world, `sim` changed by each of the
+    # set's conditions; every genome is simulated in each, in one batch, and scores their
+    # `aggregate` (an Aggregate; None: the mean). None: `sim` alone.
+    worlds: tuple | None = None
+    aggregate: object = None
+
+    @property
+    def world_count(self) -> int:
+        return 1 if self.worlds is None else len(self.worlds)
+
+    @property
+    def genome_steps(self) -> int:
+        """Creature-steps one genome's evaluation simulates, and costs: its episode in every world."""
+        return self.steps * self.world_count
 
     def __call__(self, X: Genomes):
         if len(X) == 0:  # nothing bred: nothing to simulate
             return pde.Scores(np.zeros(0), np.zeros(0, bool))
         if self.evaluate is not None:
             scores = self.evaluate(X)
+        elif self.worlds is not None:
+            from sandbox.sim.rollout import evaluate_in_worlds
+            from sandbox.sim.worlds import Aggregate
+
+            per_world = evaluate_in_worlds(X, list(self.worlds), steps=self.steps, threads=self.threads,
+                                           objective=self.objective)
+            scores = pde.Scores((self.aggregate or Aggregate()).apply(per_world.distance), per_world.valid.all(axis=1))
         else:
             from sandbox.sim.config import SimConfig
             from sandbox.sim.rollout import evaluate_genomes
@@ -57,13 +78,15 @@ class Evaluator:
         return scores
 
 
-def evaluator_for(steps: int, sim=None, threads: int = 1, objective=None) -> Evaluator:
-    """The simulator's evaluator of `objective` (None or distance: the paper's) on `steps`-step episodes."""
+def evaluator_for(steps: int, sim=None, threads: int = 1, objective=None, worlds=None, aggregate=None) -> Evaluator:
+    """The simulator's evaluator of `objective` (None or distance: the paper's) on `steps`-step
+    episodes, in `sim` or, given `worlds` (SimConfigs), in every one of them, scored by `aggregate`."""
+    where = {"sim": sim, "threads": threads, "worlds": None if worlds is None else tuple(worlds), "aggregate": aggregate}
     if objective is None or objective.name == "distance":
-        return Evaluator(steps=steps, sim=sim, threads=threads)
+        return Evaluator(steps=steps, **where)
     if objective.is_distance:  # long_episode: the distance of a longer episode, costed as such
-        return Evaluator(steps=objective.episode_steps(steps), sim=sim, threads=threads)
-    return Evaluator(steps=steps, sim=sim, threads=threads, objective=objective.check(steps))
+        return Evaluator(steps=objective.episode_steps(steps), **where)
+    return Evaluator(steps=steps, objective=objective.check(steps), **where)
 
 
 @dataclasses.dataclass
@@ -96,7 +119,7 @@ def run(method: Method, evaluator: Evaluator, termination: Termination, seed: in
         X = method.ask(state.rng, state.method_state)
         scores = evaluator(X)
         state.method_state, spent = method.tell(state.rng, state.method_state, X, scores, evaluator)
-        state.spent = state.spent + Cost(forward_steps=len(X) * evaluator.steps) + spent
+        state.spent = state.spent + Cost(forward_steps=len(X) * evaluator.genome_steps) + spent
         state.evaluations += len(X)
         state.wall_seconds = time.perf_counter() - start
         state.history.append(history_entry(method, state))

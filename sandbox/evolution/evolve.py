@@ -40,7 +40,7 @@ from sandbox.evolution.methods.pde import PDE
 from sandbox.evolution.methods.settings import config_dict, make_config
 from sandbox.evolution.results import (CSV_FIELDS, RUN_SHAPE, Population, evolution_figure, front, genome_path,
                                        pde_state, population_of, still_moving_count, summary, with_motion,
-                                       write_files, write_run)
+                                       with_test_worlds, write_files, write_run)
 from sandbox.evolution.termination import MaxGenerations
 
 # the run's outputs, imported from here by the commands, the studies and the tests
@@ -63,11 +63,26 @@ class EvolveConfig:
     settings: object = None  # another method's settings, its `Config` (None: its defaults); pde's are `pde`
     objective: str = "distance"  # what a rollout scores: a spec of sandbox.sim.objectives (NAME or NAME:N)
     motion: str = "none"  # which front members' sustained motion to measure: one of MOTION
+    # sandbox.sim.worlds.WorldSet: every genome is scored in each of its worlds (`sim` changed by
+    # each condition) within one batch, its fitness their `aggregate`; None: in `sim` alone
+    worlds: object = None
+    aggregate: str = "mean"  # mean, min or quantile:Q over the worlds (sandbox.sim.worlds.Aggregate)
+    test_worlds: object = None  # a WorldSet, held out from the training worlds, the final front is re-scored in
 
     def __post_init__(self):
         from sandbox.sim.objectives import Objective
+        from sandbox.sim.worlds import Aggregate, check_held_out
 
         Objective.parse(self.objective).check(self.steps)
+        Aggregate.parse(self.aggregate)
+        if self.worlds is None and self.aggregate != "mean":
+            raise UsageError(f"aggregate {self.aggregate} needs a set of worlds to aggregate over (--worlds)")
+        if self.worlds is not None and method_class(self.method).uses_gradients:
+            raise UsageError(f"{self.method} takes gradients in one world; evolution over a set of worlds "
+                             "(--worlds) needs a method without them (pde, nsga2, random_search)")
+        self.world_configs()  # a value a world cannot take is named now
+        if self.test_worlds is not None:
+            check_held_out(self.worlds, self.test_worlds, self.base_world)
         if self.motion not in MOTION:
             raise UsageError(f"motion must be one of {', '.join(MOTION)}, not {self.motion!r}")
         if self.steps < 1:
@@ -81,6 +96,17 @@ class EvolveConfig:
             raise UsageError(f"{self.method}'s settings must be a {self.method}.Config, "
                              f"not {type(self.settings).__name__}")
 
+    @property
+    def base_world(self):
+        """The run's world (`sim`, or the default one), which every world of a set changes."""
+        from sandbox.sim.config import SimConfig
+
+        return self.sim if self.sim is not None else SimConfig()
+
+    def world_configs(self) -> list | None:
+        """One SimConfig per training world, or None for a run in its base world alone."""
+        return None if self.worlds is None else self.worlds.configs(self.base_world)
+
     def method_settings(self):
         """The method's Config."""
         if self.method == PDE.name:
@@ -90,19 +116,27 @@ class EvolveConfig:
 
 def evolve_config(method: str = PDE.name, settings: dict | None = None, generations: int = pde.PDEConfig.generations,
                   seed: int = 0, steps: int = 500, threads: int = 1, sim=None, where: str = "settings",
-                  objective: str = "distance", motion: str = "none") -> EvolveConfig:
+                  objective: str = "distance", motion: str = "none", worlds: str | None = None,
+                  aggregate: str = "mean", test_worlds: str | None = None) -> EvolveConfig:
     """An EvolveConfig from a method's name and its settings (option key -> value, as `sandbox evolve`
-    and a sweep grid spell them), each checked; what is not given takes the method's default."""
+    and a sweep grid spell them), each checked; what is not given takes the method's default.
+    `worlds` and `test_worlds` are world sets as `sandbox.sim.worlds.load_world_set` reads them
+    (random ones drawn from `seed`, the test set from a stream of its own)."""
+    from sandbox.sim.worlds import TEST_STREAM, load_world_set
+
     cls = method_class(method)
+    sets = {"worlds": None if worlds is None else load_world_set(worlds, seed),
+            "test_worlds": None if test_worlds is None else load_world_set(test_worlds, seed, TEST_STREAM),
+            "aggregate": aggregate}
     config = make_config(cls, settings or {}, where)
     clock = sim is not None and sim.clock_frequency > 0
     if clock != (config.clock_inputs == "on"):  # the clock's weights and its signal go together
         raise UsageError(f"{where}: clock_frequency > 0 needs clock_inputs on, and clock_inputs on a clock_frequency > 0")
     if method == PDE.name:
         return EvolveConfig(pde=config.pde_config(seed, generations), steps=steps, threads=threads, sim=sim,
-                            objective=objective, motion=motion)
+                            objective=objective, motion=motion, **sets)
     return EvolveConfig(pde=pde.PDEConfig(generations=generations, seed=seed), steps=steps, threads=threads, sim=sim,
-                        method=method, settings=config, objective=objective, motion=motion)
+                        method=method, settings=config, objective=objective, motion=motion, **sets)
 
 
 @dataclasses.dataclass
@@ -119,8 +153,9 @@ def check_fits_memory(config: EvolveConfig, what: str, at_once: int = 1) -> None
     from sandbox.sim.memory import check_evolution_fits
 
     settings = config.method_settings()
-    check_evolution_fits(config.sim if config.sim is not None else SimConfig(), settings.population, config.steps,
-                         settings.hidden_max, what, at_once)
+    worlds = 1 if config.worlds is None else len(config.worlds)  # a population is simulated in every world at once
+    check_evolution_fits(config.sim if config.sim is not None else SimConfig(), settings.population * worlds,
+                         config.steps, settings.hidden_max, what, at_once)
 
 
 def simulator_evaluator(config: EvolveConfig) -> tuple[Callable, dict]:
@@ -130,8 +165,11 @@ def simulator_evaluator(config: EvolveConfig) -> tuple[Callable, dict]:
     from sandbox.evolution.driver import evaluator_for
     from sandbox.sim.objectives import Objective
 
+    from sandbox.sim.worlds import Aggregate
+
     sim = config.sim if config.sim is not None else SimConfig()
-    return evaluator_for(config.steps, sim, config.threads, Objective.parse(config.objective)), sim.to_dict()
+    return evaluator_for(config.steps, sim, config.threads, Objective.parse(config.objective),
+                         config.world_configs(), Aggregate.parse(config.aggregate)), sim.to_dict()
 
 
 def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = None,
@@ -148,17 +186,20 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
     else:
         sim_dict = config.sim.to_dict() if config.sim is not None else None
     if not isinstance(evaluator, Evaluator):  # a bare callable (a fake, a timer): give it the episode's settings
-        evaluator = Evaluator(steps=config.steps, sim=config.sim, threads=config.threads, evaluate=evaluator)
+        worlds = config.world_configs()  # a fake scores once per genome, but its cost counts every world
+        evaluator = Evaluator(steps=config.steps, sim=config.sim, threads=config.threads, evaluate=evaluator,
+                              worlds=None if worlds is None else tuple(worlds))
     run_config = {"method": config.method, **method_record(config), "steps": config.steps,
-                  "threads": config.threads, "sim": sim_dict}
+                  "threads": config.threads, "sim": sim_dict, **world_record(config)}
     if config.objective != "distance":
         from sandbox.sim.objectives import Objective
 
         run_config["objective"] = Objective.parse(config.objective).spec
     motion = config.motion if simulated else "none"
+    held_out = simulated and config.test_worlds is not None  # the front re-scored in the test worlds
     method = method or build_method(config)
     if out_dir is None:
-        return _evolve(config, method, evaluator, run_config, progress, None, None, motion)
+        return _evolve(config, method, evaluator, run_config, progress, None, None, motion, held_out)
     out_dir = pathlib.Path(out_dir)
     files.check_output_dir(out_dir)  # before the run, not after minutes of simulation
     signed.key()  # and the checkpoint key: created now, or refused before any work
@@ -168,7 +209,7 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
     with files.study_directory(partial, CHECKPOINT, run_config, "an interrupted run", key="config",
                                load=_read_checkpoint, scratch=True) as build:
         resume = build.stored["run"] if build.stored is not None else None
-        result = _evolve(config, method, evaluator, run_config, progress, partial, resume, motion)
+        result = _evolve(config, method, evaluator, run_config, progress, partial, resume, motion, held_out)
         write_files(partial, result.run, result.population, figure=True)
         files.check_output_dir(out_dir)
         (partial / CHECKPOINT).unlink(missing_ok=True)
@@ -191,11 +232,27 @@ def method_record(config: EvolveConfig) -> dict:
                             "seed": config.pde.seed}}
 
 
+def world_record(config: EvolveConfig) -> dict:
+    """run.json's record of the world sets, only when the run has them (so a plain run's keeps its form):
+    each world's changes, the aggregate, and the test episode's length."""
+    from sandbox.sim.objectives import Objective
+    from sandbox.sim.worlds import Aggregate
+
+    record = {}
+    if config.worlds is not None:
+        record["worlds"] = {**config.worlds.record(), "aggregate": Aggregate.parse(config.aggregate).spec}
+    if config.test_worlds is not None:
+        record["test_worlds"] = {**config.test_worlds.record(),
+                                 "steps": Objective.parse(config.objective).episode_steps(config.steps)}
+    return record
+
+
 def partial_dir(out_dir: pathlib.Path) -> pathlib.Path:
     return out_dir.parent / f".{out_dir.name}.partial"
 
 
-def _evolve(config, method, evaluator, run_config, progress, partial, resume, motion="none") -> RunResult:
+def _evolve(config, method, evaluator, run_config, progress, partial, resume, motion="none",
+            held_out=False) -> RunResult:
     def report(state: RunState):
         if progress is not None:
             survivors = pde_state(state.method_state)
@@ -211,7 +268,8 @@ def _evolve(config, method, evaluator, run_config, progress, partial, resume, mo
     population = population_of(method, state)
     run = {
         "config": run_config,
-        "front": with_motion(front(method, state, population), population, motion, config),
+        "front": with_test_worlds(with_motion(front(method, state, population), population, motion, config),
+                                  population, config if held_out else None),
         "history": [_run_history(h) for h in final.history],
         "evaluations": final.evaluations,
         "wall_seconds": final.wall_seconds,

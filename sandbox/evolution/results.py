@@ -20,6 +20,12 @@ Sustained motion (`motion`, `sandbox.sim.motion`): "front" re-simulates every fi
 for 5000 steps and adds to its run.json entry `distance_500`, `distance_5000`, `last_fifth` (the
 torso's displacement between steps 4000 and 5000) and `still_moving`; "best" does so for the
 farthest member only (a sweep's cells), "none" (the library default) skips it.
+
+Held-out worlds (`test_worlds`, `sandbox.sim.worlds`): every front member is re-simulated in each
+test world and in the run's base world, over the run's episode (its `steps`, a long_episode's S),
+not 5000 steps, which would cost about ten times the run's last generation per member; its run.json
+entry gets `test_distance` (world name -> distance) and `base_distance`. `sandbox robustness` runs
+the 5000-step study of a chosen member.
 """
 
 from __future__ import annotations
@@ -106,6 +112,26 @@ def with_motion(front: list[dict], population: Population, which: str, config) -
                             config.sim if config.sim is not None else SimConfig(), config.threads)
     for k, member in enumerate(members):
         member.update(motion.member(k))
+    return front
+
+
+def with_test_worlds(front: list[dict], population: Population, config) -> list[dict]:
+    """The front, each member with its distance in every held-out test world of `config` (an
+    EvolveConfig; None: none measured) and in the run's base world, over the run's episode, all in
+    one batch: `test_distance` (world name -> [m]) and `base_distance` [m]."""
+    if config is None or config.test_worlds is None or not front:
+        return front
+    from sandbox.sim.objectives import Objective
+    from sandbox.sim.rollout import evaluate_in_worlds
+
+    row = {int(genome_id): k for k, genome_id in enumerate(population.ids)}
+    X = population.X[np.array([row[m["id"]] for m in front])]
+    base = config.base_world
+    steps = Objective.parse(config.objective).episode_steps(config.steps)
+    scores = evaluate_in_worlds(X, [base, *config.test_worlds.configs(base)], steps=steps, threads=config.threads)
+    for k, member in enumerate(front):
+        member["base_distance"] = float(scores.distance[k, 0])
+        member["test_distance"] = {name: float(d) for name, d in zip(config.test_worlds.names, scores.distance[k, 1:])}
     return front
 
 

@@ -3,6 +3,7 @@
     result = rollout("sine", steps=500)            # a built-in gait: zero, off, sine
     result = rollout(load_genome("g.npz"))         # a genome
     scores = evaluate_genomes(genomes, threads=2)  # fitness of a population
+    scores = evaluate_in_worlds(genomes, worlds)   # (n, W): every genome in every world, one batch
 
 The fitness is the paper's: the horizontal (x-y) distance of the torso from its start after
 `steps` control steps; a creature whose state became non-finite or absurd scores 0.
@@ -92,9 +93,10 @@ def rollout(controller, steps: int = 500, sim: SimConfig | None = None, record: 
                          cfg.control_dt, cfg, trajectory, motor_u)
 
 
-def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None = None, threads: int = 1,
-                     objective=None) -> Scores:
-    """Distance and validity of every genome, each in its own world of one batched simulation.
+def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | list[SimConfig] | None = None,
+                     threads: int = 1, objective=None) -> Scores:
+    """Distance and validity of every genome, each in its own world of one batched simulation:
+    `sim`'s (one for all), or genome k in world `sim[k]` (a list of one per genome).
 
     `objective` (`sandbox.sim.objectives.Objective`; None: the paper's distance) replaces the
     distance by what it scores; long_episode simulates its own episode length instead of `steps`."""
@@ -103,7 +105,11 @@ def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None =
     if not isinstance(genomes, Genomes):
         raise TypeError(f"genomes must be a sandbox.genome.Genomes batch, not {type(genomes).__name__} "
                         "(Genomes(w_ih, w_ho, rho) builds one; load_genome reads a file)")
-    if sim is not None and not isinstance(sim, SimConfig):
+    if isinstance(sim, (list, tuple)):
+        if len(sim) != len(genomes) or not all(isinstance(c, SimConfig) for c in sim):
+            raise TypeError(f"sim must list one SimConfig per genome ({len(genomes)})")
+        sim = list(sim)
+    elif sim is not None and not isinstance(sim, SimConfig):
         raise TypeError(f"sim must be a SimConfig, not {type(sim).__name__} "
                         "(a dict of settings: SimConfig(**settings) or SimConfig.from_dict(settings))")
     check_positive_int("threads", threads)
@@ -124,11 +130,25 @@ def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | None =
     return Scores(np.where(batch.valid, objective.score(xy), 0.0), batch.valid)
 
 
-def _scored_where_finite(genomes: Genomes, steps: int, sim: SimConfig | None, threads: int, objective=None) -> Scores:
+def _scored_where_finite(genomes: Genomes, steps: int, sim, threads: int, objective=None) -> Scores:
     """A genome with a non-finite weight is invalid (distance 0) and never simulated: its network's
     outputs would be NaN, which the servos turn into a plausible-looking walk."""
     finite = genomes.finite
     distance, valid = np.zeros(len(genomes)), np.zeros(len(genomes), dtype=bool)
-    part = evaluate_genomes(genomes[np.flatnonzero(finite)], steps, sim, threads, objective)
+    kept = np.flatnonzero(finite)
+    part = evaluate_genomes(genomes[kept], steps, [sim[k] for k in kept] if isinstance(sim, list) else sim, threads,
+                            objective)
     distance[finite], valid[finite] = part.distance, part.valid
     return Scores(distance, valid)
+
+
+def evaluate_in_worlds(genomes: Genomes, worlds: list[SimConfig], steps: int = 500, threads: int = 1,
+                       objective=None) -> Scores:
+    """Every genome in every world, as the n x W creatures of one batched simulation (genome k in
+    world w is creature k W + w): distance and valid of shape (n, W), each bitwise the genome's
+    score in that world simulated alone."""
+    n, count = len(genomes), len(worlds)
+    if count == 0:
+        raise UsageError("no worlds to simulate")
+    scores = evaluate_genomes(genomes[np.repeat(np.arange(n), count)], steps, list(worlds) * n, threads, objective)
+    return Scores(np.reshape(scores.distance, (n, count)), np.reshape(scores.valid, (n, count)))

@@ -5,7 +5,8 @@ with the ground's friction lowered from 20 to 0, 5, 10 and 15; under the gravity
 and Jupiter; with the mass doubled in the front legs, the back legs, the torso, the front-left and
 back-right legs, and the front-right and back-left legs; and with the front-right or the back-left
 leg disabled (its angle and touch sensors read 0, its motors give no torque). They report paths
-and distances. `PAPER_CONDITIONS` is that list, plus the unchanged world for reference.
+and distances. `PAPER_CONDITIONS` is that list, plus the unchanged world for reference; it lives
+in `sandbox.sim.worlds`, where evolution's `--worlds paper` takes it from too.
 
 All conditions run as the worlds of one batched simulation (friction, gravity, masses and disabled
 legs are per-world parameters of the simulator), which gives bitwise the result of simulating each
@@ -23,42 +24,11 @@ import math
 
 import numpy as np
 
-from sandbox.sim.config import GRAVITY_PRESETS, SimConfig
+from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
 from sandbox.genome import Genomes
 from sandbox.sim.rollout import check_steps
-
-
-@dataclasses.dataclass(frozen=True)
-class Condition:
-    name: str
-    group: str  # the paper's section: world, friction, gravity, mass, failure
-    friction: float | None = None
-    gravity: float | None = None
-    mass_scale: tuple[tuple[str, float], ...] = ()
-    disabled_legs: tuple[str, ...] = ()
-
-    def apply(self, base: SimConfig) -> SimConfig:
-        return base.replace(
-            friction=base.friction if self.friction is None else self.friction,
-            gravity=base.gravity if self.gravity is None else self.gravity,
-            mass_scale=base.mass_scale + self.mass_scale,
-            disabled_legs=base.disabled_legs + tuple(leg for leg in self.disabled_legs if leg not in base.disabled_legs),
-        )
-
-
-PAPER_CONDITIONS = (
-    Condition("unchanged", "world"),
-    *(Condition(f"friction {mu:g}", "friction", friction=mu) for mu in (0.0, 5.0, 10.0, 15.0)),
-    *(Condition(body, "gravity", gravity=GRAVITY_PRESETS[body]) for body in ("moon", "mars", "jupiter")),
-    Condition("front legs mass x2", "mass", mass_scale=(("front_legs", 2.0),)),
-    Condition("back legs mass x2", "mass", mass_scale=(("back_legs", 2.0),)),
-    Condition("torso mass x2", "mass", mass_scale=(("torso", 2.0),)),
-    Condition("FL+BR legs mass x2", "mass", mass_scale=(("FL_BR", 2.0),)),
-    Condition("FR+BL legs mass x2", "mass", mass_scale=(("FR_BL", 2.0),)),
-    Condition("FR leg disabled", "failure", disabled_legs=("FR",)),
-    Condition("BL leg disabled", "failure", disabled_legs=("BL",)),
-)
+from sandbox.sim.worlds import PAPER_CONDITIONS, Condition
 
 
 @dataclasses.dataclass

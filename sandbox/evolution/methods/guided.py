@@ -131,7 +131,7 @@ class Guided(PDE):
 
     def next_cost(self, state, evaluator) -> Cost:
         count = children(state.pde)
-        cost = Cost(forward_steps=count * evaluator.steps)
+        cost = Cost(forward_steps=count * evaluator.genome_steps)
         if count and self._takes_gradient(state):
             cost = cost + self.gradient_cost(evaluator.steps)
         return cost

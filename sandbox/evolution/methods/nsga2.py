@@ -156,7 +156,7 @@ class NSGA2(Method):
         if state.exhausted:
             return Cost()
         count = self.population if state.generation == 0 else state.algorithm.n_offsprings
-        return Cost(forward_steps=count * evaluator.steps)
+        return Cost(forward_steps=count * evaluator.genome_steps)
 
     def objectives(self, state):
         return np.asarray(state.algorithm.pop.get("F"), np.float64)

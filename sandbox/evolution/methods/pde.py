@@ -57,7 +57,7 @@ class PDE(Method):
         return pde.tell(state, X, scores), Cost()
 
     def next_cost(self, state, evaluator) -> Cost:
-        return Cost(forward_steps=children(state) * evaluator.steps)
+        return Cost(forward_steps=children(state) * evaluator.genome_steps)
 
     def objectives(self, state):
         return pde.state_objectives(state)

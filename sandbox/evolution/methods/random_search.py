@@ -63,7 +63,7 @@ class RandomSearch(Method):
                             state.generation + 1), Cost()
 
     def next_cost(self, state, evaluator) -> Cost:
-        return Cost(forward_steps=self.population * evaluator.steps)
+        return Cost(forward_steps=self.population * evaluator.genome_steps)
 
     def objectives(self, state):
         return pde.objectives(state.distance, state.X.hidden_units)

@@ -98,7 +98,7 @@ class GradientTuned(PDE):
 
     def next_cost(self, state, evaluator) -> Cost:
         count = children(state.pde)
-        cost = Cost(forward_steps=count * evaluator.steps)
+        cost = Cost(forward_steps=count * evaluator.genome_steps)
         if self._tunes(state):
             forward, differentiated = planned_cost(self._finetune_config(evaluator), min(self.tuning.tune_count, count))
             cost = cost + Cost(forward, differentiated)
