@@ -37,9 +37,9 @@ def test_the_report_writes_figures_tables_and_one_verdict_per_claim(tmp_path):
 def test_an_empty_table_gives_a_report_that_says_so(tmp_path):
     (tmp_path / "sweep.csv").write_text(cells.csv_text([]))
     assert "No run has finished yet" in report.write_sweep_report(tmp_path).read_text()
-    # the columns of the methods' own settings appear only when a cell has them
-    assert pd.read_csv(tmp_path / "sweep.csv").columns.tolist() == [c for c in cells.COLUMNS
-                                                                     if c not in cells.METHOD_SETTINGS]
+    # the columns of the methods' own settings, and of a world set, appear only when a cell has them
+    assert pd.read_csv(tmp_path / "sweep.csv").columns.tolist() == [
+        c for c in cells.COLUMNS if c not in cells.METHOD_SETTINGS and c not in cells.WORLD_SETTINGS]
 
 
 @pytest.mark.slow

@@ -10,7 +10,7 @@ from __future__ import annotations
 import sys
 
 from sandbox.errors import UsageError
-from sandbox.options import add_objective_argument, add_threads_argument
+from sandbox.options import add_objective_argument, add_threads_argument, add_world_arguments
 
 
 def add_arguments(parser) -> None:
@@ -30,6 +30,7 @@ def add_arguments(parser) -> None:
                              "bench --grad measured it); measure: measure it once for DIR (only if a method uses "
                              "gradients)")
     add_objective_argument(parser)
+    add_world_arguments(parser)
     parser.add_argument("--no-motion", action="store_true",
                         help="skip re-simulating each run's farthest controller for 5000 steps (whether it still "
                              "moves over steps 4000-5000; under 2 %% of a paper-setting run)")
@@ -61,7 +62,7 @@ def config_from_args(args):
                          f"({', '.join(methods)})")
     return compare_config(methods, seeds=args.seeds, budget=args.budget, steps=args.steps,
                           grad_cost=_grad_cost(args.grad_cost), objective=args.objective,
-                          motion=not args.no_motion, **given)
+                          motion=not args.no_motion, worlds=args.worlds, aggregate=args.aggregate, **given)
 
 
 def _grad_cost(text: str | None) -> float | None:

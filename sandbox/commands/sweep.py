@@ -16,7 +16,7 @@ import sys
 
 from sandbox.errors import UsageError
 from sandbox.files import to_json
-from sandbox.options import add_threads_argument
+from sandbox.options import add_threads_argument, add_world_arguments
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -31,6 +31,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--address", metavar="auto|HOST:PORT", default=None,
                         help="join this Ray cluster (default: start a local Ray instance)")
     add_threads_argument(parser, 1, "--threads-per-run", each=" of each run (1 measured fastest: docs/sweep.md)")
+    add_world_arguments(parser)  # every cell's, unless the grid has worlds or aggregate axes
     parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
 
 
@@ -41,7 +42,9 @@ def run(args: argparse.Namespace) -> int:
         return _report(pathlib.Path(args.report), args)
     if args.out is None:
         raise UsageError("--out DIR is required with --grid")
-    grid = load_grid(args.grid)
+    from sandbox.studies.sweep.grid import with_worlds
+
+    grid = with_worlds(load_grid(args.grid), args.worlds, args.aggregate)
     engine = make_engine(args.engine, workers=args.workers, threads_per_task=args.threads_per_run,
                          address=args.address)
     summary = run_sweep(grid, args.out, engine, threads_per_run=args.threads_per_run)
@@ -63,6 +66,8 @@ def _report(out_dir: pathlib.Path, args) -> int:
 
     if args.out is not None:
         raise UsageError("--report DIR takes no --out")
+    if args.worlds is not None or args.aggregate != "mean":
+        raise UsageError("--report DIR takes no --worlds or --aggregate (the cells record theirs)")
     summary = report_sweep(out_dir)
     if args.json:
         print(to_json(summary))

@@ -14,6 +14,10 @@ scoring is not charged to the budget: every method gets it alike). The farthest 
 re-simulated for 5000 steps (`sandbox.sim.motion`, not charged either; `motion=False` skips it):
 its 5000-step distance and whether it still moves over steps 4000-5000. `objective` (a spec of
 `sandbox.sim.objectives`) is what evolution scores; the re-scoring is always the paper's distance.
+With `worlds` (a set of `sandbox.sim.worlds`, random ones drawn from each cell's seed, so every
+method of a seed meets the same worlds) every genome is scored in each world, the budget pays for
+every world's creature-steps, and the re-scoring is the same aggregate over the same worlds; methods
+that take gradients are refused then (they would tune in one world).
 
 DIR/settings.json           the CompareConfig, each method's settings, grad_cost and versions; a
                             re-run must match it (it may add methods)
@@ -67,6 +71,10 @@ class CompareConfig:
     method_settings: dict = dataclasses.field(default_factory=dict)
     objective: str = "distance"  # what evolution scores: NAME or NAME:N of sandbox.sim.objectives
     motion: bool = True  # re-simulate each cell's farthest controller for 5000 steps
+    # a world set (sandbox.sim.worlds: paper, random:N drawn from each cell's seed, a TOML file) that
+    # every genome is scored in, and the aggregate over its worlds; None: `sim` alone
+    worlds: str | None = None
+    aggregate: str = "mean"
 
     def __post_init__(self):
         if not self.methods:
@@ -89,6 +97,37 @@ class CompareConfig:
         from sandbox.sim.objectives import Objective
 
         Objective.parse(self.objective).check(self.steps)
+        self._check_worlds()
+
+    def _check_worlds(self) -> None:
+        from sandbox.sim.worlds import Aggregate
+
+        Aggregate.parse(self.aggregate)
+        if self.worlds is None:
+            if self.aggregate != "mean":
+                raise UsageError(f"aggregate {self.aggregate} needs a set of worlds to aggregate over (--worlds)")
+            return
+        self.world_set(0).configs(self.sim)  # a bad set or value is named now
+        taking = [m for m in self.methods if method_class(m).uses_gradients]
+        if taking:
+            raise UsageError(f"{taking[0]} takes gradients in one world; a comparison over a set of worlds (--worlds) "
+                             "needs methods without them (pde, nsga2, random_search)")
+
+    def world_set(self, seed: int):
+        """The cell of `seed`'s world set (random ones are drawn from the seed), or None."""
+        from sandbox.sim.worlds import load_world_set
+
+        return None if self.worlds is None else load_world_set(self.worlds, seed)
+
+    def _worlds_dict(self) -> dict:
+        """The world set as settings.json records it; a paper or file set with its worlds, so that a
+        re-run with an edited file is refused (random sets are recorded in each cell)."""
+        if self.worlds is None:
+            return {}
+        recorded = {"set": self.worlds, "aggregate": self.aggregate}
+        if not self.worlds.startswith("random"):
+            recorded["worlds"] = self.world_set(0).record()["worlds"]
+        return {"worlds": recorded}
 
     @property
     def uses_gradients(self) -> bool:
@@ -100,7 +139,7 @@ class CompareConfig:
                 "method_settings": {m: config_dict(c) for m, c in self.method_settings.items()},
                 # only when not the defaults, so a comparison directory of earlier versions still resumes
                 **({"objective": self.objective} if self.objective != "distance" else {}),
-                **({} if self.motion else {"motion": False})}
+                **({} if self.motion else {"motion": False}), **self._worlds_dict()}
 
     def result_settings(self) -> dict:
         """The settings a cell's result depends on, but its method's (not which methods or how many seeds)."""
@@ -134,15 +173,22 @@ def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_co
     from sandbox.sim.objectives import Objective
     from sandbox.sim.rollout import evaluate_genomes
 
+    from sandbox.sim.worlds import Aggregate
+
     start = time.perf_counter()
     method = method_class(method_name).build(config.method_settings[method_name], seed)
     budget = CreatureStepBudget(config.budget, grad_cost)
-    evaluator = evaluator_for(config.steps, config.sim, threads, Objective.parse(config.objective))
+    world_set, aggregate = config.world_set(seed), Aggregate.parse(config.aggregate)
+    evaluator = evaluator_for(config.steps, config.sim, threads, Objective.parse(config.objective),
+                              None if world_set is None else world_set.configs(config.sim), aggregate)
     final = drive(method, evaluator, budget, seed)
     wall = time.perf_counter() - start
     X = method.controllers(final.method_state)
     ordinary = config.sim.replace(contact_smoothing=0.0)
-    distance = evaluate_genomes(X, steps=config.steps, sim=ordinary, threads=threads).distance
+    if world_set is None:
+        distance = evaluate_genomes(X, steps=config.steps, sim=ordinary, threads=threads).distance
+    else:  # re-scored as evolution scored them: the aggregate over the same worlds
+        distance = evaluator_for(config.steps, ordinary, threads, None, world_set.configs(ordinary), aggregate)(X).distance
     F = pde.objectives(distance, X.hidden_units)
     front = non_dominated(F)
     order = np.flatnonzero(front)[np.argsort(F[front, 1], kind="stable")]
@@ -167,6 +213,7 @@ def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_co
         "wall_seconds": wall,
         "history": [{k: h[k] for k in HISTORY_FIELDS} for h in history],
         **(_best_motion(X, distance, ordinary, threads) if config.motion else {}),
+        **({} if world_set is None else {"worlds": world_set.record()}),
     }
 
 
@@ -268,15 +315,18 @@ def check_before_writing(config: CompareConfig, at_once: int = 1) -> None:
 
     cells = config.seeds * len(config.methods)
     check_cells_fit(cells, f"a comparison of {cells} cells")
+    world_set = config.world_set(0)
+    worlds = None if world_set is None else tuple(world_set.configs(config.sim))
     for name in config.methods:
         settings = config.method_settings[name]
-        check_evolution_fits(config.sim, settings.population, config.steps, settings.hidden_max,
-                             f"{name}'s population of {settings.population}", at_once)
+        check_evolution_fits(config.sim, settings.population * (1 if worlds is None else len(worlds)), config.steps,
+                             settings.hidden_max, f"{name}'s population of {settings.population}", at_once)
     for name in config.methods:
         method = method_class(name).build(config.method_settings[name], 0)
         if config.grad_cost is None and method.uses_gradients:
             continue
-        first = method.next_cost(method.init(method.make_rng(0)), Evaluator(steps=config.steps, sim=config.sim))
+        evaluator = Evaluator(steps=config.steps, sim=config.sim, worlds=worlds)
+        first = method.next_cost(method.init(method.make_rng(0)), evaluator)
         budget = CreatureStepBudget(config.budget, 1.0 if config.grad_cost is None else config.grad_cost)
         budget.done(Progress(generation=0, evaluations=0, forward_steps=0, differentiated_steps=0, next_cost=first))
 

@@ -70,7 +70,8 @@ def compare_walkers(cells: list[dict]) -> dict:
 
 def compare_markdown(summary: dict) -> str:
     lines = [f"Budget {summary['settings']['config']['budget']:.0f} creature-steps per run; a differentiated step "
-             f"costs {summary['grad_cost']:.2f} forward steps; {summary['seeds']} seeds; median [Q1, Q3].", "",
+             f"costs {summary['grad_cost']:.2f} forward steps; {summary['seeds']} seeds; median [Q1, Q3]." +
+             _worlds_text(summary['settings']['config']), "",
              "| method | hypervolume | best distance [m] | front spread | simulations | wall [s] |",
              "|---|---|---|---|---|---|"]
     for m in summary["methods"]:
@@ -96,6 +97,15 @@ def compare_markdown(summary: dict) -> str:
                    if t[k]["p"] is not None else "n/a" for k in TESTED]
             lines.append(f"| {m} | " + " | ".join(fmt) + " |")
     return "\n".join(lines) + "\n"
+
+
+def _worlds_text(config: dict) -> str:
+    """The world set a comparison scored its genomes in, if any."""
+    worlds = config.get("worlds")
+    if not worlds:
+        return ""
+    return (f" Every genome is scored in each world of {worlds['set']} (the {worlds['aggregate']} over them), and "
+            "the budget pays for every world; distances are that aggregate.")
 
 
 def _walker_lines(summary: dict) -> list[str]:

@@ -21,14 +21,14 @@ import socket
 import time
 
 from sandbox.files import atomic_dir, atomic_file, check_shape, read_json, write_json
-from sandbox.studies.sweep.grid import (METHOD_SETTINGS, PDE_SETTINGS, SETTINGS, SIM_SETTINGS, Cell, cell_evolve_config,
-                                        jsonable)
+from sandbox.studies.sweep.grid import (METHOD_SETTINGS, PDE_SETTINGS, SETTINGS, SIM_SETTINGS, WORLD_SETTINGS, Cell,
+                                        cell_evolve_config, jsonable)
 
 RESULTS = ("front_size", "spread", "quality", "best_distance", "hypervolume", "simulations")
 # the best member's 5000-step re-simulation (sandbox.sim.motion); empty where not measured (older cells)
 MOTION = ("best_distance_5000", "best_last_fifth", "best_still_moving")
 PLACEMENT = ("wall_seconds", "host", "worker", "engine", "threads")  # differ between engines and runs
-COLUMNS = ("cell", *SETTINGS, "seed", *RESULTS, *MOTION, *PLACEMENT)  # a method setting only when some cell has it
+COLUMNS = ("cell", *SETTINGS, "seed", *RESULTS, *MOTION, *PLACEMENT)  # a method or world setting only when a cell has it
 CELL_SHAPE = {"cell": str, "engine": str, "host": (str, type(None)), "worker": (int, str, type(None))}  # cell.json
 
 
@@ -112,6 +112,8 @@ def sweep_row(run: dict, placement: dict) -> dict:
     settings = {"method": method, **{k: own.get(k, "") for k in PDE_SETTINGS},
                 **{k: own[k] for k in METHOD_SETTINGS if k in own}, "steps": config["steps"],
                 "objective": config.get("objective", "distance"),
+                **({"worlds": config["worlds"]["set"], "aggregate": config["worlds"]["aggregate"]} if "worlds" in config
+                   else {}),
                 **{k: _cell_text(config["sim"][k]) for k in SIM_SETTINGS}}
     results = {"front_size": len(front), "spread": len({m["hidden_units"] for m in front}),
                "quality": sum(m["distance"] for m in front) / len(front), "best_distance": last["best_distance"],
@@ -140,7 +142,7 @@ def _cell_text(value):
 
 def csv_text(rows: list[dict]) -> str:
     handle = io.StringIO()
-    unused = {k for k in METHOD_SETTINGS if not any(k in r for r in rows)}
+    unused = {k for k in (*METHOD_SETTINGS, *WORLD_SETTINGS) if not any(k in r for r in rows)}
     writer = csv.DictWriter(handle, fieldnames=[c for c in COLUMNS if c not in unused], lineterminator="\n")
     writer.writeheader()
     for r in rows:

@@ -15,6 +15,8 @@ A key that names a setting is an axis of that setting. Any other key is a linked
 are tables of settings that change together (population with its generations). Settings: every
 field of `sandbox.evolution.pde.PDEConfig` but the seed, `steps`, `objective` (a spec of
 `sandbox.sim.objectives`, NAME or NAME:N, as `sandbox evolve --objective` takes it), and every
+`worlds` and `aggregate` (a world set, paper, random:N drawn from each cell's seed or a TOML file,
+and mean|min|quantile:Q, as `sandbox evolve --worlds` and `--aggregate` take them), and every
 field of `sandbox.sim.config.SimConfig`
 (the world options: friction, gravity (a number or moon|mars|earth|jupiter), mass_scale (a table
 {front_legs = 2}), disabled_legs (a list of legs), drop_height, substeps, contact_smoothing, ...),
@@ -59,9 +61,12 @@ SIM_SETTINGS = tuple(f.name for f in dataclasses.fields(SimConfig))
 # the other methods' own settings, as their options spell them (tune_count, lr, guided_alpha, ...)
 METHOD_SETTINGS = tuple(sorted({k for m in METHODS.values() for k in method_settings.options(m.Config)}
                                - set(PDE_SETTINGS)))
-SETTINGS = ("method", *PDE_SETTINGS, *METHOD_SETTINGS, "steps", "objective", *SIM_SETTINGS)  # sweep.csv's columns
+WORLD_SETTINGS = ("worlds", "aggregate")  # evolution over a set of worlds; sweep.csv's columns only when a cell has one
+SETTINGS = ("method", *PDE_SETTINGS, *METHOD_SETTINGS, "steps", "objective", *WORLD_SETTINGS,
+            *SIM_SETTINGS)  # sweep.csv's columns
 DEFAULTS = {"method": "pde", **{name: getattr(PDEConfig(), name) for name in PDE_SETTINGS}, "steps": 500,
-            "objective": "distance", **{name: getattr(SimConfig(), name) for name in SIM_SETTINGS}}
+            "objective": "distance", "worlds": None, "aggregate": "mean",
+            **{name: getattr(SimConfig(), name) for name in SIM_SETTINGS}}
 
 PAPER_TOML = """\
 # Teo & Abbass (2002), "Experimental Setup": 480 runs of 500 steps, at most 15 hidden units.
@@ -193,6 +198,8 @@ def grid_value(name: str, value):
                       if name in method_settings.options(m.Config))
         return method_settings.coerce(option, value, "the grid")
     default = DEFAULTS[name]
+    if name in WORLD_SETTINGS:
+        return _world_value(name, value)
     if name == "objective":
         from sandbox.sim.objectives import Objective
 
@@ -221,6 +228,38 @@ def grid_value(name: str, value):
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise UsageError(f"{name} must be a number, not {value!r}")
     return float(value)
+
+
+def _world_value(name: str, value) -> str:
+    """A world set (paper, random:N, a TOML file's path, read now to check it) or an aggregate, as text."""
+    from sandbox.sim.worlds import Aggregate, load_world_set
+
+    if not isinstance(value, str):
+        raise UsageError(f"{name} must be text such as \"random:8\" or \"min\", not {value!r}")
+    if name == "aggregate":
+        return Aggregate.parse(value).spec
+    load_world_set(value)
+    return value
+
+
+def with_worlds(grid: Grid, worlds: str | None, aggregate: str = "mean") -> Grid:
+    """The grid with every cell scored over a world set (`sandbox sweep --worlds`): one-value axes, so
+    the cells keep their names, and sweep.json records them (a re-run must give the same set)."""
+    named = {k for _, values in (*grid.axes, *(a for _, axes in grid.method_axes for a in axes)) for k in values[0]}
+    given = {"worlds": worlds, "aggregate": aggregate if aggregate != "mean" else None}
+    axes = []
+    for name, value in given.items():
+        if value is None:
+            continue
+        if name in named:
+            raise UsageError(f"the grid has a {name} axis; --{name} would override it")
+        axes.append((name, ({name: _world_value(name, value)},)))
+    if not axes:
+        return grid
+    changed = dataclasses.replace(grid, axes=grid.axes + tuple(axes))
+    for cell in changed.cells():
+        cell_evolve_config(cell, threads=1)
+    return changed
 
 
 def _axis(key: str, values) -> tuple[str, tuple[dict, ...]]:
@@ -325,7 +364,7 @@ def cell_evolve_config(cell: Cell, threads: int):
     """The cell's `EvolveConfig`: `sandbox evolve`'s defaults with the cell's settings."""
     from sandbox.evolution.evolve import evolve_config as build
 
-    run_keys = ("method", "generations", "steps", "objective", *SIM_SETTINGS)
+    run_keys = ("method", "generations", "steps", "objective", *WORLD_SETTINGS, *SIM_SETTINGS)
     method = cell.settings.get("method", DEFAULTS["method"])
     sim_changes = {k: v for k, v in cell.settings.items() if k in SIM_SETTINGS}
     try:
@@ -333,6 +372,7 @@ def cell_evolve_config(cell: Cell, threads: int):
                      generations=cell.settings.get("generations", DEFAULTS["generations"]), seed=cell.seed,
                      steps=cell.settings.get("steps", DEFAULTS["steps"]), threads=threads,
                      sim=SimConfig().replace(**sim_changes), where=f"cell {cell.name}",
-                     objective=cell.settings.get("objective", DEFAULTS["objective"]))
+                     objective=cell.settings.get("objective", DEFAULTS["objective"]),
+                     worlds=cell.settings.get("worlds"), aggregate=cell.settings.get("aggregate", "mean"))
     except TypeError as exc:  # e.g. comparing a number with a string the coercion let through
         raise UsageError(f"bad value in cell {cell.name}: {exc}") from None
