@@ -42,9 +42,8 @@ def run(args: argparse.Namespace) -> int:
         return _report(pathlib.Path(args.report), args)
     if args.out is None:
         raise UsageError("--out DIR is required with --grid")
-    from sandbox.studies.sweep.grid import with_worlds
-
-    grid = with_worlds(load_grid(args.grid), args.worlds, args.aggregate)
+    fixed = {"worlds": args.worlds, "aggregate": None if args.aggregate == "mean" else args.aggregate}
+    grid = load_grid(args.grid, {k: v for k, v in fixed.items() if v is not None})  # every cell's
     engine = make_engine(args.engine, workers=args.workers, threads_per_task=args.threads_per_run,
                          address=args.address)
     summary = run_sweep(grid, args.out, engine, threads_per_run=args.threads_per_run)

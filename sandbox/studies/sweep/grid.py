@@ -242,26 +242,6 @@ def _world_value(name: str, value) -> str:
     return value
 
 
-def with_worlds(grid: Grid, worlds: str | None, aggregate: str = "mean") -> Grid:
-    """The grid with every cell scored over a world set (`sandbox sweep --worlds`): one-value axes, so
-    the cells keep their names, and sweep.json records them (a re-run must give the same set)."""
-    named = {k for _, values in (*grid.axes, *(a for _, axes in grid.method_axes for a in axes)) for k in values[0]}
-    given = {"worlds": worlds, "aggregate": aggregate if aggregate != "mean" else None}
-    axes = []
-    for name, value in given.items():
-        if value is None:
-            continue
-        if name in named:
-            raise UsageError(f"the grid has a {name} axis; --{name} would override it")
-        axes.append((name, ({name: _world_value(name, value)},)))
-    if not axes:
-        return grid
-    changed = dataclasses.replace(grid, axes=grid.axes + tuple(axes))
-    for cell in changed.cells():
-        cell_evolve_config(cell, threads=1)
-    return changed
-
-
 def _axis(key: str, values) -> tuple[str, tuple[dict, ...]]:
     if not isinstance(values, list) or not values:
         raise UsageError(f"grid axis {key!r} must be a non-empty list of values (write [x] for one value)")
@@ -299,8 +279,10 @@ def _check_size(grid: Grid) -> None:
     check_cells_fit(count, f"a grid of {count} cells")
 
 
-def grid_from_dict(data: dict) -> Grid:
-    """A validated grid from the parsed TOML (top level: seeds, grid, exclude)."""
+def grid_from_dict(data: dict, fixed: dict | None = None) -> Grid:
+    """A validated grid from the parsed TOML (top level: seeds, grid, exclude). `fixed` (setting ->
+    value: `sandbox sweep --worlds`) adds one-value axes, so the cells keep their names and sweep.json
+    records them (a re-run must give the same); a setting the grid already has an axis of is refused."""
     unknown = sorted(set(data) - {"seeds", "grid", "exclude"})
     if unknown:
         raise UsageError(f"unknown grid key {unknown[0]!r}; a grid has seeds, [grid] and [[exclude]]")
@@ -308,7 +290,7 @@ def grid_from_dict(data: dict) -> Grid:
         raise UsageError("the grid needs seeds (a count or a list)")
     if not isinstance(data.get("grid", {}), dict):
         raise UsageError("[grid] must be a table of axes")
-    table = data.get("grid", {})
+    table = _with_fixed(data.get("grid", {}), fixed or {})
     per_method = {k: v for k, v in table.items() if k in METHODS and isinstance(v, dict)}
     axes = tuple(_axis(k, v) for k, v in table.items() if k not in per_method)
     method_axes = tuple((m, tuple(_axis(k, v) for k, v in own.items())) for m, own in per_method.items())
@@ -340,24 +322,45 @@ def grid_from_dict(data: dict) -> Grid:
     return grid
 
 
-def parse_grid(text: str, source: str = "grid") -> Grid:
+def _axis_settings(table: dict) -> set:
+    """The settings a [grid] table's axes name (a linked axis: its tables'; a method's table: its axes')."""
+    named = set()
+    for key, values in table.items():
+        if key in METHODS and isinstance(values, dict):
+            named |= _axis_settings(values)
+        elif isinstance(values, list) and values and all(isinstance(v, dict) for v in values):
+            named |= {k.replace("-", "_") for v in values for k in v}
+        else:
+            named.add(key.replace("-", "_"))
+    return named
+
+
+def _with_fixed(table: dict, fixed: dict) -> dict:
+    named = _axis_settings(table)
+    for name in fixed:
+        if name in named:
+            raise UsageError(f"the grid has a {name} axis; --{name} would override it")
+    return {**table, **{name: [value] for name, value in fixed.items()}}
+
+
+def parse_grid(text: str, source: str = "grid", fixed: dict | None = None) -> Grid:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise UsageError(f"{source} is not valid TOML: {exc}") from None
-    return grid_from_dict(data)
+    return grid_from_dict(data, fixed)
 
 
-def load_grid(spec: str) -> Grid:
-    """`paper` or the path of a TOML grid file."""
+def load_grid(spec: str, fixed: dict | None = None) -> Grid:
+    """`paper` or the path of a TOML grid file; `fixed`: see `grid_from_dict`."""
     if spec == "paper":
-        return parse_grid(PAPER_TOML, "the paper grid")
+        return parse_grid(PAPER_TOML, "the paper grid", fixed)
     path = pathlib.Path(spec)
     try:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise UsageError(f"cannot read grid file {spec}: {exc.strerror if isinstance(exc, OSError) else exc}") from None
-    return parse_grid(text, f"grid file {spec}")
+    return parse_grid(text, f"grid file {spec}", fixed)
 
 
 def cell_evolve_config(cell: Cell, threads: int):
