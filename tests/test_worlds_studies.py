@@ -107,3 +107,14 @@ def test_bad_side_by_side_input_is_one_line(argv, message, capsys):
     assert cli.main(["robustness", *argv, "--steps", "10"]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and message in err, err
+
+
+def test_bench_times_a_generation_in_one_world_and_in_n_worlds_in_turn(capsys):
+    assert cli.main(["bench", "--worlds", "3", "--population", "4", "--steps", "10", "--repeats", "2", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    w = report["worlds"]
+    assert w["world_count"] == 3 and [len(t) for t in w["times"].values()] == [2, 2]
+    assert w["seconds_per_generation_worlds"] == min(w["times"]["worlds"]) > 0
+    assert w["creature_steps_per_second_worlds"] == 4 * 10 * 3 / w["seconds_per_generation_worlds"]
+    assert w["target_met"] == (w["worlds_over_one"] <= 3)
+    assert len(report["machine"]["load_before"]) == 3 and report["machine"]["cores"] >= 1

@@ -11,7 +11,7 @@ import resource
 
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
-from sandbox.grad.timing import bench_forward, bench_gradient
+from sandbox.grad.timing import bench_forward, bench_gradient, bench_worlds
 from sandbox.options import add_threads_argument
 
 
@@ -21,12 +21,18 @@ def add_arguments(parser) -> None:
     add_threads_argument(parser, 1)  # each thread simulates a chunk of the population
     parser.add_argument("--repeats", type=int, default=3, help="timed runs; the best is reported (default 3)")
     parser.add_argument("--grad", action="store_true", help="also time forward + backward of one genome's rollout")
+    parser.add_argument("--worlds", type=int, default=None, metavar="N",
+                        help="also time a generation (the population's evaluation) in 1 world against N worlds "
+                             "(random:N, one batch), in turn, --repeats times each")
     add_sim_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print JSON")
 
 
 def run(args) -> int:
-    for name in ("population", "steps", "repeats"):
+    import os
+
+    load_before = os.getloadavg()  # the machine's load before this command's own work
+    for name in ("population", "steps", "repeats") + (("worlds",) if args.worlds is not None else ()):
         if getattr(args, name) < 1:
             raise UsageError(f"--{name} must be at least 1, got {getattr(args, name)}")
     sim_cfg = sim_config_from_args(args)
@@ -41,6 +47,11 @@ def run(args) -> int:
     report.update(bench_forward(sim_cfg, args.population, args.steps, args.threads, args.repeats))
     if args.grad:
         report["grad"] = bench_gradient(sim_cfg, args.steps, args.repeats)
+    if args.worlds is not None:
+        check_evolution_fits(sim_cfg, args.population * args.worlds, args.steps, HIDDEN_MAX,
+                             f"a population of {args.population} in {args.worlds} worlds")
+        report["worlds"] = bench_worlds(sim_cfg, args.population, args.steps, args.worlds, args.threads, args.repeats)
+        report["machine"] = machine(load_before)
     report["peak_rss_megabytes"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     from sandbox import files
 
@@ -56,4 +67,27 @@ def run(args) -> int:
             print(f"gradient of one {args.steps}-step rollout: forward {g['forward_seconds'] * 1e3:.1f} ms, "
                   f"forward+backward {g['forward_backward_seconds'] * 1e3:.1f} ms "
                   f"(x{g['forward_backward_over_forward']:.2f}), tape {g['tape_state_megabytes']:.0f} MB")
+        if args.worlds is not None:
+            w = report["worlds"]
+            print(f"a generation of {args.population} in 1 world: {w['seconds_per_generation_one_world']:.3f} s "
+                  f"({w['creature_steps_per_second_one_world']:.0f} creature-steps/s); in {args.worlds} worlds: "
+                  f"{w['seconds_per_generation_worlds']:.3f} s ({w['creature_steps_per_second_worlds']:.0f} "
+                  f"creature-steps/s), x{w['worlds_over_one']:.2f} one world's (target at most x{args.worlds}: "
+                  f"{'met' if w['target_met'] else 'not met'}); {report['machine']['cpu']}, load "
+                  f"{report['machine']['load_before']} before, {report['machine']['load_after']} after")
     return 0
+
+
+def machine(load_before) -> dict:
+    """The CPU's name and the load averages before and after, for a timing's record (Linux; the CPU
+    None where unknown)."""
+    import os
+
+    cpu = None
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as handle:
+            cpu = next((line.split(":", 1)[1].strip() for line in handle if line.startswith("model name")), None)
+    except OSError:
+        pass
+    load = [round(x, 2) for x in os.getloadavg()]
+    return {"cpu": cpu, "cores": os.cpu_count(), "load_before": [round(x, 2) for x in load_before], "load_after": load}
