@@ -72,7 +72,8 @@ def run(args) -> int:
             print(f"a generation of {args.population} in 1 world: {w['seconds_per_generation_one_world']:.3f} s "
                   f"({w['creature_steps_per_second_one_world']:.0f} creature-steps/s); in {args.worlds} worlds: "
                   f"{w['seconds_per_generation_worlds']:.3f} s ({w['creature_steps_per_second_worlds']:.0f} "
-                  f"creature-steps/s), x{w['worlds_over_one']:.2f} one world's (target at most x{args.worlds}: "
+                  f"creature-steps/s), x{w['worlds_over_one']:.2f} one world's (x{w['worlds_over_one_median_of_pairs']:.2f} "
+                  f"the median of the repeats' pairs; target at most x{args.worlds}: "
                   f"{'met' if w['target_met'] else 'not met'}); {report['machine']['cpu']}, load "
                   f"{report['machine']['load_before']} before, {report['machine']['load_after']} after")
     return 0

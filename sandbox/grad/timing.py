@@ -82,6 +82,8 @@ def bench_worlds(sim_cfg, population: int, steps: int, world_count: int, threads
         "creature_steps_per_second_one_world": population * steps / best["one"],
         "creature_steps_per_second_worlds": population * steps * world_count / best["worlds"],
         "worlds_over_one": best["worlds"] / best["one"],
+        # each repeat's pair was timed back to back, under about the same load
+        "worlds_over_one_median_of_pairs": float(np.median(np.divide(times["worlds"], times["one"]))),
         "target_met": best["worlds"] <= world_count * best["one"],
         "times": times,
         "first_run_seconds": first,

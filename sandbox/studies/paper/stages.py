@@ -203,7 +203,7 @@ def champion_stage(config, out_dir: pathlib.Path, threads: int) -> pathlib.Path:
 
 def robustness_stage(subject: str, genome_path, config, out_dir: pathlib.Path, threads: int,
                      name: str | None = None) -> pathlib.Path:
-    """DIR/robustness/<subject>: the paper's 15 conditions and the unchanged world, `long_steps` each.
+    """DIR/robustness/<subject>: the paper's 14 conditions and the unchanged world, `long_steps` each.
     The genome is recorded as `name` (the champion as configured) or else relative to DIR."""
     from sandbox.genome import load_genome
     from sandbox.studies.robustness import PAPER_CONDITIONS, robustness
