@@ -93,7 +93,7 @@ PAPER_CONDITIONS = (
 # random:N's ranges, each drawn log-uniformly (docs/robust.md says why these). Every paper condition
 # but friction 0 and the disabled legs lies inside them, none on an edge.
 RANDOM_RANGES = {
-    "friction": (0.5, 20.0),  # the paper's 20 at the top; the champion still walks at 0.5, slips at 0.25
+    "friction": (0.5, 20.0),  # the paper's 20 at the top; the champion keeps a fifth of its distance at 0.5, 5 % at 0.25
     "gravity": (1.3, 31.0),  # [m/s^2] the Moon's 1.62 and Jupiter's 24.79, each 1.25 times further out
     "mass_scale": (0.4, 2.5),  # per part of MASS_PARTS: the paper's doubling times 1.25, and its inverse
     "motor_torque_scale": (0.5, 2.0),  # the sensitivity study's two torque settings (15 and 60 N m)
