@@ -116,6 +116,8 @@ CASES = [
     for command, argv in WORLD_COMMANDS.items() for name, (options, pattern) in BAD_WORLDS.items()
 ] + [
     ("evolve-out-current-directory", ["evolve", "--out", "."], r"output '\.' is the current directory"),
+    ("evolve-transfer-min-over-worlds", ["evolve", "--worlds", "random:2", "--objective", "transfer-min", "--out",
+                                         "{out}/e"], r"transfer_min re-simulates one world in MuJoCo"),
     ("evolve-out-empty-text", ["evolve", "--out", ""], r"output '' is the current directory"),
     ("evolve-out-parent-of-current", ["evolve", "--out", ".."], r"is the current directory or holds it"),
     ("robustness-out-current-directory", ["robustness", str(CHAMPION), "--out", "."], r"is the current directory"),
