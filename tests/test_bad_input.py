@@ -75,6 +75,7 @@ def make_inputs(d: pathlib.Path) -> None:
     (d / "seeds_huge.toml").write_text("seeds = 1000000000\n[grid]\nsteps = [500]\n")
     (d / "population_huge.toml").write_text("seeds = 2\n[grid]\npopulation = [100000000]\n")
     save_genome(d / "box_world.npz", champion, sim=SimConfig(friction_model="box"))  # beyond the MuJoCo path
+    save_genome(d / "no_world.npz", champion)  # no saved world: a world option overrides nothing, says nothing
     (d / "full").mkdir()
     (d / "full" / "keep.txt").write_text("someone's result\n")
 
@@ -157,7 +158,7 @@ CASES = [
     ("rollout-steps-huge", ["rollout", "--steps", "2000000"], r"steps must be an integer in \[1, 1000000\]"),
     ("rollout-sensor-delay-negative", ["rollout", "--sensor-delay", "-1"], r"sensor_delay must be an integer in"),
     ("rollout-clock-frequency-nan", ["rollout", "--clock-frequency", "nan"], r"clock_frequency must be a non-negative"),
-    ("rollout-clock-without-its-weights", ["rollout", "--genome", str(CHAMPION), "--clock-frequency", "1"],
+    ("rollout-clock-without-its-weights", ["rollout", "--genome", "{in}/no_world.npz", "--clock-frequency", "1"],
      r"needs genomes with clock weights"),
     ("transfer-missing", ["transfer", "{in}/absent.npz"], r"no such run directory or genome file"),
     ("transfer-not-a-run", ["transfer", "{in}/full"], r"neither a genome file nor a run directory"),
@@ -186,14 +187,14 @@ CASES = [
     ("grad-eps-zero", ["grad", "--genome", str(CHAMPION), "--eps", "0"], r"--eps must be in"),
     ("grad-eps-tiny", ["grad", "--genome", str(CHAMPION), "--eps", "1e-12"], r"--eps must be in"),
     ("grad-check-negative", ["grad", "--genome", str(CHAMPION), "--check", "-1"], r"--check must be >= 0"),
-    ("grad-tape-too-big", ["grad", "--genome", str(CHAMPION), *HUGE], r"the tape of 1000000 steps would need about "
+    ("grad-tape-too-big", ["grad", "--genome", "{in}/no_world.npz", *HUGE], r"the tape of 1000000 steps would need about "
                                                                        r"[\d.e+]+ GiB of memory; [\d.]+ GiB are available"),
     ("finetune-out-is-a-directory", ["finetune", "--genome", str(CHAMPION), "--out", "{in}/run.npz"], r"is a directory"),
     ("finetune-out-parent-is-a-file", ["finetune", "--genome", str(CHAMPION), "--out", "{in}/a_file/t.npz"],
      r"is not a directory"),
     ("finetune-out-unwritable", ["finetune", "--genome", str(CHAMPION), "--out", f"{UNWRITABLE}/t.npz"],
      r"is not writable"),
-    ("finetune-tape-too-big", ["finetune", "--genome", str(CHAMPION), "--out", "{out}/t.npz", "--horizon", "0", *HUGE],
+    ("finetune-tape-too-big", ["finetune", "--genome", "{in}/no_world.npz", "--out", "{out}/t.npz", "--horizon", "0", *HUGE],
      r"GiB of memory"),
     ("finetune-lr-negative", ["finetune", "--genome", str(CHAMPION), "--out", "{out}/t.npz", "--lr", "-1"], r"lr must"),
     ("robustness-out-not-empty", ["robustness", str(CHAMPION), "--out", "{in}/full"], r"not an empty directory"),
