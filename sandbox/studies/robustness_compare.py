@@ -12,7 +12,8 @@ controllers (one per seed, say) is summarised by the median over its members of 
 controller, or a group's median, *keeps* a condition when share_c >= KEPT (a half).
 
     result = side_by_side([Controller("plain0", "runs/plain0"), ...], steps=5000)
-    side_by_side_markdown(result)
+    side_by_side_markdown(result)   # the table as text; side_by_side_frame(result) as a DataFrame
+    plot_shares(result)             # and as a heat map
 """
 
 from __future__ import annotations
@@ -106,28 +107,67 @@ def group_medians(rows: list[dict], conditions) -> list[dict]:
     return groups
 
 
+def _columns(result: dict) -> list[tuple[str, float, dict, int]]:
+    """The table's columns: (name, unchanged-world distance [m], share per condition, kept count) of
+    each controller outside a group, then of each group (its medians)."""
+    reference = result["conditions"][0]
+    return ([(r["label"], r["distance"][reference], r["share"], r["kept"])
+             for r in result["controllers"] if r["group"] is None] +
+            [(f"{g['name']} (median of {len(g['members'])})", g["median_unchanged_distance"], g["median_share"],
+              g["kept"]) for g in result["groups"]])
+
+
 def side_by_side_markdown(result: dict) -> str:
     """A table of shares: a column per controller outside a group and per group (the median over its
     members), then each group member's count of kept conditions."""
-    single = [r for r in result["controllers"] if r["group"] is None]
+    columns = _columns(result)
     groups = result["groups"]
-    names = [r["label"] for r in single] + [f"{g['name']} (median of {len(g['members'])})" for g in groups]
     reference, perturbed = result["conditions"][0], result["conditions"][1:]
     lines = [f"{result['steps']} control steps per condition; each controller's distance as a share of its distance "
              f"in the {reference} world; a share of at least {result['kept_share']:g} keeps the condition.", "",
-             "| condition | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|",
-             f"| {reference} [m] | " + " | ".join([f"{r['distance'][reference]:.2f}" for r in single] +
-                                                   [f"{g['median_unchanged_distance']:.2f}" for g in groups]) + " |"]
+             "| condition | " + " | ".join(c[0] for c in columns) + " |", "|---" * (len(columns) + 1) + "|",
+             f"| {reference} [m] | " + " | ".join(f"{c[1]:.2f}" for c in columns) + " |"]
     for name in perturbed:
-        lines.append(f"| {name} | " + " | ".join([_share(r["share"][name]) for r in single] +
-                                                 [_share(g["median_share"][name]) for g in groups]) + " |")
-    lines.append(f"| kept (of {len(perturbed)}) | " + " | ".join(
-        [str(r["kept"]) for r in single] + [str(g["kept"]) for g in groups]) + " |")
+        lines.append(f"| {name} | " + " | ".join(_share(c[2][name]) for c in columns) + " |")
+    lines.append(f"| kept (of {len(perturbed)}) | " + " | ".join(str(c[3]) for c in columns) + " |")
     for g in groups:
         members = [r for r in result["controllers"] if r["group"] == g["name"]]
         lines += ["", f"Group {g['name']}: conditions kept by each member: " +
                   ", ".join(f"{r['label']} {r['kept']}" for r in members) + "."]
     return "\n".join(lines) + "\n"
+
+
+def side_by_side_frame(result: dict):
+    """The markdown table as a pandas DataFrame, indexed by condition: the unchanged world's distance
+    [m] first, then each perturbed condition's share (NaN where there is none), then the count kept."""
+    import pandas as pd
+
+    reference, perturbed = result["conditions"][0], result["conditions"][1:]
+    index = pd.Index([f"{reference} [m]", *perturbed, f"kept (of {len(perturbed)})"], name="condition")
+    return pd.DataFrame({name: [unchanged, *(share[c] for c in perturbed), kept]
+                         for name, unchanged, share, kept in _columns(result)}, index=index, dtype=float)
+
+
+def plot_shares(result: dict, ax=None):
+    """The shares as a heat map, a row per perturbed condition and a column per controller or group
+    (the table's), each cell written out; the colours turn from red to green at KEPT."""
+    from matplotlib.colors import TwoSlopeNorm
+
+    shares = side_by_side_frame(result).iloc[1:-1]
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=(2.5 + 1.4 * shares.shape[1], 1.2 + 0.32 * len(shares)), layout="constrained")
+    values = shares.to_numpy()
+    top = max(1.0, float(np.nanmax(values))) if np.isfinite(values).any() else 1.0  # a share may exceed 1
+    image = ax.imshow(values, cmap="RdYlGn", norm=TwoSlopeNorm(vmin=0.0, vcenter=KEPT, vmax=top), aspect="auto")
+    for (i, j), value in np.ndenumerate(values):
+        ax.text(j, i, "-" if np.isnan(value) else f"{value:.2f}", ha="center", va="center", fontsize=8)
+    ax.set_xticks(range(shares.shape[1]), [f"{name}\nkept {kept}" for name, _, _, kept in _columns(result)])
+    ax.set_yticks(range(len(shares)), shares.index)
+    ax.figure.colorbar(image, ax=ax, label=f"distance / {result['conditions'][0]} world's")
+    ax.set_title(f"{result['steps']} control steps; kept: share >= {KEPT:g}")
+    return ax
 
 
 def _share(value) -> str:
