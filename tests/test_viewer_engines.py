@@ -100,3 +100,27 @@ def test_view_compare_engine_refuses_a_trajectory_file_and_a_missing_mujoco(tmp_
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "pip install 'sandbox[mujoco]'" in err[0]
     assert not (tmp_path / "a.html").exists() and not (tmp_path / "b.html").exists()
+
+
+def test_the_notebook_shows_both_engines_in_one_inline_scene_a_short_mujoco_replay_held(recorded):
+    """show_engines() frames the compare page inline: both creatures labelled, keyed over the
+    sandbox's samples even when MuJoCo's replay stopped early."""
+    import html as html_escapes
+
+    from sandbox.viewer import notebook
+
+    sandbox, mujoco = recorded
+    short = engines.Trajectory(**{k: getattr(mujoco, k)[:10] for k in ("t", "torso_pos", "body_pos", "body_quat",
+                                                                        "joint_angle", "touch")})
+    frame = notebook.show_engines(sandbox, short, labels=("here", "there"), height=250).data
+    assert "<iframe srcdoc=" in frame and "height: 250px" in frame
+    page = html_escapes.unescape(frame.split('srcdoc="', 1)[1].split('" style=', 1)[0])
+    commands = html.read_commands(page)
+    tracks = html.animation_tracks(commands)
+    for name in ("sandbox", "mujoco"):
+        assert len(tracks[f"/meshcat/{name}/bodies/torso"]["position"]) == STEPS + 1
+    np.testing.assert_allclose(tracks["/meshcat/mujoco/bodies/torso"]["position"][-1],
+                               short.body_pos[-1, 0] - [0.0, 0.5 * engines.ENGINE_SPACING, 0.0])
+    labels = [c["object"]["textures"][0]["text"] for c in commands
+              if c["type"] == "set_object" and c["path"].endswith("/label/sign")]
+    assert sorted(labels) == ["here", "there"]

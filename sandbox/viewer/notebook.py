@@ -4,6 +4,8 @@
     show(genome)                                   # re-simulated, 500 steps, default world
     show_side_by_side(genome, genome, sims=(SimConfig(), SimConfig(gravity=1.62)),
                       labels=("Earth", "Moon"))
+    show_engines(rollout(genome, steps=500, record=True).trajectory,    # sandbox view --compare-engine
+                 mujoco_engine.rollout(genome, 500, record=True).trajectory)
 
 A source is a `Trajectory` (shown as is) or a controller that `replay` re-simulates: a
 `sandbox.genome.Genomes` batch of one, a genome file path, or a built-in gait name. Each output
@@ -63,3 +65,15 @@ def show_side_by_side(first, second, steps: int = DEFAULT_STEPS, sims=(None, Non
 
     trajs = [as_trajectory(source, steps, sim) for source, sim in zip((first, second), sims)]
     return iframe(trajectory_html(trajs, labels=list(labels)), height)
+
+
+def show_engines(sandbox: Trajectory, mujoco: Trajectory, labels: tuple[str, str] = ("sandbox", "MuJoCo"),
+                 height: int = 480):
+    """Show one genome's replays in the two engines in one scene, as `sandbox view --compare-engine
+    mujoco` does (`sandbox.viewer.engines`): the recorded trajectories of the sandbox's rollout and
+    of `mujoco_engine.rollout` (record=True), passed in so that a notebook that measured both
+    distances does not simulate again. A MuJoCo replay that stopped early holds its last pose."""
+    from sandbox.viewer.engines import engine_views, held_to
+    from sandbox.viewer.html import views_html
+
+    return iframe(views_html(engine_views(sandbox, held_to(mujoco, sandbox.t), labels)), height)
