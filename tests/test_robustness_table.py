@@ -57,6 +57,6 @@ def test_the_heat_map_has_a_cell_per_perturbed_condition_and_column_each_written
         assert [t.get_text() for t in ax.get_xticklabels()][0] == f"champion\nkept {result['controllers'][0]['kept']}"
         texts = [t.get_text() for t in ax.texts]
         assert len(texts) == 14 * 3 and texts.count("-") == 14
-        assert image.norm(KEPT) == 0.5  # red below a half, green above
+        assert image.norm(KEPT) == 0.5 and image.norm(2.0) == 1.0  # red below a half, green above
     finally:
         plt.close(ax.figure)

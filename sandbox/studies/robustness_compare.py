@@ -150,7 +150,8 @@ def side_by_side_frame(result: dict):
 
 def plot_shares(result: dict, ax=None):
     """The shares as a heat map, a row per perturbed condition and a column per controller or group
-    (the table's), each cell written out; the colours turn from red to green at KEPT."""
+    (the table's), each cell written out; the colours turn from red to green at KEPT, and a share
+    of 2 or more (a perturbation that helps) is as green as 2, so that one does not pale the rest."""
     from matplotlib.colors import TwoSlopeNorm
 
     shares = side_by_side_frame(result).iloc[1:-1]
@@ -159,8 +160,7 @@ def plot_shares(result: dict, ax=None):
 
         _, ax = plt.subplots(figsize=(2.5 + 1.4 * shares.shape[1], 1.2 + 0.32 * len(shares)), layout="constrained")
     values = shares.to_numpy()
-    top = max(1.0, float(np.nanmax(values))) if np.isfinite(values).any() else 1.0  # a share may exceed 1
-    image = ax.imshow(values, cmap="RdYlGn", norm=TwoSlopeNorm(vmin=0.0, vcenter=KEPT, vmax=top), aspect="auto")
+    image = ax.imshow(values, cmap="RdYlGn", norm=TwoSlopeNorm(vmin=0.0, vcenter=KEPT, vmax=2.0), aspect="auto")
     for (i, j), value in np.ndenumerate(values):
         ax.text(j, i, "-" if np.isnan(value) else f"{value:.2f}", ha="center", va="center", fontsize=8)
     ax.set_xticks(range(shares.shape[1]), [f"{name}\nkept {kept}" for name, _, _, kept in _columns(result)])
