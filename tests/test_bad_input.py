@@ -117,6 +117,8 @@ CASES = [
     for command, argv in WORLD_COMMANDS.items() for name, (options, pattern) in BAD_WORLDS.items()
 ] + [
     ("evolve-out-current-directory", ["evolve", "--out", "."], r"output '\.' is the current directory"),
+    ("robustness-group-matches-a-log", ["robustness", "--group", "g={in}/a_fil*", "--out", "{out}/s"],
+     r"a_file is neither a genome file \(\.npz\) nor a run directory; narrow the pattern"),
     ("evolve-transfer-min-over-worlds", ["evolve", "--worlds", "random:2", "--objective", "transfer-min", "--out",
                                          "{out}/e"], r"transfer_min re-simulates one world in MuJoCo"),
     ("evolve-out-empty-text", ["evolve", "--out", ""], r"output '' is the current directory"),

@@ -88,6 +88,10 @@ def controllers_from_args(args) -> list:
         matches = sorted(glob.glob(pattern))
         if not matches:
             raise UsageError(f"--group {text}: no genome file or run directory matches {pattern!r}")
+        other = [m for m in matches if not (m.endswith(".npz") or pathlib.Path(m).is_dir())]
+        if other:
+            raise UsageError(f"--group {text}: {other[0]} is neither a genome file (.npz) nor a run directory; "
+                             "narrow the pattern")
         controllers += [Controller(_default_label(path), path, name) for path in matches]
     if not controllers:
         raise UsageError("name a controller: a genome file, a run directory or a --group")
