@@ -149,9 +149,9 @@ def test_a_resume_with_other_settings_is_refused(tmp_path):
 
 
 def test_a_second_run_into_the_same_directory_fails_at_once(tmp_path):
-    from sandbox import files
+    from sandbox import study_dir
 
-    with files.DirectoryLock(evolve_module.partial_dir(tmp_path / "run")):
+    with study_dir.DirectoryLock(evolve_module.partial_dir(tmp_path / "run")):
         evaluator = FakeEvaluator()
         with pytest.raises(UsageError, match=f"in use by process {os.getpid()}"):
             evolve(TINY, evaluator, out_dir=tmp_path / "run")

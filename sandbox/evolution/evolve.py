@@ -30,7 +30,7 @@ import os
 import pathlib
 from collections.abc import Callable
 
-from sandbox import checkpoint as signed, files
+from sandbox import checkpoint as signed, files, study_dir
 from sandbox.evolution import pde
 from sandbox.evolution.driver import Evaluator, RunState, run as drive
 from sandbox.errors import UsageError
@@ -207,7 +207,7 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
     partial = partial_dir(out_dir)
     # the partial build is evolve's own: without a checkpoint, what it holds was left by a kill
     # during the final write (scratch), and is removed
-    with files.study_directory(partial, CHECKPOINT, run_config, "an interrupted run", key="config",
+    with study_dir.study_directory(partial, CHECKPOINT, run_config, "an interrupted run", key="config",
                                load=_read_checkpoint, scratch=True) as build:
         resume = build.stored["run"] if build.stored is not None else None
         result = _evolve(config, method, evaluator, run_config, progress, partial, resume, motion, held_out)

@@ -28,7 +28,7 @@ DIR/compare.json            the summary: per method median and IQR, hypervolume-
                             (`sandbox.studies.compare_report` builds it from the cells)
 DIR/compare.md              the summary as a Markdown table
 DIR/hypervolume_vs_budget.png, DIR/final_metrics.png
-DIR is locked while a comparison runs in it (`sandbox.files.study_directory`).
+DIR is locked while a comparison runs in it (`sandbox.study_dir.study_directory`).
 """
 
 from __future__ import annotations
@@ -40,7 +40,7 @@ import time
 
 import numpy as np
 
-from sandbox import files
+from sandbox import files, study_dir
 from sandbox.evolution import pde
 from sandbox.sim.config import SimConfig
 from sandbox.evolution.driver import Evaluator, run as drive
@@ -228,7 +228,7 @@ def _best_motion(X, distance: np.ndarray, sim: SimConfig, threads: int) -> dict:
 
 
 def _settings(config: CompareConfig, out: pathlib.Path, saved: dict | None) -> dict:
-    """DIR/settings.json as `files.study_directory` found it (its result settings match; each method
+    """DIR/settings.json as `study_dir.study_directory` found it (its result settings match; each method
     already run there must keep its settings, methods may be added), or, for a new comparison,
     measure grad_cost if asked to and write it."""
     path = out / "settings.json"
@@ -275,7 +275,7 @@ def compare(config: CompareConfig, out_dir, threads: int = 1, progress=None, eng
     """
     out = pathlib.Path(out_dir)
     check_before_writing(config, at_once=1 if engine is None else engine.workers)
-    with files.study_directory(out, "settings.json", config.result_settings(), "a comparison",
+    with study_dir.study_directory(out, "settings.json", config.result_settings(), "a comparison",
                                key="result_settings") as study:
         settings = _settings(config, out, study.stored)
         if engine is None and config.uses_gradients:

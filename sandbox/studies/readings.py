@@ -34,7 +34,7 @@ import time
 
 import numpy as np
 
-from sandbox import files
+from sandbox import files, study_dir
 from sandbox.errors import UsageError
 from sandbox.sim.config import ORIGINAL_READINGS, SimConfig
 
@@ -223,7 +223,7 @@ def _load(directory: pathlib.Path, name: str, r: Reading) -> tuple[dict, dict]:
     record = files.read_json(directory / name, "cell")
     if record["settings"] != json.loads(files.to_json(r.record())):
         raise UsageError(f"{directory} was computed with other settings of {r.name} "
-                         f"({files.differences(record['settings'], r.record())}); use another output")
+                         f"({study_dir.differences(record['settings'], r.record())}); use another output")
     return record, files.read_json(directory / "timing.json", "cell timing")
 
 
@@ -267,7 +267,7 @@ def run_readings_study(out: str | os.PathLike, study: ReadingsConfig, names: tup
     out = pathlib.Path(out)
     record = dataclasses.asdict(study)
     source = files.source_state()  # the code this run computes with, read before any cell (not at the end)
-    with files.study_directory(out, "study.json", record, "a readings study") as opened:
+    with study_dir.study_directory(out, "study.json", record, "a readings study") as opened:
         if opened.stored is None:
             files.write_json(out / "study.json", record)
         total, done = len(names) * (len(seeds) + 1), 0

@@ -32,7 +32,7 @@ import time
 
 import numpy as np
 
-from sandbox import files
+from sandbox import files, study_dir
 from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
 from sandbox.genome import load_genome
@@ -218,7 +218,7 @@ def run_sensitivity_study(out: str | os.PathLike, study: SensitivityConfig = Sen
     """Run (or resume) every cell, then the watches; write and return the summary."""
     out = pathlib.Path(out)
     start, load_start, commit = time.perf_counter(), os.getloadavg(), _commit()  # the code that runs
-    with files.study_directory(out, "study.json", _study_record(study), "a study") as opened:
+    with study_dir.study_directory(out, "study.json", _study_record(study), "a study") as opened:
         if opened.stored is None:
             files.write_json(out / "study.json", _study_record(study))
         cells = {name: [] for name in study.readings}

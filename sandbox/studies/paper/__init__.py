@@ -25,7 +25,8 @@ __all__ = ["PaperConfig", "QUICK", "run_paper"]
 def run_paper(config: PaperConfig, out_dir, engine, sweep_dir=None, threads: int = 1, progress: bool = True,
               command: str = "") -> dict:
     """Run every stage not yet in DIR, then write DIR/REPORT.md; return paper.json's content."""
-    from sandbox.files import read_json, source_state, study_directory, write_json
+    from sandbox.files import read_json, source_state, write_json
+    from sandbox.study_dir import study_directory
     from sandbox.studies.paper import stages
     from sandbox.studies.paper.report import write_paper_report
 

@@ -4,7 +4,7 @@
 
 DIR/sweep.json  the grid (canonical form), its cell count, the versions, the engine of the latest
                 invocation; a re-run with another grid is refused before any cell runs, and DIR is
-                locked for the command's lifetime (`sandbox.files.study_directory`)
+                locked for the command's lifetime (`sandbox.study_dir.study_directory`)
 The cells, failures and sweep.csv: see `sandbox.studies.sweep.cells`; report.md and PNGs:
 `sandbox.studies.sweep.report`.
 
@@ -20,7 +20,8 @@ import sys
 import time
 
 from sandbox.errors import UsageError
-from sandbox.files import check_study_dir, study_directory, versions, write_json
+from sandbox.files import versions, write_json
+from sandbox.study_dir import check_study_dir, study_directory
 from sandbox.studies.sweep import cells as cell_io
 from sandbox.studies.sweep.engines import Task, TaskResult
 from sandbox.studies.sweep.grid import Grid, grid_from_canonical
