@@ -89,3 +89,14 @@ def test_transfer_min_in_a_world_mujoco_cannot_rebuild_is_refused():
     with pytest.raises(UsageError, match="cannot reproduce"):
         compare_config(("pde",), objective="transfer_min", sim=stiff)
     EvolveConfig(objective="min_windows", sim=stiff)  # the sandbox's own objectives take any world
+
+
+def test_transfer_min_over_a_set_of_worlds_is_refused_by_the_evaluator_too():
+    """The API path (evaluator_for), not only the commands' configs, names the one check."""
+    from sandbox.errors import UsageError
+    from sandbox.evolution.driver import evaluator_for
+    from sandbox.sim.config import SimConfig
+    from sandbox.sim.objectives import Objective
+
+    with pytest.raises(UsageError, match="cannot be combined with --worlds"):
+        evaluator_for(500, SimConfig(), 1, Objective.parse("transfer-min"), worlds=[SimConfig(), SimConfig(gravity=1.0)])

@@ -92,10 +92,9 @@ def evaluator_for(steps: int, sim=None, threads: int = 1, objective=None, worlds
         return Evaluator(steps=steps, **where)
     if objective.is_distance:  # long_episode: the distance of a longer episode, costed as such
         return Evaluator(steps=objective.episode_steps(steps), **where)
-    if worlds is not None and objective.name == "transfer_min":
-        from sandbox.errors import UsageError
+    from sandbox.sim.worlds import check_objective
 
-        raise UsageError("--objective transfer_min re-simulates one world in MuJoCo; it cannot be combined with --worlds")
+    check_objective(worlds, objective.spec)
     return Evaluator(steps=steps, objective=objective.check(steps, sim), **where)
 
 
