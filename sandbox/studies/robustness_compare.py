@@ -59,9 +59,9 @@ def side_by_side(controllers: list[Controller], steps: int = 5000, bases=None, t
                  conditions=PAPER_CONDITIONS) -> dict:
     """Every controller in every condition; `bases` (one SimConfig per controller; None: each one's
     saved world) is the world its conditions change. Returns robustness.json's rows."""
-    from sandbox.genome import Genomes, load_genome, load_genome_world
+    from sandbox.genome import load_genome, load_genome_world
     from sandbox.sim.config import SimConfig
-    from sandbox.sim.rollout import check_steps, evaluate_genomes
+    from sandbox.sim.rollout import check_steps, evaluate_in_worlds
 
     steps = check_steps(steps)
     conditions = tuple(conditions)
@@ -73,14 +73,15 @@ def side_by_side(controllers: list[Controller], steps: int = 5000, bases=None, t
         genome = load_genome(path)
         base = bases[k] if bases is not None else (load_genome_world(path) or SimConfig())
         worlds = [c.apply(base) for c in conditions]
-        scores = evaluate_genomes(Genomes.concatenate([genome] * len(worlds)), steps, worlds, threads)
-        distance = {c.name: float(d) for c, d in zip(conditions, scores.distance)}
-        reference = scores.distance[0]
-        share = {c.name: (float(d / reference) if reference > 0 else None) for c, d in zip(conditions, scores.distance)}
+        in_worlds = evaluate_in_worlds(genome, worlds, steps, threads)
+        distances, valid = in_worlds.distance[0], in_worlds.valid[0]
+        distance = {c.name: float(d) for c, d in zip(conditions, distances)}
+        reference = distances[0]
+        share = {c.name: (float(d / reference) if reference > 0 else None) for c, d in zip(conditions, distances)}
         rows.append({"label": controller.label, "group": controller.group, "source": controller.source,
                      "genome": str(path), "genome_sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
                      "world": base.to_dict(), "distance": distance, "share": share,
-                     "valid": {c.name: bool(v) for c, v in zip(conditions, scores.valid)},
+                     "valid": {c.name: bool(v) for c, v in zip(conditions, valid)},
                      "kept": kept_count(share, conditions)})
     return {"steps": steps, "kept_share": KEPT, "conditions": [c.name for c in conditions],
             "controllers": rows, "groups": group_medians(rows, conditions)}
