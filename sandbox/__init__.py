@@ -1,7 +1,7 @@
 """sandbox: brain-behaviour evolution of the Teo & Abbass (2002) quadruped.
 
 A batched, differentiable Warp simulator of the creature (`sandbox.sim`), Pareto-frontier
-Differential Evolution of its neural controller (`sandbox.evolution.pde`), gradient fine-tuning hybrids
+Differential Evolution of its neural controller (`sandbox.evolution.methods.pde`), gradient fine-tuning hybrids
 (`sandbox.evolution.methods`) and meshcat gait viewing (`sandbox.viewer`).
 """
 

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import hashlib
 import hmac
+import io
 import os
 import pathlib
 import pickle
@@ -37,6 +38,10 @@ MAGIC = b"sandbox checkpoint 1\n"
 KEY_ENV = "SANDBOX_CHECKPOINT_KEY"  # a path to the key file, used instead of the default
 KEY_BYTES = 32
 DIGEST_BYTES = hashlib.sha256().digest_size
+# (module, name) -> (module, name) of classes that moved, so a checkpoint of an earlier version still
+# resumes: PDE's algorithm and settings joined its method's file
+MOVED = {("sandbox.evolution.pde", name): ("sandbox.evolution.methods.pde", name)
+         for name in ("PDEConfig", "PDEState", "Offspring")}
 
 
 def key_path() -> pathlib.Path:
@@ -83,6 +88,11 @@ def key() -> bytes:
     return secret
 
 
+class _Unpickler(pickle.Unpickler):
+    def find_class(self, module: str, name: str):
+        return super().find_class(*MOVED.get((module, name), (module, name)))
+
+
 def _signature(secret: bytes, payload: bytes) -> bytes:
     return hmac.new(secret, payload, hashlib.sha256).digest()
 
@@ -103,7 +113,7 @@ def loads(data: bytes, path: os.PathLike | str, start_over: str):
         raise UsageError(f"cannot resume from {path}: it is damaged or was not written by your sandbox "
                          f"(its signature does not match); {start_over}")
     try:
-        return pickle.loads(payload)
+        return _Unpickler(io.BytesIO(payload)).load()
     except Exception as exc:  # signed by us, so written by another version of the code
         raise UsageError(f"cannot resume from {path}: written by another version of sandbox ({exc}); "
                          f"{start_over}") from None

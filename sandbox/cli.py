@@ -10,6 +10,7 @@ Ctrl-C is `sandbox: interrupted` and exit status 130, for every command.
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
 import sys
 
@@ -28,14 +29,49 @@ COMMANDS = {
     "paper": ("sandbox.commands.paper", "every experiment of the paper and a report with a verdict per claim"),
     "readings": ("sandbox.commands.readings", "the study of the readings that decide between a push and a gait"),
     "transfer": ("sandbox.commands.transfer", "re-simulate a genome or a run's front in MuJoCo and compare the engines"),
+    "convergence": ("sandbox.commands.convergence", "the reference motions at every physics step, in the sandbox and MuJoCo"),
+    "gait": ("sandbox.commands.gait", "a controller's gait card: footfalls, legs and the gait criterion's verdict"),
 }
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        # no abbreviations: --gen would silently mean --generations, and a new option starting the
+        # same way would change what an old command line means
+        super().__init__(*args, **{"allow_abbrev": False, **kwargs})
+
     def error(self, message):  # one line, exit 2, as for every other bad input
         # main() prefixes "sandbox: error: "; a subcommand's parser adds its own name ("evolve: ...")
         command = self.prog.removeprefix("sandbox").strip()
+        message += _suggestion(self, message)
         raise UsageError(f"{command}: {message}" if command else message)
+
+
+def _options(parser: argparse.ArgumentParser) -> list[str]:
+    """Every long option of `parser` and of its subcommands' parsers (only the running one has any
+    beyond --help: `build_parser` adds the arguments of that command alone)."""
+    found = []
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            found += [o for sub in action.choices.values() for o in _options(sub)]
+        found += [o for o in action.option_strings if o.startswith("--")]
+    return found
+
+
+def _suggestion(parser: argparse.ArgumentParser, message: str) -> str:
+    """'; did you mean --seed?' for an unrecognized --seeed, from the nearest known options."""
+    if not message.startswith("unrecognized arguments:"):
+        return ""
+    known = sorted(set(_options(parser)))
+    words = [w.split("=", 1)[0] for w in message.split(":", 1)[1].split() if w.startswith("--")]
+    near = [m for w in words for m in _nearest(w, known)]
+    return f"; did you mean {' or '.join(dict.fromkeys(near))}?" if near else ""
+
+
+def _nearest(word: str, known: list[str]) -> list[str]:
+    """The options `word` abbreviates (at most two), else the one closest in spelling."""
+    longer = [o for o in known if o.startswith(word)]
+    return longer[:2] if longer else difflib.get_close_matches(word, known, n=1, cutoff=0.75)
 
 
 def build_parser(only: str | None = None) -> argparse.ArgumentParser:
@@ -68,7 +104,8 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:  # a write outside sandbox.files (a lock file, a directory) on a full disk
         if exc.errno not in NO_ROOM:
             raise
-        print(f"sandbox: error: cannot write {exc.filename or 'an output'}: {exc.strerror}", file=sys.stderr)
+        print(f"sandbox: error: cannot write {exc.filename or exc.filename2 or 'an output'}: {exc.strerror}",
+              file=sys.stderr)
         return 2
 
 

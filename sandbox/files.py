@@ -9,6 +9,9 @@ Everything the sandbox writes goes through here, so that
   0600 / 0700 of `tempfile`;
 - output locations are checked before any work is done (`check_output_dir`, `check_output_file`),
   so a long run never ends in a lost result;
+- nothing outside an output is touched: what the sandbox deletes or renames must be a real path,
+  not a symbolic link (`check_real`, `remove`), and an output directory is never one inside a run
+  directory (`check_output_dir`);
 - (study directories, locked and resumed only with matching settings: `sandbox.study_dir`);
 - a file that cannot be written for want of room (a full disk, a quota) or on a read-only or
   failing disk is a one-line UsageError naming it (`NO_ROOM`), the target left as it was;
@@ -73,6 +76,22 @@ def _pid_alive(pid: int) -> bool:
     return True
 
 
+def check_real(path: str | os.PathLike, what: str = "output") -> None:
+    """Refuse (one line) a symbolic link where the sandbox would delete or rename: following one
+    would delete another folder's files, or move the result out of the output directory."""
+    if os.path.islink(path):
+        raise UsageError(f"{what} {path} is a symbolic link; the sandbox deletes and renames only paths it made, "
+                         "so remove the link or name another output")
+
+
+def remove(path: str | os.PathLike, what: str = "leftover") -> None:
+    """Delete a file or a directory tree the sandbox made; a symbolic link is refused, not followed
+    (rmtree itself removes links inside the tree without following them)."""
+    path = pathlib.Path(path)
+    check_real(path, what)
+    shutil.rmtree(path) if path.is_dir() else path.unlink(missing_ok=True)
+
+
 def remove_orphans(path: pathlib.Path) -> None:
     """Delete temporaries of `path` whose writing process is gone (killed mid-write)."""
     parent = path.parent
@@ -81,7 +100,7 @@ def remove_orphans(path: pathlib.Path) -> None:
     for sibling in parent.glob(f".{path.name}{TEMP_MARK}*"):
         pid = sibling.name[len(f".{path.name}{TEMP_MARK}"):].split("-", 1)[0]
         if pid.isdigit() and int(pid) != os.getpid() and not _pid_alive(int(pid)):
-            shutil.rmtree(sibling, ignore_errors=True) if sibling.is_dir() else sibling.unlink(missing_ok=True)
+            remove(sibling, "temporary")
 
 
 @contextlib.contextmanager
@@ -185,6 +204,16 @@ def check_shape(data, shape, path, what: str = "file"):
     return data
 
 
+def file_sha256(path: str | os.PathLike) -> str:
+    """The SHA-256 of a file a study reads, recorded so that a resume after it changed is refused."""
+    import hashlib
+
+    try:
+        return hashlib.sha256(pathlib.Path(path).read_bytes()).hexdigest()
+    except OSError as exc:
+        raise UsageError(f"cannot read {path}: {exc.strerror or exc}") from None
+
+
 def save_figure(fig, path: str | os.PathLike, dpi: int = 100) -> None:
     with atomic_file(path, "wb") as handle:
         fig.savefig(handle, dpi=dpi, format=pathlib.Path(path).suffix.lstrip(".") or "png")
@@ -226,13 +255,30 @@ def _check_parent(path: pathlib.Path) -> None:
         raise UsageError(f"cannot write {path}: {base} is not writable")
 
 
+RUN_MARK = "run.json"  # what makes a directory a run directory (sandbox.evolution.results)
+
+
+def _enclosing_run(path: pathlib.Path) -> pathlib.Path | None:
+    """The run directory that `path` would lie inside, if any (its nearest existing ancestor up)."""
+    for parent in _nearest_existing(path.parent).resolve(strict=False).joinpath("x").parents:
+        if (parent / RUN_MARK).is_file():
+            return parent
+    return None
+
+
 def check_output_dir(path: str | os.PathLike, allow_existing: bool = False) -> None:
     """An output directory must be new or empty (or, with `allow_existing`, any directory), in a
     writable place; checked before the work starts. Such a directory is built beside it and renamed
     into place, so it must not be the current directory or one that holds it: the rename would pull
-    the directory out from under the shell (and `.` has no name to build a sibling from)."""
+    the directory out from under the shell (and `.` has no name to build a sibling from). It must
+    be a real path, not a symbolic link (`check_real`), and not inside a run directory, whose
+    readers take every file there as the run's."""
     text = os.fspath(path)
     path = pathlib.Path(path)
+    check_real(path)
+    run = _enclosing_run(path)
+    if run is not None:
+        raise UsageError(f"output {text} is inside the run directory {run}; name a directory outside it")
     if not allow_existing:
         here = pathlib.Path.cwd().resolve()
         if not text.strip() or path.resolve() == here or path.resolve() in here.parents:

@@ -14,12 +14,17 @@ arrays keep their shapes and meaning whatever else a genome carries. Output o co
   b_o + sum_h rho_h act(a_h) w_ho[h, o] + sum_i w_io[i, o] s_i + sum_c w_co[c, o] clock_c,
 hidden unit h  a_h = w_ih[12, h] + sum_i w_ih[i, h] s_i + sum_c w_ch[c, h] clock_c.
   sim   str     ():       optional: the world the genome was evolved or tuned in, the JSON of its
-                          SimConfig; the commands replay it there (a file without it: the default world)
+                          SimConfig; the commands replay it there (a file without it: the default world),
+                          checked as the command line's world options are. A file records its world,
+                          not its body: its `mjcf` is not read, the replay's creature is the shipped
+                          one unless `--mjcf` names another on the command line
 Weights are float32 because that is what the simulator computes with: a saved genome re-simulates
 bit for bit. A batch of n genomes is the same arrays with a leading axis n.
 
-A Genomes' arrays are its own copies and read-only: `g.rho[0, 0] = 7` raises ValueError, so a genome
-stays as it was checked; build a new one (`g.replace(w_ih=...)`) to change it.
+A Genomes' arrays are its own copies and read-only: `g.rho[0, 0] = 7` raises ValueError, and so do
+`g.w_ih.setflags(write=True)` (each array is a view of a read-only copy) and `g.rho = ...` (the
+dataclass is frozen), so a genome stays as it was checked; build a new one (`g.replace(w_ih=...)`)
+to change it.
 
 Validity: a file is rejected on load (one line naming the file and the entry) when a weight is not
 finite or overflows float32, a switch is not exactly 0 or 1, an array holds no real numbers, or it
@@ -46,6 +51,9 @@ CLOCK_COUNT = 2  # sin, cos
 EXTRAS = ("w_io", "w_ch", "w_co")  # the optional arrays, in their flat-vector and random-draw order
 CONNECTIVITIES = ("layered", "direct")  # without and with w_io
 FLOAT32_MAX = float(np.finfo(np.float32).max)
+# The largest std of the initial weights: a draw beyond 1000 standard deviations never happens, so
+# every initial weight fits float32 (3.4e38) and no genome of the first generation is invalid.
+INIT_SCALE_MAX = 1.0e35
 _REAL_KINDS = "biuf"  # bool, signed and unsigned integers, floats: no strings, complex or objects
 
 
@@ -61,9 +69,28 @@ def _float32(array: np.ndarray) -> np.ndarray:
         return np.array(array, dtype=np.float32, order="C")  # a copy, always
 
 
-@dataclasses.dataclass
+def _read_only(array: np.ndarray) -> np.ndarray:
+    """A read-only view of `array` (made read-only too): numpy lets an array that owns its data be
+    made writable again (setflags(write=True)), but never a view of a read-only base."""
+    array.setflags(write=False)
+    view = array.view()
+    view.setflags(write=False)
+    return view
+
+
+def check_init_scale(value) -> float:
+    """The std of the initial weights if it is a number in (0, INIT_SCALE_MAX], else a UsageError."""
+    real = isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, (bool, np.bool_))
+    if not (real and 0 < value <= INIT_SCALE_MAX):
+        raise UsageError(f"init_scale must be a positive number of at most {INIT_SCALE_MAX:g}, so that every "
+                         f"initial weight fits float32, not {value!r}")
+    return float(value)
+
+
+@dataclasses.dataclass(frozen=True)
 class Genomes:
-    """A batch of n genomes (n may be 1)."""
+    """A batch of n genomes (n may be 1); frozen, its arrays read-only views, so that what was
+    checked is what is simulated."""
 
     w_ih: np.ndarray  # float32 (n, 13, H)
     w_ho: np.ndarray  # float32 (n, H + 1, 8)
@@ -89,8 +116,7 @@ class Genomes:
         # Own copies, read-only: the checks above hold for the genome's life (an edit in place, by the
         # caller or by a method, would simulate weights nobody checked), and the caller's arrays
         # stay theirs. A change is a new Genomes (`replace`).
-        self.w_ih, self.w_ho = _float32(w_ih), _float32(w_ho)
-        self.rho = np.array(rho, dtype=np.int8)
+        arrays = {"w_ih": _float32(w_ih), "w_ho": _float32(w_ho), "rho": np.array(rho, dtype=np.int8)}
         shapes = extra_shapes(hidden)
         for name in EXTRAS:
             value = getattr(self, name)
@@ -98,11 +124,11 @@ class Genomes:
                 value = _real(name, value)
                 if value.shape != (n,) + shapes[name]:
                     raise UsageError(f"genome {name} has shape {value.shape}, not {(n,) + shapes[name]}")
-                setattr(self, name, _float32(value))
+                arrays[name] = _float32(value)
         if self.w_co is not None and (self.w_io is None or self.w_ch is None):
             raise UsageError("genome w_co (clock to output) needs both w_io and w_ch")
-        for array in (self.w_ih, self.w_ho, self.rho, *self.extras().values()):
-            array.setflags(write=False)
+        for name, array in arrays.items():
+            object.__setattr__(self, name, _read_only(array))  # frozen: set once, here
 
     def extras(self) -> dict[str, np.ndarray]:
         """The optional arrays this batch has, name -> array, in EXTRAS order."""
@@ -159,6 +185,8 @@ class Genomes:
         """The paper's initial population: weights N(0, init_scale) (the paper's N(0, 1) at the default),
         each rho_h = 1 with probability 0.5. Direct connections (w_io) and clock weights (w_ch, and
         w_co with both) are drawn after the paper's arrays, so the paper's stream is unchanged."""
+        check_init_scale(init_scale)
+
         def normal(shape):
             x = rng.standard_normal(shape)
             return x if init_scale == 1.0 else init_scale * x
@@ -297,14 +325,84 @@ def check_genome_arrays(arrays: dict, where: str) -> None:
                              f"beyond float32's range (+-{FLOAT32_MAX:.4g})")
 
 
+SHIPPED = ("champion",)  # controllers in the package's assets, named on the command line as `--genome champion`
+
+
+def shipped_genome(text: str) -> str:
+    """`text`, or the path of the shipped controller it names when no file of that name is here, so
+    that `--genome champion` works from any directory."""
+    if text in SHIPPED and not os.path.exists(text):
+        from sandbox.sim.morphology import ASSETS_DIR
+
+        return str(ASSETS_DIR / f"{text}.npz")
+    return text
+
+
+SIM_TEXT_MAX = 1 << 16  # [characters] of the entry sim: a world's JSON takes about 1,000
+
+
+def _npz_headers(path) -> dict[str, tuple[tuple, np.dtype]]:
+    """entry -> (shape, dtype) of every array of the .npz at `path`, read from the .npy headers
+    alone, so that a file whose arrays would inflate to gigabytes is refused before any is read."""
+    import zipfile
+
+    headers = {}
+    with zipfile.ZipFile(path) as archive:
+        for info in archive.infolist():
+            with archive.open(info) as member:
+                version = np.lib.format.read_magic(member)
+                if version == (1, 0):
+                    shape, _, dtype = np.lib.format.read_array_header_1_0(member)
+                elif version == (2, 0):
+                    shape, _, dtype = np.lib.format.read_array_header_2_0(member)
+                else:
+                    raise ValueError(f"entry {info.filename} is of .npy version {version}, which a genome never is")
+            headers[info.filename.removesuffix(".npy")] = (shape, dtype)
+    return headers
+
+
+def _expected_shapes(hidden: int) -> dict[str, tuple]:
+    return {"w_ih": (INPUT_COUNT, hidden), "w_ho": (hidden + 1, OUTPUT_COUNT), "rho": (hidden,),
+            **extra_shapes(hidden)}
+
+
+def check_genome_headers(headers: dict, where: str) -> None:
+    """What a genome file's headers must say before its arrays are read: real numbers (no objects:
+    np.load refuses pickles anyway), the three arrays of one genome of at most HIDDEN_MAX units in
+    their shapes, and a sim entry of bounded text."""
+    missing = [key for key in ("w_ih", "w_ho", "rho") if key not in headers]
+    if missing:
+        raise UsageError(f"{where} lacks array {', '.join(missing)}")
+    for name, (shape, dtype) in headers.items():
+        if name in ("w_ih", "w_ho", "rho", *EXTRAS) and dtype.kind not in _REAL_KINDS:
+            raise UsageError(f"{where}: {name} holds {dtype} values, not real numbers")
+    if "rho" in headers and len(headers["rho"][0]) == 1 and headers["rho"][0][0] > HIDDEN_MAX:
+        raise UsageError(f"{where} has {headers['rho'][0][0]} hidden units; at most {HIDDEN_MAX} are supported")
+    rho_shape = headers.get("rho", ((0,), None))[0]
+    hidden = rho_shape[0] if len(rho_shape) == 1 else 0
+    for name, expected in _expected_shapes(hidden).items():
+        if name in headers and headers[name][0] != expected:
+            raise UsageError(f"{where}: {name} has shape {headers[name][0]}, not {expected} "
+                             f"(a genome of {hidden} hidden units)")
+    if "sim" in headers:
+        shape, dtype = headers["sim"]
+        if shape != () or dtype.kind != "U" or dtype.itemsize // 4 > SIM_TEXT_MAX:
+            raise UsageError(f"{where}: entry sim is not the JSON of a world (text of at most {SIM_TEXT_MAX} "
+                             "characters)")
+
+
 def load_genome(path: str | os.PathLike) -> Genomes:
-    """Read a genome file into a batch of one; a bad file raises `UsageError` naming the file and the entry."""
+    """Read a genome file into a batch of one; a bad file raises `UsageError` naming the file and the
+    entry. Each array's header (shape, dtype) is checked before the array is read."""
     try:
+        check_genome_headers(_npz_headers(path), f"genome file {path}")
         with np.load(path) as data:
             missing = [key for key in ("w_ih", "w_ho", "rho") if key not in data.files]
             arrays = {key: data[key] for key in ("w_ih", "w_ho", "rho", *EXTRAS) if key in data.files}
     except FileNotFoundError:
-        raise UsageError(f"genome file not found: {path}") from None
+        raise UsageError(f"genome file not found: {path} (the shipped controller: --genome champion)") from None
+    except UsageError:
+        raise
     except Exception as exc:  # zipfile/pickle errors on a corrupt file, a directory
         raise UsageError(f"cannot read genome file {path}: {exc}") from None
     if missing:
@@ -322,13 +420,16 @@ def load_genome_world(path: str | os.PathLike):
     before genomes carried their world, or by hand), which replays in the default world."""
     import json
 
-    from sandbox.sim.config import SimConfig
+    from sandbox.sim.config import recorded_world
 
     try:
+        check_genome_headers(_npz_headers(path), f"genome file {path}")
         with np.load(path) as data:
             if "sim" not in data.files:
                 return None
             text = data["sim"]
+    except UsageError:
+        raise
     except Exception as exc:  # load_genome has read the file already; this is a race or a damaged entry
         raise UsageError(f"cannot read genome file {path}: {exc}") from None
     try:
@@ -338,6 +439,6 @@ def load_genome_world(path: str | os.PathLike):
     except ValueError as exc:
         raise UsageError(f"genome file {path}: entry sim is not the JSON of a world ({exc})") from None
     try:
-        return SimConfig.from_dict(settings)
+        return recorded_world(settings)
     except (UsageError, TypeError) as exc:
         raise UsageError(f"genome file {path}: entry sim: {exc}") from None

@@ -27,6 +27,13 @@ def add_threads_argument(parser, default: int, option: str = "--threads", each: 
                         help=f"simulator CPU threads{each} (default {default})")
 
 
+def genome_file(text: str) -> str:
+    """An argparse type: a genome file's path, or the name of a shipped controller (`champion`)."""
+    from sandbox.genome import shipped_genome  # numpy only: no Warp
+
+    return shipped_genome(text)
+
+
 def objective_spec(text: str) -> str:
     """An argparse type: an objective of `sandbox.sim.objectives` (NAME or NAME:N), checked there."""
     from sandbox.errors import UsageError

@@ -13,11 +13,10 @@ import fcntl
 import json
 import os
 import pathlib
-import shutil
 import typing
 
-from sandbox.errors import UsageError
-from sandbox.files import check_output_dir, read_json, to_json
+from sandbox.errors import NO_ROOM, UsageError
+from sandbox.files import TEMP_MARK, cannot_write, check_output_dir, check_real, read_json, remove, to_json
 
 
 class DirectoryLock:
@@ -27,7 +26,9 @@ class DirectoryLock:
     so a stale lock never blocks a re-run. The holder's pid is written into the file for the error
     message, and the holder removes the file when it is done, so a finished output holds no lock
     file. Removing a lock file can let a waiter lock the removed file while a third process
-    creates a new one; so a lock counts only when its file is still the one at the path.
+    creates a new one; so a lock counts only when its file is still the one at the path. The
+    file is opened without following a symbolic link (O_NOFOLLOW), since the lock truncates it.
+    A disk too full for the pid removes what the lock made and is one line naming the file.
     """
 
     NAME = ".lock"
@@ -41,9 +42,11 @@ class DirectoryLock:
         return pathlib.Path(directory) / cls.NAME
 
     def __enter__(self) -> DirectoryLock:
+        check_real(self.path.parent)
+        made = not self.path.parent.exists()
         self.path.parent.mkdir(parents=True, exist_ok=True)
         while True:
-            handle = open(self.path, "a+", encoding="utf-8")
+            handle = self._open()
             try:
                 fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except BlockingIOError:
@@ -55,12 +58,38 @@ class DirectoryLock:
             if self._current(handle):
                 break
             handle.close()  # locked a file its holder had just removed: lock the one at the path
-        handle.seek(0)
-        handle.truncate()
-        handle.write(f"{os.getpid()}\n")
-        handle.flush()
         self.handle = handle
+        try:
+            handle.seek(0)
+            handle.truncate()
+            handle.write(f"{os.getpid()}\n")
+            handle.flush()
+        except OSError as exc:
+            self._undo(made)
+            if exc.errno in NO_ROOM:
+                raise cannot_write(self.path, exc) from None
+            raise
         return self
+
+    def _open(self):
+        try:
+            fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o666)
+        except OSError as exc:
+            if exc.errno in NO_ROOM:
+                raise cannot_write(self.path, exc) from None
+            check_real(self.path, "lock file")  # ELOOP: a symbolic link planted as the lock
+            raise
+        return os.fdopen(fd, "r+", encoding="utf-8")
+
+    def _undo(self, made: bool) -> None:
+        """Release and remove the lock file, and the directory if the lock made it (it is empty)."""
+        self.path.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):  # closing flushes the unwritten pid again
+            self.handle.close()
+        self.handle = None
+        if made:
+            with contextlib.suppress(OSError):
+                self.path.parent.rmdir()
 
     def _current(self, handle) -> bool:
         try:
@@ -113,24 +142,38 @@ def _stored_settings(directory: pathlib.Path, settings_file: str, what: str, key
     return stored
 
 
+def _foreign(directory: pathlib.Path, scratch: tuple[str, ...]) -> list[pathlib.Path]:
+    """What DIR holds beside its lock that is not among the names `scratch` of a command's build
+    (nor a temporary of one of them, `.NAME.tmp-...`)."""
+    if not directory.is_dir():
+        return []
+    own = {DirectoryLock.NAME, *scratch}
+    return [p for p in directory.iterdir()
+            if p.name not in own and not any(p.name.startswith(f".{name}{TEMP_MARK}") for name in scratch)]
+
+
 def check_study_dir(directory: str | os.PathLike, settings_file: str, settings, what: str, key: str | None = None,
-                    load=None, scratch: bool = False):
+                    load=None, scratch: tuple[str, ...] = ()):
     """DIR is new, empty, or holds `what` of these `settings` (which then resumes): returns the
     content of DIR/`settings_file` (None if there is none), or raises a one-line UsageError.
 
     The stored settings are the file's content, or its `key` entry; `load(path)` reads a file that
     is not JSON. `settings` None: DIR must hold `what` already, of any settings (a command that
-    reads a study). `scratch`: DIR is a command's private build, whose content without a settings
-    file was left by a kill and is its own to remove (`study_directory` removes it).
+    reads a study). `scratch`: DIR is a command's private build, and these are the names of what it
+    writes there; such content without a settings file was left by a kill and is the command's own
+    to remove (`study_directory` removes it). Anything else there the command did not make, and it
+    is refused, never deleted.
     """
     directory = pathlib.Path(directory)
     check_output_dir(directory, allow_existing=True)
+    check_real(directory / settings_file, f"{what}'s settings file")
     if not (directory / settings_file).is_file():
         if settings is None:
             raise UsageError(f"{directory} is not {what} directory (no {settings_file})")
-        foreign = directory.is_dir() and any(p != DirectoryLock.path_in(directory) for p in directory.iterdir())
-        if foreign and not scratch:
-            raise UsageError(f"output {directory} exists and is not {what} directory (no {settings_file})")
+        foreign = _foreign(directory, scratch)
+        if foreign:
+            raise UsageError(f"output {directory} exists and is not {what} directory (no {settings_file}; it holds "
+                             f"{foreign[0].name}, which the sandbox did not write)")
         return None
     stored = _stored_settings(directory, settings_file, what, key, load)
     if settings is not None:
@@ -143,7 +186,7 @@ def check_study_dir(directory: str | os.PathLike, settings_file: str, settings, 
 
 @contextlib.contextmanager
 def study_directory(directory: str | os.PathLike, settings_file: str, settings, what: str, key: str | None = None,
-                    load=None, scratch: bool = False):
+                    load=None, scratch: tuple[str, ...] = ()):
     """Create or resume a study's directory, locked for the block (`check_study_dir` says what DIR
     may hold); yields an `OpenStudy`: DIR/`settings_file`'s content (None if new) and the lock.
 
@@ -156,7 +199,7 @@ def study_directory(directory: str | os.PathLike, settings_file: str, settings, 
         stored = check_study_dir(directory, settings_file, settings, what, key, load, scratch)
         if stored is None and scratch:
             for leftover in (p for p in lock.path.parent.iterdir() if p != lock.path):
-                shutil.rmtree(leftover) if leftover.is_dir() else leftover.unlink()
+                remove(leftover)
         yield OpenStudy(stored, lock)
 
 

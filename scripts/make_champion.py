@@ -9,9 +9,11 @@ Selection: each distinct front genome is re-simulated alone for --watch-steps (5
 member is "still moving" when its torso travels more than --moving-min (1 m) horizontally over
 the last --moving-window (1000) steps. A gait must not be an artefact of the integration step, so
 each still-moving member is watched again with the physics step halved (twice the substeps) and
-is "step-converged" when it still moves there too. The farthest step-converged member at
---watch-steps wins (the smaller network on a tie); if there is none, the farthest still-moving
-one; if none is still moving, the farthest at --watch-steps.
+is "step-converged" when it still moves there too. A step-converged member "qualifies" when it
+also transfers (MuJoCo's 500-step distance within --mujoco-within, 20 %, of the sandbox's) and
+keeps going (its --watch-steps distance at least --keep-going, 5, times its 500-step one). The
+farthest qualifying member at --watch-steps wins (the smaller network on a tie); if there is none,
+the farthest step-converged one, then the farthest still-moving one, then the farthest.
 
 Run it again whenever the simulator changes (tests/test_champion.py then fails: the recorded
 distance no longer re-simulates). A run directory already in --work made with the same settings is
@@ -64,10 +66,10 @@ def run_seed(seed: int, args, work: pathlib.Path) -> tuple[list[str], dict, path
             return command, run, out
         raise SystemExit(f"{out} holds a run with other settings; choose another --work")
     from sandbox.evolution.evolve import EvolveConfig, evolve
-    from sandbox.evolution.pde import PDEConfig
+    from sandbox.evolution.methods.pde import PDEConfig
 
-    config = EvolveConfig(pde=PDEConfig(population=args.population, generations=args.generations,
-                                        crossover=args.crossover, mutation=args.mutation, seed=seed),
+    config = EvolveConfig(settings=PDEConfig(population=args.population, crossover=args.crossover,
+                                             mutation=args.mutation), generations=args.generations, seed=seed,
                           steps=args.steps, threads=args.threads)
     return command, evolve(config, out_dir=out).run, out
 
@@ -90,6 +92,33 @@ def watch_half_step(genome_path: pathlib.Path, args) -> float:
     return watch(genome_path, args, half)["moved_last_window"]
 
 
+def mujoco_ratio(genome_path: pathlib.Path, sandbox_500: float) -> float | None:
+    """MuJoCo's 500-step distance over the sandbox's, in the genome's world (None if MuJoCo cannot
+    rebuild it or the sandbox's creature does not move)."""
+    from sandbox.genome import load_genome, load_genome_world
+    from sandbox.sim import mujoco_engine
+
+    result = mujoco_engine.rollout(load_genome(genome_path), 500, sim=load_genome_world(genome_path))
+    return result.distance / sandbox_500 if sandbox_500 > 0 and result.valid else None
+
+
+def slide_ratio(genome_path: pathlib.Path, args) -> float | None:
+    """The worst foot's slide while loaded over the watch's last four fifths, per metre of torso travel."""
+    from sandbox.genome import load_genome
+    from sandbox.sim.gait import stance_slip
+    from sandbox.sim.rollout import rollout
+
+    traj = rollout(load_genome(genome_path), steps=args.watch_steps).trajectory
+    slides, travel = stance_slip(traj, args.watch_steps // 5, args.watch_steps)
+    return float(slides.max() / travel) if travel > 0 else None
+
+
+def qualifies(member: dict, args) -> bool:
+    ratio = member["mujoco_ratio_500"]
+    return (member["step_converged"] and ratio is not None and abs(ratio - 1.0) <= args.mujoco_within
+            and member["distance_watch"] >= args.keep_going * member["distance_500"])
+
+
 def watch_front(run: dict, out: pathlib.Path, args) -> list[dict]:
     """Every front member with its watch figures; identical genomes are simulated once."""
     seen: dict[bytes, dict] = {}
@@ -102,13 +131,20 @@ def watch_front(run: dict, out: pathlib.Path, args) -> list[dict]:
             seen[key]["still_moving"] = moving
             seen[key]["moved_last_window_half_step"] = watch_half_step(out / entry["genome"], args) if moving else None
             seen[key]["step_converged"] = moving and seen[key]["moved_last_window_half_step"] > args.moving_min
+            converged = seen[key]["step_converged"]
+            seen[key]["mujoco_ratio_500"] = mujoco_ratio(out / entry["genome"], seen[key]["distance_500"]) \
+                if converged else None
+            seen[key]["qualifies"] = qualifies(seen[key], args)
+            seen[key]["slide_ratio"] = slide_ratio(out / entry["genome"], args) if converged else None
         members.append({**entry, **seen[key]})
     return members
 
 
 def selection_key(member: dict) -> tuple:
-    """Step-converged first, then still moving, then the farthest at --watch-steps, then the smaller network."""
-    return (member["step_converged"], member["still_moving"], member["distance_watch"], -member["hidden_units"])
+    """Qualifying first, then step-converged, then still moving, then the farthest at --watch-steps,
+    then the smaller network."""
+    return (member["qualifies"], member["step_converged"], member["still_moving"], member["distance_watch"],
+            -member["hidden_units"])
 
 
 def recheck(genome: pathlib.Path, steps: int) -> dict:
@@ -136,6 +172,10 @@ def parse_args() -> argparse.Namespace:
     parser.add_argument("--watch-steps", type=int, default=5000, help="steps each front member is watched for")
     parser.add_argument("--moving-window", type=int, default=1000, help="last steps of the watch that must move")
     parser.add_argument("--moving-min", type=float, default=1.0, help="[m] travel over that window to count as moving")
+    parser.add_argument("--mujoco-within", type=float, default=0.2,
+                        help="MuJoCo's 500-step distance within this fraction of the sandbox's to qualify")
+    parser.add_argument("--keep-going", type=float, default=5.0,
+                        help="the --watch-steps distance at least this many times the 500-step one to qualify")
     parser.add_argument("--work", type=pathlib.Path, default=None, help="run directories (default: a temporary one)")
     parser.add_argument("--assets", type=pathlib.Path, default=ROOT / "assets")
     return parser.parse_args()
@@ -165,8 +205,11 @@ def main() -> int:
         "member": f"RUN_DIR/{member['genome']} (run.json front id {member['id']})",
         "selection": (f"every final-front member of every seed watched alone for {args.watch_steps} steps; the "
                       f"farthest at {args.watch_steps} among those moving > {args.moving_min} m over the last "
-                      f"{args.moving_window} steps both at the default physics step and at half of it (else "
-                      f"among those moving at the default step, else all), the smaller network on a tie"),
+                      f"{args.moving_window} steps both at the default physics step and at half of it, with "
+                      f"MuJoCo's 500-step distance within {args.mujoco_within:g} of the sandbox's and a "
+                      f"{args.watch_steps}-step distance at least {args.keep_going:g} times the 500-step one (else "
+                      f"among the step-converged, else among those moving at the default step, else all), the "
+                      f"smaller network on a tie"),
         "seed": best["seed"],
         "evolve_config": best["run"]["config"],
         "hidden_units": member["hidden_units"],
@@ -182,11 +225,14 @@ def main() -> int:
         "still_moving": member["still_moving"],
         "moved_last_window_half_step": member["moved_last_window_half_step"],  # [m] with twice the substeps
         "step_converged": member["step_converged"],
+        "mujoco_ratio_500": member["mujoco_ratio_500"],  # MuJoCo's 500-step distance / the sandbox's
+        "qualifies": member["qualifies"],
+        "slide_ratio": member["slide_ratio"],  # the worst loaded foot's slide per metre of torso travel
         "recheck_command": f"sandbox rollout --genome assets/champion.npz --steps {args.steps} --json",
         "front": [{"hidden_units": e["hidden_units"], "distance": e["distance"]} for e in best["run"]["front"]],
         "seeds_tried": {str(t["seed"]): {k: t["member"][k] for k in (
             "hidden_units", "distance", "distance_500", "distance_watch", "moved_last_window", "still_moving",
-            "moved_last_window_half_step", "step_converged")}
+            "moved_last_window_half_step", "step_converged", "mujoco_ratio_500", "qualifies", "slide_ratio")}
             for t in tried},
         # The work directory does not change the result; named WORK_DIR (as the run is RUN_DIR) so that
         # the record holds no directory of the machine it was made on.

@@ -118,3 +118,33 @@ def test_an_uncreatable_key_is_refused_before_any_work(tmp_path, monkeypatch, ca
     assert cli.main([*ARGS, "--out", str(tmp_path / "run")]) == 2
     assert checkpoint.KEY_ENV in one_error_line(capsys)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["ro"]
+
+
+def test_a_checkpoint_of_the_version_before_pde_moved_resumes_to_the_same_run(interrupted, tmp_path):
+    """Such a checkpoint names `sandbox.evolution.pde.PDEState` and `PDEConfig`, and that config held
+    the run's generations and seed too; it resumes, to the files an uninterrupted run writes."""
+    stored = checkpoint.loads(interrupted.read_bytes(), interrupted, "")
+    config = stored["run"].method_state.config
+    for name, value in (("generations", 5), ("seed", 1)):  # the old config's two extra fields
+        object.__setattr__(config, name, value)
+    payload = pickle.dumps(stored, protocol=2)  # GLOBAL opcodes: module names as plain text lines
+    old = payload.replace(b"csandbox.evolution.methods.pde\n", b"csandbox.evolution.pde\n")
+    assert old.count(b"csandbox.evolution.pde\nPDEState\n") == 1 and b"methods.pde" not in old
+    interrupted.write_bytes(checkpoint.MAGIC + checkpoint._signature(checkpoint.key(), old) + old)
+    assert not hasattr(checkpoint.loads(interrupted.read_bytes(), interrupted, "")["run"].method_state.config,
+                       "generations")
+    assert cli.main([*ARGS, "--out", str(tmp_path / "run")]) == 0
+    assert cli.main([*ARGS, "--out", str(tmp_path / "whole")]) == 0
+    for name in ("evaluations.csv", "run.json"):
+        resumed, whole = (json_or_text(tmp_path / d / name) for d in ("run", "whole"))
+        assert resumed == whole
+
+
+def json_or_text(path):
+    import json
+
+    if path.suffix != ".json":
+        return path.read_text()
+    run = json.loads(path.read_text())
+    run.pop("wall_seconds")
+    return run

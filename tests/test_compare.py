@@ -27,7 +27,7 @@ def test_each_method_stays_within_the_budget_and_the_summary_is_written(tmp_path
     for name in ("compare.json", "compare.md", "hypervolume_vs_budget.png", "final_metrics.png"):
         assert (tmp_path / "cmp" / name).stat().st_size > 0
     saved = json.loads((tmp_path / "cmp" / "compare.json").read_text())
-    assert set(saved["mann_whitney_vs_pde"]) == {"lamarckian", "baldwinian"}
+    assert set(saved["paired_vs_pde"]) == {"lamarckian", "baldwinian"}
     assert saved["grad_cost"] == 4.0
     counts = {m: (sum(c["improved"] for c in cells if c["method"] == m), sum(c["tuned"] for c in cells if c["method"] == m))
               for m in ("lamarckian", "baldwinian")}
@@ -59,7 +59,7 @@ def test_a_new_method_is_one_class_and_one_registry_line(tmp_path, monkeypatch):
     PDE, with a setting of its own."""
     import dataclasses
 
-    from sandbox.evolution import pde
+    from sandbox.evolution.methods import pde
     from sandbox.evolution.methods import METHODS
     from sandbox.evolution.methods.base import MethodConfig
     from sandbox.evolution.methods.pde import PDE
@@ -74,14 +74,14 @@ def test_a_new_method_is_one_class_and_one_registry_line(tmp_path, monkeypatch):
         @classmethod
         def build(cls, config, seed):
             return cls(pde.PDEConfig(population=config.population, hidden_max=config.hidden_max, crossover=0.0,
-                                     mutation=config.mutation, seed=seed))
+                                     mutation=config.mutation))
 
     monkeypatch.setitem(METHODS, "mutate_only", MutateOnly)
     config = compare_config(("pde", "mutate_only", "random_search"), seeds=2, budget=600, population=4, steps=20,
                             grad_cost=4.0)
     summary = compare(config, tmp_path / "cmp")
     assert summary["methods"] == ["pde", "mutate_only", "random_search"]
-    assert set(summary["mann_whitney_vs_pde"]) == {"mutate_only", "random_search"}
+    assert set(summary["paired_vs_pde"]) == {"mutate_only", "random_search"}
     cells = {(c["method"], c["seed"]): c for c in summary["cells"]}
     assert cells[("mutate_only", 0)]["front"] != cells[("pde", 0)]["front"]
     for cell in summary["cells"]:

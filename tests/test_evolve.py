@@ -1,6 +1,7 @@
 """A whole PDE run with a cheap fake evaluator: run directory, determinism, atomicity, the CLI."""
 
 import csv
+import dataclasses
 import json
 import os
 
@@ -10,13 +11,13 @@ import pytest
 from sandbox import cli
 from sandbox.evolution import evolve as evolve_module
 from sandbox.evolution import results as results_module
-from sandbox.evolution import pde
+from sandbox.evolution.methods import METHODS, pde
 from sandbox.errors import UsageError
 from sandbox.evolution.evolve import EvolveConfig, evolve
 from sandbox.genome import load_genome
 from sandbox.evolution.pareto import dominates, non_dominated
 
-TINY = pde.PDEConfig(population=8, generations=5, seed=1)
+TINY = EvolveConfig(settings=pde.PDEConfig(population=8), generations=5, seed=1)
 
 
 class FakeEvaluator:
@@ -77,7 +78,7 @@ def test_front_is_sorted_non_dominated_and_re_evaluates_exactly(tmp_path):
 
 
 def test_best_distance_and_hypervolume_never_decrease():
-    history = evolve(pde.PDEConfig(population=10, generations=12), FakeEvaluator()).run["history"]
+    history = evolve(EvolveConfig(settings=pde.PDEConfig(population=10), generations=12), FakeEvaluator()).run["history"]
     best = [h["best_distance"] for h in history]
     volume = [h["hypervolume"] for h in history]
     assert best == sorted(best) and volume == sorted(volume)
@@ -91,7 +92,7 @@ def test_population_restored_and_only_children_simulated():
         sizes.append(len(X))
         return FakeEvaluator()(X)
 
-    result = evolve(pde.PDEConfig(population=9, generations=6), evaluator)
+    result = evolve(EvolveConfig(settings=pde.PDEConfig(population=9), generations=6), evaluator)
     assert len(result.state.X) == 9 and sizes[0] == 9 and all(s <= 6 for s in sizes[1:])
     assert result.run["evaluations"] == sum(sizes)
 
@@ -105,7 +106,7 @@ def test_same_seed_same_run_apart_from_wall_clock(tmp_path):
     for path in (a.out_dir / "genomes").iterdir():
         ga, gb = load_genome(path), load_genome(b.out_dir / "genomes" / path.name)
         np.testing.assert_array_equal(ga.w_ih, gb.w_ih)
-    other = evolve(pde.PDEConfig(population=8, generations=5, seed=2), FakeEvaluator()).run
+    other = evolve(dataclasses.replace(TINY, seed=2), FakeEvaluator()).run
     assert other["front"] != a.run["front"]
 
 
@@ -145,7 +146,7 @@ def test_a_resume_with_other_settings_is_refused(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         evolve(TINY, FakeEvaluator(interrupt_at=3), out_dir=tmp_path / "run")
     with pytest.raises(UsageError, match="other settings"):
-        evolve(pde.PDEConfig(population=8, generations=5, seed=2), FakeEvaluator(), out_dir=tmp_path / "run")
+        evolve(dataclasses.replace(TINY, seed=2), FakeEvaluator(), out_dir=tmp_path / "run")
 
 
 def test_a_second_run_into_the_same_directory_fails_at_once(tmp_path):
@@ -176,7 +177,7 @@ def test_interrupted_write_leaves_no_directory_and_a_rerun_completes_it(tmp_path
     evaluator = FakeEvaluator()
     evolve(TINY, evaluator, out_dir=tmp_path / "run")
     assert evaluator.calls == 0  # every generation was checkpointed; only the files were missing
-    assert len(list((tmp_path / "run" / "genomes").glob("*.npz"))) == TINY.population
+    assert len(list((tmp_path / "run" / "genomes").glob("*.npz"))) == TINY.settings.population
     assert not list((tmp_path / "run").glob("*.pkl")) and not (tmp_path / "run" / ".lock").exists()
 
 
@@ -243,3 +244,13 @@ def test_cli_refuses_an_occupied_output(tmp_path, capsys, fake_simulator):
     (tmp_path / "run" / "x").write_text("")
     assert cli.main(["evolve", "--out", str(tmp_path / "run")]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("changes", [{"generations": 0}, {"generations": True}, {"generations": 2.0}, {"seed": -1},
+                                     {"seed": 1.0}, {"method": "lamarckian", "settings": pde.PDEConfig()},
+                                     {"settings": {"population": 8}}])
+def test_the_runs_generations_seed_and_method_settings_are_checked_at_construction(changes):
+    """The run's generations and seed are EvolveConfig's (a count and a seed, no bool), its settings the method's Config."""
+    with pytest.raises(UsageError):
+        EvolveConfig(**changes)
+    assert EvolveConfig(method="lamarckian").settings == METHODS["lamarckian"].Config()  # None: the method's defaults

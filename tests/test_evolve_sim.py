@@ -1,12 +1,13 @@
 """PDE on the real simulator at tiny sizes: progress, exact re-evaluation, determinism, batch invariance."""
 
+import dataclasses
 import json
 
 import numpy as np
 import pytest
 
 from sandbox import cli
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.sim.config import SimConfig
 from sandbox.evolution.evolve import EvolveConfig, evolve
 from sandbox.genome import Genomes, load_genome
@@ -14,7 +15,7 @@ from sandbox.sim.rollout import evaluate_genomes
 
 STEPS = 60  # 1 s of simulated time: enough for gaits to differ, a fraction of a second per batch
 # at this size the front beat the initial best for each of seeds 0..9 (checked when written)
-TINY = EvolveConfig(pde=pde.PDEConfig(population=10, generations=6, seed=0), steps=STEPS)
+TINY = EvolveConfig(settings=pde.PDEConfig(population=10), generations=6, seed=0, steps=STEPS)
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +31,7 @@ def without_wall_clock(run: dict) -> dict:
 def test_front_best_beats_the_best_of_the_initial_population(tiny_run):
     initial = [r["distance"] for r in tiny_run.state.records if r["generation"] == 0]
     front_best = max(m["distance"] for m in tiny_run.run["front"])
-    assert len(initial) == TINY.pde.population
+    assert len(initial) == TINY.settings.population
     assert front_best > max(initial)
 
 
@@ -64,7 +65,7 @@ def test_same_seed_same_run_json_apart_from_wall_clock(tiny_run, tmp_path):
 
 
 def test_threads_change_the_speed_never_the_run(tiny_run):
-    threaded = evolve(EvolveConfig(pde=TINY.pde, steps=STEPS, threads=2)).run
+    threaded = evolve(dataclasses.replace(TINY, threads=2)).run
     assert threaded["front"] == tiny_run.run["front"] and threaded["history"] == tiny_run.run["history"]
 
 

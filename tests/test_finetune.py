@@ -15,8 +15,9 @@ from sandbox.sim.rollout import evaluate_genomes
 from sandbox.grad.torch_bridge import TorchRollout
 
 
-ORIGINAL = SimConfig().replace(**dict(ORIGINAL_READINGS))  # where these genomes' gradients explode
-ORIGINAL_OPTIONS = ["--touch", "contact", "--hidden-activation", "logistic"]
+# where these genomes' gradients explode: the original readings on the semi-implicit physics they were found on
+ORIGINAL = SimConfig(integrator="semi_implicit").replace(**dict(ORIGINAL_READINGS))
+ORIGINAL_OPTIONS = ["--touch", "contact", "--hidden-activation", "logistic", "--integrator", "semi_implicit"]
 
 def random_genome(seed=3):
     return Genomes.random(np.random.default_rng(seed), 1)

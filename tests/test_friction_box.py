@@ -130,8 +130,10 @@ def test_box_gradients_agree_with_central_differences_on_smoothed_contact(mu):
     genome = tape.small_weights(Genomes.random(np.random.default_rng(1), 1, 15), 0.1)
     # binary touch: force touch feeds 1 mm of depth back as about 0.4 of a touch input, a loop whose
     # central differences are noise at any eps (docs/gradients.md); this test is the friction's
+    # and the semi-implicit servos: the implicit servo's switch where it saturates (MuJoCo's rule: a
+    # clamped servo has no velocity derivative) is a jump that central differences straddle
     cfg = SimConfig(friction_model="box", friction=mu, contact_smoothing=0.01, touch="contact",
-                    hidden_activation="logistic")
+                    hidden_activation="logistic", integrator="semi_implicit")
     check = tape.check_grad(genome, steps=30, sim=cfg, entries=8)
     assert np.isfinite(check["relative_error"]) and check["relative_error"] < 0.2 and check["cosine"] > 0.99
 

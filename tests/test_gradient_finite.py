@@ -6,7 +6,7 @@ import pytest
 import warp as wp
 
 from sandbox.grad import tape
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.sim.config import SimConfig
 from sandbox.evolution.evolve import EvolveConfig, evolve
 from sandbox.genome import load_genome
@@ -68,7 +68,7 @@ def paper_fronts():
     """The final fronts of seeds 0, 1 and 2 at the paper's settings (population 30, 20 generations)."""
     fronts = []
     for seed in range(3):
-        state = evolve(EvolveConfig(pde=pde.PDEConfig(seed=seed), threads=2)).state
+        state = evolve(EvolveConfig(seed=seed, threads=2)).state
         fronts.append(state.X[np.flatnonzero(pde.front_mask(state))])
     return fronts
 

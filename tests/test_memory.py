@@ -4,7 +4,8 @@ import pytest
 
 from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
-from sandbox.sim.memory import GIB, _array_bytes, check_fits, simulator_bytes
+from sandbox.sim.memory import GIB, check_fits
+from sandbox.sim.simulator import _array_bytes, simulator_bytes
 
 
 @pytest.mark.parametrize("differentiable, record", [(True, False), (False, True), (False, False)])

@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
 from sandbox.grad.finetune import FinetuneConfig, planned_cost
@@ -26,7 +26,7 @@ def settings_of(cls, **values):
 
 
 def one_generation(method_class, evaluator=EVALUATOR):
-    method = method_class(pde.PDEConfig(population=5, seed=3), TuningConfig(tune_count=2, finetune=TUNE))
+    method = method_class(pde.PDEConfig(population=5), TuningConfig(tune_count=2, finetune=TUNE))
     X = pde.ask(np.random.default_rng(3), pde.init(method.config))  # what the first ask draws
     final = run(method, evaluator, MaxGenerations(1), seed=3)
     return X, final, method
@@ -49,7 +49,7 @@ def test_lamarckian_writes_the_tuned_weights_into_the_genome():
 
 
 def test_the_hybrids_tune_the_farthest_valid_children():
-    untuned = EVALUATOR(pde.ask(np.random.default_rng(3), pde.init(pde.PDEConfig(population=5, seed=3)))).distance
+    untuned = EVALUATOR(pde.ask(np.random.default_rng(3), pde.init(pde.PDEConfig(population=5)))).distance
     X, final, _ = one_generation(Lamarckian)
     changed = np.any(final.method_state.pde.X.w_ih != X.w_ih, axis=(1, 2))
     assert set(np.flatnonzero(changed)) == set(np.argsort(-untuned)[:2])
@@ -80,7 +80,7 @@ def test_a_hybrid_spends_what_finetune_plans_and_counts():
 
 
 def test_pure_pde_in_the_driver_is_pde_ask_tell():
-    config = pde.PDEConfig(population=6, generations=3, seed=4)
+    config = pde.PDEConfig(population=6)
     final = run(PDE(config), EVALUATOR, MaxGenerations(3), seed=4)
     rng, state = np.random.default_rng(4), pde.init(config)
     for _ in range(3):
@@ -105,9 +105,11 @@ def test_every_method_stays_within_its_budget_counted_independently():
         spent = [h["forward_steps"] + grad_cost * h["differentiated_steps"] for h in final.history]
         assert spent == sorted(spent) and 0 < spent[-1] <= budget, name
         assert final.spent.forward_steps >= counted["forward"]  # evaluations, plus a hybrid's own rollouts
-        # a budget too small for one more generation: the run stopped because the next would not fit
-        assert spent[-1] + method.next_cost(final.method_state, EVALUATOR).forward_steps > budget or \
-            method.next_cost(final.method_state, EVALUATOR).forward_steps == 0
+        # a budget too small for one more generation: the run stopped because the next would not fit,
+        # counted as the budget counts it (a differentiated step costs grad_cost forward ones)
+        following = method.next_cost(final.method_state, EVALUATOR)
+        following_cost = following.forward_steps + grad_cost * following.differentiated_steps
+        assert spent[-1] + following_cost > budget or following_cost == 0, name
         tapes = method.uses_gradients and getattr(method, "estimator_kind", None) != "zeroth"  # zeroth: rollouts only
         assert (final.spent.differentiated_steps > 0) == tapes, name
 
@@ -128,14 +130,14 @@ def test_random_search_draws_its_own_stream_and_keeps_the_non_dominated():
     state = final.method_state
     assert len(state.distances) == 18 and final.evaluations == 18
     assert max(state.distances) == state.distance.max()
-    pde_first = pde.ask(np.random.default_rng(2), pde.init(pde.PDEConfig(population=6, seed=2)))
+    pde_first = pde.ask(np.random.default_rng(2), pde.init(pde.PDEConfig(population=6)))
     assert not np.array_equal(RandomSearch(6, seed=2).ask(RandomSearch(6).make_rng(2), None).w_ih, pde_first.w_ih)
 
 
 def test_a_run_resumed_from_any_checkpoint_ends_bitwise_the_same():
     import pickle
 
-    config = pde.PDEConfig(population=6, generations=5, seed=7)
+    config = pde.PDEConfig(population=6)
     saved = []
     whole = run(PDE(config), EVALUATOR, MaxGenerations(5), 7, checkpoint=lambda s: saved.append(pickle.dumps(s)))
     for blob in saved[:-1]:

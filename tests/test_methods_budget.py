@@ -34,7 +34,7 @@ def counted(monkeypatch):
 @pytest.mark.slow
 def test_the_new_methods_run_through_compare_within_the_budget(tmp_path):
     summary = compare(TINY, tmp_path / "cmp")
-    assert summary["methods"] == ["pde", *NEW] and set(summary["mann_whitney_vs_pde"]) == set(NEW)
+    assert summary["methods"] == ["pde", *NEW] and set(summary["paired_vs_pde"]) == set(NEW)
     for path in (tmp_path / "cmp" / "cells").glob("*.json"):
         cell = json.loads(path.read_text())
         assert cell["forward_steps"] + GRAD_COST * cell["differentiated_steps"] == cell["spent"] <= TINY.budget

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
 from sandbox.grad.finetune import FinetuneConfig
@@ -14,7 +14,7 @@ from sandbox.evolution.termination import MaxGenerations
 
 TUNING = TuningConfig(tune_count=1, every=1, finetune=FinetuneConfig(iterations=1, horizon=10, lr=0.05))
 EVALUATOR = Evaluator(steps=20)
-CONFIG = pde.PDEConfig(population=8, seed=1)
+CONFIG = pde.PDEConfig(population=8)
 
 
 def test_no_differentiated_steps_after_generation_until():

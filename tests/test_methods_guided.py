@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
 from sandbox.evolution.methods.guided import Guided, GuidedConfig, GuidedState, guided_noise, orthonormal_basis
@@ -38,7 +38,7 @@ def test_parallel_gradients_span_one_direction():
 def asked_pair(alpha: float):
     """A PDE state after one (fake-scored) generation with two gradients, and the children that
     the guided and the plain PDE ask draw from the same stream."""
-    config = pde.PDEConfig(population=8, seed=5)
+    config = pde.PDEConfig(population=8)
     rng = np.random.default_rng(5)
     state = pde.init(config)
     X = pde.ask(rng, state)
@@ -69,7 +69,7 @@ def test_with_alpha_one_the_noise_ignores_the_gradients():
 
 
 def test_a_generation_takes_one_tape_gradient_at_the_farthest_child_and_charges_it():
-    method = Guided(pde.PDEConfig(population=6, seed=2), GuidedConfig(horizon=10))
+    method = Guided(pde.PDEConfig(population=6), GuidedConfig(horizon=10))
     evaluator = Evaluator(steps=25)
     final = run(method, evaluator, MaxGenerations(2), seed=2)
     cost = method.gradient_cost(25)
@@ -102,7 +102,7 @@ def test_bad_guided_settings_are_usage_errors():
 def test_a_guided_run_resumed_from_a_checkpoint_ends_bitwise_the_same():
     import pickle
 
-    config, guided = pde.PDEConfig(population=6, seed=3), GuidedConfig(horizon=10, sigma=1.0)
+    config, guided = pde.PDEConfig(population=6), GuidedConfig(horizon=10, sigma=1.0)
     saved = []
     whole = run(Guided(config, guided), Evaluator(steps=20), MaxGenerations(3), 3,
                 checkpoint=lambda s: saved.append(pickle.dumps(s)))

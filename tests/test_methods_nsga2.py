@@ -5,7 +5,7 @@ import pickle
 import numpy as np
 import pytest
 
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.evolution.driver import Evaluator, run
 from sandbox.errors import UsageError
 from sandbox.genome import Genomes

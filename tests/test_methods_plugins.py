@@ -14,7 +14,7 @@ NETWORK = {"connectivity": "layered", "init_scale": 1.0, "clock_inputs": "off"} 
 TOY = '''\
 import dataclasses
 
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.evolution.methods.base import MethodConfig
 from sandbox.evolution.methods.pde import PDE
 
@@ -33,7 +33,7 @@ class Toy(PDE):
 
     @classmethod
     def build(cls, config, seed):
-        return cls(pde.PDEConfig(population=config.population, crossover=0.0, mutation=config.rate, seed=seed))
+        return cls(pde.PDEConfig(population=config.population, crossover=0.0, mutation=config.rate))
 '''
 
 

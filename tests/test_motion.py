@@ -118,10 +118,10 @@ def test_the_simulated_objectives_match_their_formulas_on_the_simulated_path():
 
 
 def test_evolve_records_each_front_members_motion_and_the_objective(tmp_path):
-    from sandbox.evolution import pde
+    from sandbox.evolution.methods import pde
     from sandbox.evolution.evolve import EvolveConfig, evolve
 
-    config = EvolveConfig(pde=pde.PDEConfig(population=6, generations=2, seed=0), steps=40, motion="front",
+    config = EvolveConfig(settings=pde.PDEConfig(population=6), generations=2, seed=0, steps=40, motion="front",
                           objective="min_windows:4")
     result = evolve(config, out_dir=tmp_path / "run")
     run = json.loads((tmp_path / "run" / "run.json").read_text())
@@ -135,12 +135,12 @@ def test_evolve_records_each_front_members_motion_and_the_objective(tmp_path):
 
 
 def test_long_episode_is_costed_at_its_own_length():
-    from sandbox.evolution import pde
+    from sandbox.evolution.methods import pde
     from sandbox.evolution.driver import run as drive
     from sandbox.evolution.evolve import EvolveConfig, build_method, simulator_evaluator
     from sandbox.evolution.termination import MaxGenerations
 
-    config = EvolveConfig(pde=pde.PDEConfig(population=4, generations=1, seed=0), steps=20, objective="long_episode:60")
+    config = EvolveConfig(settings=pde.PDEConfig(population=4), generations=1, seed=0, steps=20, objective="long_episode:60")
     evaluator, _ = simulator_evaluator(config)
     final = drive(build_method(config), evaluator, MaxGenerations(1), 0)
     assert final.spent.forward_steps == 4 * 60

@@ -134,7 +134,9 @@ def test_the_robust_members_distances_in_both_engines_are_finite_and_printed(exe
     assert line is not None, text
     sandbox, mujoco = float(line[1]), float(line[2])
     assert math.isfinite(sandbox) and math.isfinite(mujoco) and sandbox > 0 and line[3] == "True"
-    assert float(line[4]) == pytest.approx(mujoco / sandbox, abs=2e-3)
+    # the distances are printed to 3 decimals: the ratio of the printed ones is off by at most that rounding
+    rounding = (mujoco / sandbox) * (5e-4 / sandbox + 5e-4 / max(mujoco, 5e-4)) + 5e-4
+    assert float(line[4]) == pytest.approx(mujoco / sandbox, abs=rounding)
 
 
 def test_shows_the_compare_engine_scene_inline_with_both_creatures(executed):

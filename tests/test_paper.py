@@ -63,10 +63,10 @@ def test_the_verdict_table_has_eight_rows_with_allowed_verdicts(quick):
     assert [row[0].split(".")[0] for row in rows] == [str(n) for n in range(1, 9)]
     assert all(len(row) == 6 for row in rows)
     for n, row in enumerate(rows, 1):
-        assert row[3].strip("*") in claims.VERDICTS[:3]  # the quick grid holds the runs claims 2 and 3 need
+        assert row[3].strip("*") in claims.VERDICTS[:-1]  # the quick grid holds the runs claims 2 and 3 need
         assert (row[5] == "-") == (n < 4)
         if n >= 4:
-            assert row[5].strip("*") in claims.VERDICTS[:3]
+            assert row[5].strip("*") in claims.VERDICTS[:-1]
 
 
 def test_paper_json_matches_the_report_and_the_config(quick):
@@ -163,3 +163,32 @@ def test_a_quick_report_says_it_is_a_smoke_test_at_its_top_and_on_the_console(qu
     out = capsys.readouterr().out
     assert out.index("sandbox paper: smoke test, not the paper's study") < out.index("claim 1:")
     assert smoke_test_note(PaperConfig(seeds=3).to_dict()) is None  # fewer seeds at the paper's settings: no note
+
+
+def test_every_claim_shows_its_parts_and_its_verdict_follows_from_them_by_the_rule(quick):
+    import types
+
+    data = json.loads((quick / "paper.json").read_text())
+    report = (quick / "REPORT.md").read_text()
+    for subject, results in data["claims"].items():
+        for n, result in results.items():
+            parts = [types.SimpleNamespace(**p) for p in result["parts"]]
+            assert sum(p.central for p in parts) == 1, (subject, n)
+            if result["verdict"] != "cannot be tested":
+                assert claims.grade(parts) == result["verdict"], (subject, n)
+    for n in range(1, 9):
+        section = report.split(f"## Claim {n}: ", 1)[1].split("\n## ", 1)[0]
+        assert "| part | the paper's words | measure | threshold | measured | holds |" in section
+        assert section.count("(central) |") == (2 if n >= 4 else 1)  # the typical run's, and the champion's
+
+
+def test_the_typical_run_is_taken_among_the_seeds_whose_best_member_walks_by_the_gait_criterion(quick):
+    typical = json.loads((quick / "typical" / "typical.json").read_text())
+    gait = typical["best_gait"]
+    assert sorted(gait) == [str(s) for s in range(QUICK.seeds)]
+    walkers = [s for s, m in gait.items() if m["walks"]]
+    assert typical["pool"] == ("walks" if walkers else "still moving" if any(
+        m["still_moving"] for m in typical["best_motion"].values()) else "all")
+    if walkers:
+        assert str(typical["seed"]) in walkers
+    assert typical["typical"] == "walker" and "gait criterion" in typical["rule"]

@@ -136,4 +136,4 @@ def test_the_typical_run_is_the_lower_median_and_the_smaller_seed_on_a_tie(best,
 def test_the_typical_walker_is_the_median_among_the_runs_whose_best_member_still_moves(best, moving, typical):
     from sandbox.studies.paper.stages import typical_seed
 
-    assert typical_seed(_runs(best), "walker", moving) == typical
+    assert typical_seed(_runs(best), "moving", moving) == typical

@@ -5,7 +5,7 @@ import itertools
 import numpy as np
 import pytest
 
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.errors import UsageError
 
 NAMES = ("w_ih", "w_ho", "rho")
@@ -198,8 +198,9 @@ def test_same_seed_same_children():
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
 
 
-@pytest.mark.parametrize("bad", [dict(population=2), dict(crossover=1.5), dict(mutation=-0.1), dict(generations=0),
-                                 dict(hidden_max=16), dict(step="gene"), dict(force="x"), dict(fill="all")])
+@pytest.mark.parametrize("bad", [dict(population=2), dict(crossover=1.5), dict(mutation=-0.1), dict(population=3.5),
+                                 dict(hidden_max=16), dict(step="gene"), dict(force="x"), dict(fill="all"),
+                                 dict(crossover=True), dict(mutation="0.1"), dict(mutation=float("nan"))])
 def test_bad_settings_are_usage_errors(bad):
     with pytest.raises(UsageError):
         pde.PDEConfig(**bad)

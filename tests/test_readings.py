@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from sandbox.errors import UsageError
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.genome import OUTPUT_COUNT, SENSOR_COUNT, Genomes, Scores, load_genome, save_genome
 from sandbox.grad import tape
 from sandbox.sim.config import ORIGINAL_READINGS, SimConfig
@@ -152,7 +152,7 @@ def test_a_genome_with_direct_weights_saves_loads_and_resimulates_bit_for_bit(tm
 
 
 def test_pde_with_direct_connections_keeps_w_io_through_tell_and_crosses_it_with_its_output_unit():
-    config = pde.PDEConfig(population=8, generations=3, crossover=0.5, mutation=0.0, connectivity="direct", seed=1)
+    config = pde.PDEConfig(population=8, crossover=0.5, mutation=0.0, connectivity="direct")
     rng = np.random.default_rng(1)
     state = pde.init(config)
     for _ in range(3):

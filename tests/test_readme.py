@@ -9,7 +9,7 @@ import re
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text()
 # README figure -> test figure; a block without them runs at the README's own size.
-TINY = {"steps=500": "steps=20", "generations=20": "generations=2", "MaxGenerations(20)": "MaxGenerations(2)"}
+TINY = {"steps=500": "steps=20", "range(20)": "range(2)", "MaxGenerations(20)": "MaxGenerations(2)"}
 
 
 def python_blocks() -> list[str]:

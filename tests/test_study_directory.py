@@ -56,7 +56,11 @@ def test_a_foreign_directory_is_refused_and_a_scratch_one_emptied(tmp_path):
         with study_dir.study_directory(tmp_path, "settings.json", SETTINGS, "a study"):
             pass
     assert sorted(p.name for p in tmp_path.iterdir()) == ["genomes", "notes.txt"]
-    with study_dir.study_directory(tmp_path, "settings.json", SETTINGS, "a build", scratch=True):
+    with pytest.raises(UsageError, match="it holds notes.txt, which the sandbox did not write"):
+        with study_dir.study_directory(tmp_path, "settings.json", SETTINGS, "a build", scratch=("genomes",)):
+            pass
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["genomes", "notes.txt"]
+    with study_dir.study_directory(tmp_path, "settings.json", SETTINGS, "a build", scratch=("genomes", "notes.txt")):
         assert hidden(tmp_path) == [p.name for p in tmp_path.iterdir()]  # only the lock is left
 
 

@@ -19,11 +19,11 @@ def test_the_paper_grid_is_its_480_runs():
     assert len(cells) == 480
     configs = [cell_evolve_config(c, threads=1) for c in cells]
     rates = {0.0, 0.1, 0.2, 0.5, 1.0}
-    seen = {(c.pde.population, c.pde.generations, c.pde.crossover, c.pde.mutation, c.pde.seed) for c in configs}
+    seen = {(c.settings.population, c.generations, c.settings.crossover, c.settings.mutation, c.seed) for c in configs}
     expected = {(p, g, cr, mr, s) for p, g in ((20, 30), (30, 20)) for cr in rates for mr in rates
                 for s in range(10) if (cr, mr) != (0.0, 0.0)}
     assert seen == expected
-    assert {(c.steps, c.pde.hidden_max) for c in configs} == {(500, 15)}
+    assert {(c.steps, c.settings.hidden_max) for c in configs} == {(500, 15)}
     assert len({c.name for c in cells}) == 480
 
 
@@ -46,7 +46,7 @@ disabled_legs = [["fr"]]
 step = ["child"]
 """)
     config = cell_evolve_config(grid.cells()[0], threads=2)
-    assert (config.pde.hidden_max, config.pde.step, config.pde.seed, config.threads) == (4, "child", 3, 2)
+    assert (config.settings.hidden_max, config.settings.step, config.seed, config.threads) == (4, "child", 3, 2)
     assert (config.sim.friction, config.sim.gravity) == (5.0, 1.62)
     assert config.sim.mass_scale == (("front_legs", 2.0),) and config.sim.disabled_legs == ("FR",)
     assert [c.seed for c in grid.cells()] == [3, 3, 7, 7]

@@ -32,8 +32,8 @@ def test_per_method_axes_multiply_only_their_methods_cells():
     assert all("lr" not in c.settings for c in by_method["pde"])
     assert "method=lamarckian_crossover=0.1_lr=0.05_seed=1" in {c.name for c in cells}
     config = cell_evolve_config(next(c for c in by_method["baldwinian"] if c.seed == 1), threads=1)
-    assert (config.method, config.settings.lr, config.settings.tune_count, config.pde.seed) == ("baldwinian", 0.02, 1, 1)
-    assert config.method_settings().crossover in (0.1, 0.2)
+    assert (config.method, config.settings.lr, config.settings.tune_count, config.seed) == ("baldwinian", 0.02, 1, 1)
+    assert config.settings.crossover in (0.1, 0.2)
     assert grid_from_canonical(json.loads(json.dumps(grid.to_dict()))) == grid  # what sweep.json records
 
 

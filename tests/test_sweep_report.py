@@ -56,6 +56,10 @@ def test_the_walker_share_per_setting_is_the_share_of_measured_runs_and_old_cell
     run_sweep(grid, tmp_path, make_engine("local", workers=1), progress=False)
     df = report.load_table(tmp_path)
     assert set(df["best_still_moving"]) <= {0, 1} and (df["best_distance_5000"] > 0).all()
+    assert set(df["best_walks"]) <= {0, 1}  # the gait criterion's verdict beside it
+    assert report.median_grid(df, "walks", 4, 2).iloc[0, 0] == df["best_walks"].mean()
+    assert (tmp_path / report.GAIT_FIGURE).is_file()
+    assert f"{int(df['best_walks'].sum())} of 2 judged runs." in (tmp_path / "report.md").read_text()
     share = report.median_grid(df, "walkers", 4, 2)
     assert share.iloc[0, 0] == df["best_still_moving"].mean()
     assert (tmp_path / report.WALKER_FIGURE).is_file()
@@ -63,12 +67,12 @@ def test_the_walker_share_per_setting_is_the_share_of_measured_runs_and_old_cell
     old = tmp_path / "runs" / df["cell"][0] / "run.json"
     run = json.loads(old.read_text())
     for member in run["front"]:
-        for key in ("distance_500", "distance_5000", "last_fifth", "still_moving"):
+        for key in ("distance_500", "distance_5000", "last_fifth", "still_moving", "walks", "gait_fails"):
             member.pop(key, None)
     old.write_text(json.dumps(run))
     report_sweep(tmp_path)
     df = report.load_table(tmp_path)
-    assert df["best_still_moving"].tolist()[0] == ""
+    assert df["best_still_moving"].tolist()[0] == "" and df["best_walks"].tolist()[0] == ""
     assert "1 runs were not measured" in (tmp_path / "report.md").read_text()
 
 

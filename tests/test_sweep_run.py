@@ -93,9 +93,14 @@ def test_a_failed_cell_is_recorded_does_not_stop_the_others_and_is_retried(refer
     pd.testing.assert_frame_equal(results_table(target), results_table(out))
 
 
-def test_the_command_exits_1_when_a_cell_failed(tmp_path, capsys):
-    grid = write_grid(tmp_path, "seeds = 1\n[grid]\npopulation = [4]\ngenerations = [1]\nsteps = [20]\n"
-                                "mjcf = [\"no/such/file.xml\"]\n")
+def test_the_command_exits_1_when_a_cell_failed(tmp_path, capsys, monkeypatch):
+    import functools
+
+    from sandbox.studies import sweep
+
+    # a cell that fails as it runs (a bad value in the grid is refused when the grid is read instead)
+    monkeypatch.setattr(sweep, "run_sweep", functools.partial(run_sweep, cell_fn=cell_failing_for_seed_1))
+    grid = write_grid(tmp_path, "seeds = 2\n[grid]\npopulation = [4]\ngenerations = [1]\nsteps = [20]\n")
     assert cli.main(["sweep", "--grid", str(grid), "--out", str(tmp_path / "s")]) == 1
     assert "1 cells failed" in capsys.readouterr().err
     assert len(list((tmp_path / "s" / "failures").glob("*.json"))) == 1

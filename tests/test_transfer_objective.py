@@ -44,12 +44,12 @@ def test_transfer_min_is_spelt_either_way_and_takes_no_parameter():
 def test_an_evolve_run_counts_mujoco_creature_steps_apart_from_the_sandboxs(tmp_path):
     """run.json's creature_steps: one MuJoCo episode per evaluation, as many as the sandbox's; a plain
     run records no such key (its run.json keeps its form)."""
-    from sandbox.evolution import pde
+    from sandbox.evolution.methods import pde
     from sandbox.evolution.evolve import EvolveConfig, evolve
 
     runs = {}
     for objective in ("transfer_min", "distance"):
-        config = EvolveConfig(pde=pde.PDEConfig(population=4, generations=2, seed=0), steps=20, sim=SIM,
+        config = EvolveConfig(settings=pde.PDEConfig(population=4), generations=2, seed=0, steps=20, sim=SIM,
                               objective=objective)
         evolve(config, out_dir=tmp_path / objective)
         runs[objective] = json.loads((tmp_path / objective / "run.json").read_text())

@@ -13,6 +13,7 @@ from PIL import Image
 
 from sandbox import cli
 from sandbox.viewer import html
+from sandbox.viewer.footfalls import STRIP_PX
 from sandbox.viewer.synthetic import scripted_trot
 
 pytestmark = pytest.mark.browser
@@ -26,6 +27,7 @@ CHROMIUM_FLAGS = [
 # is never fetched, and the default address of Viewer.connect(), which the page never calls.
 ALLOWED_URLS = {"http://www.w3.org/1999/xhtml", "ws://${location.host}"}
 GUI_ROWS = 30  # meshcat's "Open Controls" bar across the top
+FOOTER_ROWS = STRIP_PX + 4  # the footfall strip under the scene (one replay)
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +67,8 @@ def page_requests(netlog_path) -> list[str]:
 
 def creature_mask(image: np.ndarray) -> np.ndarray:
     """Pixels that are not the sky-blue background or the blue-grey grid: boxes, contact lights."""
-    r, g, b = image[GUI_ROWS:, :, 0], image[GUI_ROWS:, :, 1], image[GUI_ROWS:, :, 2]
+    scene = image[GUI_ROWS:-FOOTER_ROWS]
+    r, g, b = scene[..., 0], scene[..., 1], scene[..., 2]
     return (b - np.maximum(r, g)) <= 12
 
 
@@ -102,8 +105,13 @@ def test_chromium_shows_the_creature_moving_with_no_request(page, tmp_path):
     assert page_requests(log) == []
     for image in (early, late):
         assert creature_mask(image).mean() > 0.015, "the creature covers too little of the screenshot"
-    r, g, b = early[..., 0], early[..., 1], early[..., 2]
+    scene = early[:-FOOTER_ROWS]
+    r, g, b = scene[..., 0], scene[..., 1], scene[..., 2]
     orange, green = (r - b > 100) & (r > g + 30), (g > r + 40) & (g > b + 40)
     assert orange.sum() > 50 and green.sum() > 20, "the legs' MJCF colours (BR orange, BL green) do not show"
-    changed = (np.abs(early - late).sum(axis=-1) > 30).mean()
+    changed = (np.abs(early[:-FOOTER_ROWS] - late[:-FOOTER_ROWS]).sum(axis=-1) > 30).mean()
     assert changed > 0.005, "the picture does not change over time: the animation is not playing"
+    cursor = [np.flatnonzero((image[-FOOTER_ROWS:].sum(axis=-1) < 60).sum(axis=0) > 20) for image in (early, late)]
+    # (the 2 s replay loops, so the later picture's cursor may be to the left)
+    assert len(cursor[0]) and len(cursor[1]) and abs(cursor[1].mean() - cursor[0].mean()) > 5, \
+        "the footfall strip's cursor does not follow the replay"

@@ -14,7 +14,7 @@ import pytest
 
 from sandbox import cli
 from sandbox.genome import Genomes, save_genome
-from sandbox.sim.morphology import BODY_NAMES, LEG_NAMES
+from sandbox.sim.morphology import ASSETS_DIR, BODY_NAMES, LEG_NAMES
 from sandbox.sim.trajectory import Trajectory
 from sandbox.viewer import html
 
@@ -121,6 +121,7 @@ WORLD_OPTION_VALUES = {  # one valid value of every world option of `add_sim_arg
     "--mass-scale": "torso=2", "--disable-leg": "FR", "--drop-height": "0.1", "--substeps": "4",
     "--contact-smoothing": "0.001", "--touch": "force", "--hidden-activation": "tanh", "--angle-encoding": "unit",
     "--joint-orientation": "both", "--sensor-delay": "2", "--clock-frequency": "1",
+    "--mjcf": str(ASSETS_DIR / "quadruped.xml"), "--integrator": "semi_implicit",
 }
 
 

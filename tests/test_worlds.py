@@ -8,7 +8,7 @@ import pytest
 
 from sandbox import cli
 from sandbox.errors import UsageError
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.evolution.driver import Evaluator, run as drive
 from sandbox.evolution.evolve import evolve, evolve_config
 from sandbox.evolution.methods.pde import PDE
@@ -170,9 +170,9 @@ def test_the_evaluator_scores_the_aggregate_of_the_worlds():
 
 def test_the_cost_counts_every_worlds_creature_steps():
     worlds = tuple(load_world_set("random:3", 0).configs(SimConfig()))
-    method = PDE(pde.PDEConfig(population=6, generations=4, seed=2))
+    method = PDE(pde.PDEConfig(population=6))
     one = drive(method, Evaluator(steps=20, evaluate=fake_scores), MaxGenerations(4), seed=2)
-    three = drive(PDE(pde.PDEConfig(population=6, generations=4, seed=2)),
+    three = drive(PDE(pde.PDEConfig(population=6)),
                   Evaluator(steps=20, evaluate=fake_scores, worlds=worlds), MaxGenerations(4), seed=2)
     assert three.evaluations == one.evaluations  # genomes evaluated
     assert three.spent.forward_steps == 3 * one.spent.forward_steps == 3 * 20 * one.evaluations

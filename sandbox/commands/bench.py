@@ -11,7 +11,8 @@ import resource
 
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
-from sandbox.grad.timing import bench_forward, bench_gradient, bench_worlds
+from sandbox.grad.timing import bench_gradient
+from sandbox.studies.throughput import bench_against_mujoco, bench_forward, bench_worlds
 from sandbox.options import add_threads_argument
 
 
@@ -24,6 +25,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("--worlds", type=int, default=None, metavar="N",
                         help="also time a generation (the population's evaluation) in 1 world against N worlds "
                              "(random:N, one batch), in turn, --repeats times each")
+    parser.add_argument("--against", choices=("mujoco",), default=None,
+                        help="also time MuJoCo stepping the same MJCF at its own step, one thread each, in turn")
     add_sim_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print JSON")
 
@@ -37,20 +40,29 @@ def run(args) -> int:
             raise UsageError(f"--{name} must be at least 1, got {getattr(args, name)}")
     sim_cfg = sim_config_from_args(args)
     from sandbox.genome import HIDDEN_MAX
-    from sandbox.sim.memory import check_evolution_fits, check_fits, simulator_bytes
+    from sandbox.sim.footprint import check_evolution_fits
+    from sandbox.sim.memory import check_fits
+    from sandbox.sim.simulator import simulator_bytes
 
     check_evolution_fits(sim_cfg, args.population, args.steps, HIDDEN_MAX, f"a population of {args.population}")
     if args.grad:
         check_fits(simulator_bytes(sim_cfg, 1, args.steps, differentiable=True), f"the tape of {args.steps} steps")
+    if args.worlds is not None:  # every check before the first timing, not after it
+        from sandbox.sim.worlds import load_world_set
+
+        load_world_set(f"random:{args.worlds}")  # the count within random:N's
+        check_evolution_fits(sim_cfg, args.population * args.worlds, args.steps, HIDDEN_MAX,
+                             f"a population of {args.population} in {args.worlds} worlds")
     report = {"settings": {"population": args.population, "steps": args.steps, "threads": args.threads,
                            "repeats": args.repeats, "sim": sim_cfg.to_dict()}}
     report.update(bench_forward(sim_cfg, args.population, args.steps, args.threads, args.repeats))
     if args.grad:
         report["grad"] = bench_gradient(sim_cfg, args.steps, args.repeats)
     if args.worlds is not None:
-        check_evolution_fits(sim_cfg, args.population * args.worlds, args.steps, HIDDEN_MAX,
-                             f"a population of {args.population} in {args.worlds} worlds")
         report["worlds"] = bench_worlds(sim_cfg, args.population, args.steps, args.worlds, args.threads, args.repeats)
+        report["machine"] = machine(load_before)
+    if args.against == "mujoco":
+        report["against_mujoco"] = bench_against_mujoco(sim_cfg, args.population, args.steps, args.repeats)
         report["machine"] = machine(load_before)
     report["peak_rss_megabytes"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     from sandbox import files
@@ -76,6 +88,12 @@ def run(args) -> int:
                   f"the median of the repeats' pairs; target at most x{args.worlds}: "
                   f"{'met' if w['target_met'] else 'not met'}); {report['machine']['cpu']}, load "
                   f"{report['machine']['load_before']} before, {report['machine']['load_after']} after")
+        if args.against is not None:
+            a = report["against_mujoco"]
+            print(f"one thread, in turn: sandbox {a['sandbox_creature_seconds_per_second']:.0f} creature-s/s at "
+                  f"{a['sandbox_substeps']} substeps, MuJoCo {a['mujoco_version']} "
+                  f"{a['mujoco_creature_seconds_per_second']:.0f} at its {a['mujoco_timestep'] * 1e3:.2f} ms step: "
+                  f"x{a['sandbox_over_mujoco']:.2f}; {report['machine']['cpu']}, load {report['machine']['load_after']}")
     return 0
 
 

@@ -44,6 +44,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--out", required=True, metavar="DIR", help="comparison directory (resumed if it exists)")
     parser.add_argument("--json", action="store_true", help="print compare.json")
     add_method_arguments(parser, METHODS.values())  # each applies to the methods compared that have it
+    from sandbox.sim.config import add_sim_arguments
+
+    add_sim_arguments(parser)  # the world every cell evolves in, as for evolve
 
 
 def config_from_args(args):
@@ -60,7 +63,9 @@ def config_from_args(args):
     if unused:
         raise UsageError(f"--{unused[0].replace('_', '-')} is a setting of none of the methods compared "
                          f"({', '.join(methods)})")
-    return compare_config(methods, seeds=args.seeds, budget=args.budget, steps=args.steps,
+    from sandbox.sim.config import sim_config_from_args
+
+    return compare_config(methods, seeds=args.seeds, budget=args.budget, steps=args.steps, sim=sim_config_from_args(args),
                           grad_cost=_grad_cost(args.grad_cost), objective=args.objective,
                           motion=not args.no_motion, worlds=args.worlds, aggregate=args.aggregate, **given)
 

@@ -12,11 +12,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from sandbox.evolution import pde
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.options import add_objective_argument, add_threads_argument, add_world_arguments
-
-PDE = pde.PDEConfig()  # the defaults
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -29,14 +26,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"the evolution method, one of {', '.join(METHODS)} (default {run.method}: the paper's "
                              "PDE); its settings are the options below")
     paper = parser.add_argument_group("the run")
-    paper.add_argument("--generations", metavar="G", type=int, default=PDE.generations,
+    paper.add_argument("--generations", metavar="G", type=int, default=run.generations,
                        help="evaluated populations, the initial one included, so M x G = 600 genotypes as "
                             "in the paper; about 500 simulations, since survivors are not re-simulated "
-                            f"(default {PDE.generations})")
+                            f"(default {run.generations})")
     paper.add_argument("--steps", metavar="T", type=int, default=run.steps,
                        help=f"control steps per rollout (default {run.steps})")
-    paper.add_argument("--seed", metavar="N", type=int, default=PDE.seed,
-                       help=f"seed of every random draw (default {PDE.seed})")
+    paper.add_argument("--seed", metavar="N", type=int, default=run.seed,
+                       help=f"seed of every random draw (default {run.seed})")
     add_objective_argument(paper)
     paper.add_argument("--motion", choices=("front", "best", "none"), default="front",
                        help="re-simulate every final front member (front, the default), the farthest (best) or none "
@@ -66,18 +63,22 @@ def config_from_args(args: argparse.Namespace):
 def run(args: argparse.Namespace) -> int:
     from sandbox import files
     from sandbox.commands.progress import ProgressBar
-    from sandbox.evolution.evolve import check_fits_memory, evolve, still_moving_count, summary
+    from sandbox.evolution.evolve import check_fits_memory, evolve, still_moving_count, summary, walking_count
 
     config = config_from_args(args)
     files.check_output_dir(args.out)  # the cheap checks first, then the memory, before anything is written
-    check_fits_memory(config, f"a population of {config.method_settings().population}")
-    with ProgressBar(config.pde.generations, "evolve gen", unit="gen") as bar:  # "evolve gen 3/20  sims ..."
+    check_fits_memory(config, f"a population of {config.settings.population}")
+    with ProgressBar(config.generations, "evolve gen", unit="gen") as bar:  # "evolve gen 3/20  sims ..."
         def progress(info):
             survivors = f"  survivors {info['survivors']}" if "survivors" in info else ""
             bar.update(info["generation"] + 1, f"sims {info['evaluations']}  best {info['best_distance']:.3f} m  "
                        f"front {info['front_size']}{survivors}")
 
-        result = evolve(config, progress=progress, out_dir=args.out)
+        def resuming(done):
+            bar.note(f"sandbox: resuming {args.out} from generation {done + 1} of {config.generations} "
+                      f"({done} done before it stopped)")
+
+        result = evolve(config, progress=progress, out_dir=args.out, resuming=resuming)
     run = result.run
     if args.json:
         print(files.to_json({**summary(run), "out": str(result.out_dir)}))
@@ -94,12 +95,18 @@ def run(args: argparse.Namespace) -> int:
 
         print(f"{moving[0]} of {moving[1]} front members measured still move over steps 4000-5000 of a 5000-step "
               f"re-simulation (more than {STILL_MOVING_M} m)", file=sys.stderr)
+    walking = walking_count(run)
+    if walking is not None:
+        print(f"{walking[0]} of {walking[1]} walk by the gait criterion over steps 1000-5000 (the farthest's gait "
+              f"card: sandbox gait {result.out_dir})", file=sys.stderr)
     held_out = held_out_line(run)
     if held_out:
         print(held_out, file=sys.stderr)
     each = f" in each of {len(config.worlds)} worlds" if config.worlds is not None else ""
+    # a walker only where the gait criterion says so; otherwise the farthest is just the farthest
+    who = "walker" if walking is not None and walking[0] > 0 and run["front"][best].get("walks") else "member"
     print(f"wrote {result.out_dir} ({run['evaluations']} simulations{each} in {run['wall_seconds']:.1f} s; front.png "
-          f"shows the front); watch the farthest walker: sandbox view {result.out_dir} --member {best}",
+          f"shows the front); watch the farthest {who}: sandbox view {result.out_dir} --member {best}",
           file=sys.stderr)
     return 0
 

@@ -14,12 +14,14 @@ import pathlib
 import numpy as np
 
 from sandbox.commands.grad import NULL_MEANS, add_estimator_arguments, estimator_from_args
+from sandbox.options import genome_file
 from sandbox.sim.config import add_sim_arguments
 from sandbox.errors import UsageError
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--genome", required=True, metavar="FILE.npz", help="the genome to tune")
+    parser.add_argument("--genome", required=True, metavar="FILE.npz", type=genome_file,
+                        help="the genome to tune (a file, or champion: the shipped controller)")
     parser.add_argument("--iterations", type=int, default=10, help="optimiser steps (default 10)")
     parser.add_argument("--horizon", type=int, default=50,
                         help="window length H: the episode is split into windows of H steps, each differentiated "
@@ -41,7 +43,7 @@ def tape_bytes(sim, steps: int, horizon: int | None) -> int:
     """Memory of one genome's fine-tuning simulators: the forward run to the last window start and
     the tape of every window (see `sandbox.grad.tape.GradientSimulator`)."""
     from sandbox.grad.tape import window_starts
-    from sandbox.sim.memory import simulator_bytes
+    from sandbox.sim.simulator import simulator_bytes
 
     starts = window_starts(steps, horizon)
     window = steps if len(starts) == 1 else horizon

@@ -14,6 +14,7 @@ import dataclasses
 import numpy as np
 
 from sandbox.grad.timing import GRAD_COST
+from sandbox.options import genome_file
 from sandbox.sim.config import add_sim_arguments
 from sandbox.errors import UsageError
 
@@ -45,7 +46,8 @@ def estimator_from_args(args):
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--genome", required=True, metavar="FILE.npz", help="a genome file")
+    parser.add_argument("--genome", required=True, metavar="FILE.npz", type=genome_file,
+                        help="a genome file, or champion: the shipped controller")
     parser.add_argument("--steps", type=int, default=500, help="control steps of 1/60 s (default 500)")
     add_sim_arguments(parser)
     parser.add_argument("--check", type=int, default=0, metavar="K",
@@ -64,7 +66,8 @@ def run(args) -> int:
     from sandbox.grad import tape
     from sandbox.genome import load_genome
     from sandbox.files import to_json, versions
-    from sandbox.sim.memory import check_fits, simulator_bytes
+    from sandbox.sim.memory import check_fits
+    from sandbox.sim.simulator import simulator_bytes
     from sandbox.sim.rollout import check_steps, evaluate_genomes
 
     steps = check_steps(args.steps)

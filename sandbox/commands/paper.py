@@ -27,9 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="take claims 2 and 3 from this existing sweep directory instead of running one")
     parser.add_argument("--seeds", metavar="N", type=int, default=None,
                         help="runs at the paper's settings, the typical run among them (default 10; --quick 3)")
-    parser.add_argument("--typical", choices=("walker", "median"), default="walker",
-                        help="the typical run: the median of the runs whose best member still walks at step 5000 "
-                             "(default), or the median of all runs")
+    parser.add_argument("--typical", choices=("walker", "moving", "median"), default="walker",
+                        help="the typical run: the median of the runs whose best member walks by the gait criterion "
+                             "(default; else of those still moving), of those still moving at step 5000, or of all runs")
     parser.add_argument("--engine", choices=("local", "ray"), default="local",
                         help="where the sweep and the runs go: a process pool here (default) or Ray")
     parser.add_argument("--workers", metavar="N", type=int, default=None,

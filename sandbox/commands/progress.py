@@ -25,6 +25,14 @@ class ProgressBar:
             self.stream.write(f"{self.desc} {done:g}/{self.total:g}  {status}\n")
             self.stream.flush()
 
+    def note(self, line: str) -> None:
+        """One line of its own above the bar (a tqdm bar is redrawn below it)."""
+        if self.bar is not None:
+            self.bar.write(line, file=self.stream)
+        else:
+            self.stream.write(line + "\n")
+            self.stream.flush()
+
     def close(self) -> None:
         if self.bar is not None:
             self.bar.close()

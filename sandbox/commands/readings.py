@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from sandbox.errors import UsageError
 from sandbox.options import add_threads_argument, positive_int
 
 
@@ -33,6 +34,8 @@ def run(args: argparse.Namespace) -> int:
     from sandbox.studies.readings import TINY, ReadingsConfig, plan, run_readings_study
 
     names = None if args.readings is None else tuple(n.strip() for n in args.readings.split(",") if n.strip())
+    if names == ():  # an empty subset is not "all": it would run the whole study
+        raise UsageError(f"--readings {args.readings!r} names no reading; leave it out for all of them")
     seeds = args.seeds if args.seeds is not None or not args.tiny else 2
     readings, seed_range = plan(names, seeds, args.confirm)
     study = TINY if args.tiny else ReadingsConfig()

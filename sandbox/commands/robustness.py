@@ -21,8 +21,8 @@ RECORD_COPIES = 4  # the device records, their float64 host copies and the torso
 
 def add_arguments(parser) -> None:
     parser.add_argument("controllers", nargs="*", metavar="[LABEL=]GENOME.npz|RUN_DIR",
-                        help="the controller: a genome file or a run directory (its farthest front member); several "
-                             "(or a LABEL=, or any --group) compare them side by side")
+                        help="the controller: a genome file (champion: the shipped one) or a run directory (its "
+                             "farthest front member); several (or a LABEL=, or any --group) compare them side by side")
     parser.add_argument("--group", action="append", default=[], metavar="NAME=PATTERN",
                         help="every genome file or run directory PATTERN (a glob; quote it) matches, as a group "
                              "NAME whose median share per condition is reported; may be repeated")
@@ -39,7 +39,8 @@ def run(args) -> int:
     from sandbox.commands.output import genome_world, wrote
     from sandbox.genome import load_genome
     from sandbox.files import check_output_dir
-    from sandbox.sim.memory import check_fits, simulator_bytes
+    from sandbox.sim.memory import check_fits
+    from sandbox.sim.simulator import simulator_bytes
     from sandbox.studies.robustness import PAPER_CONDITIONS, robustness, robustness_markdown, write_results
     from sandbox.files import to_json, versions
     from sandbox.sim.rollout import check_steps
@@ -104,11 +105,13 @@ def controllers_from_args(args) -> list:
 
 def _labelled(text: str) -> tuple[str, str, bool]:
     """(label, path, whether the label was given) of LABEL=PATH, or of a bare PATH (an existing path
-    with '=' in it is a path)."""
+    with '=' in it is a path); a PATH `champion` names the shipped controller."""
+    from sandbox.genome import shipped_genome
+
     label, sep, path = text.partition("=")
     if sep and label and path and "/" not in label and not pathlib.Path(text).exists():
-        return label, path, True
-    return _default_label(text), text, False
+        return label, shipped_genome(path), True
+    return _default_label(text), shipped_genome(text), False
 
 
 def _default_label(path: str) -> str:
@@ -119,7 +122,8 @@ def _default_label(path: str) -> str:
 def _side_by_side(args, controllers: list, steps: int) -> int:
     from sandbox.commands.output import genome_world, wrote
     from sandbox.files import to_json, versions
-    from sandbox.sim.memory import check_fits, simulator_bytes
+    from sandbox.sim.memory import check_fits
+    from sandbox.sim.simulator import simulator_bytes
     from sandbox.studies.robustness import PAPER_CONDITIONS
     from sandbox.studies.robustness_compare import side_by_side, side_by_side_markdown, write_side_by_side
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 
+from sandbox.options import genome_file
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.sim.rollout import GAITS
 
@@ -13,7 +14,8 @@ def add_arguments(parser) -> None:
     source = parser.add_mutually_exclusive_group()
     source.add_argument("--gait", choices=GAITS, default=None,
                         help="zero: hold zero targets; off: motors off; sine: the built-in open-loop trot")
-    source.add_argument("--genome", default=None, metavar="FILE.npz", help="a genome file")
+    source.add_argument("--genome", default=None, metavar="FILE.npz", type=genome_file,
+                        help="a genome file, or champion: the shipped controller")
     parser.add_argument("--steps", type=int, default=500, help="control steps of 1/60 s (default 500)")
     add_sim_arguments(parser)
     parser.add_argument("--out", default=None, metavar="traj.npz", help="write the trajectory here")
@@ -24,7 +26,8 @@ def run(args) -> int:
     from sandbox.commands.output import genome_world, make_place, output_file, wrote
     from sandbox.files import to_json
     from sandbox.genome import load_genome
-    from sandbox.sim.memory import check_fits, simulator_bytes
+    from sandbox.sim.memory import check_fits
+    from sandbox.sim.simulator import simulator_bytes
     from sandbox.sim.rollout import check_steps, rollout
 
     out = output_file(args.out, "--out", ".npz") if args.out is not None else None

@@ -18,11 +18,12 @@ import pathlib
 import numpy as np
 
 from sandbox.errors import UsageError
-from sandbox.options import add_threads_argument
+from sandbox.options import add_threads_argument, genome_file
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("source", metavar="RUN_DIR|GENOME", help="an evolve run directory or a genome file (.npz)")
+    parser.add_argument("source", metavar="RUN_DIR|GENOME", type=genome_file,
+                        help="an evolve run directory or a genome file (.npz; champion: the shipped controller)")
     parser.add_argument("--steps", type=int, default=None,
                         help="control steps of 1/60 s (default: the run's, or 500 for a genome file)")
     parser.add_argument("--out", default=None, metavar="DIR",
@@ -33,7 +34,7 @@ def add_arguments(parser) -> None:
 def _members(source: pathlib.Path) -> tuple[list[dict], object, int | None]:
     """([{"name", "genome" path}], world SimConfig, the run's steps or None) of a run or a genome file."""
     from sandbox.genome import load_genome_world
-    from sandbox.sim.config import SimConfig
+    from sandbox.sim.config import SimConfig, recorded_world
 
     if source.is_file():
         return [{"name": source.name, "path": source}], load_genome_world(source) or SimConfig(), None
@@ -44,7 +45,7 @@ def _members(source: pathlib.Path) -> tuple[list[dict], object, int | None]:
         front = sorted(run["front"], key=lambda entry: entry["hidden_units"])
         members = [{"name": entry["genome"], "path": source / entry["genome"]} for entry in front]
         config = run.get("config", {})
-        sim = SimConfig.from_dict(config["sim"]) if isinstance(config.get("sim"), dict) else SimConfig()
+        sim = recorded_world(config["sim"]) if isinstance(config.get("sim"), dict) else SimConfig()
         steps = config.get("steps")
     except (OSError, ValueError, KeyError, TypeError, AttributeError) as exc:
         if isinstance(exc, UsageError):

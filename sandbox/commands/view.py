@@ -23,6 +23,7 @@ import pathlib
 import numpy as np
 
 from sandbox.errors import UsageError
+from sandbox.options import genome_file
 from sandbox.sim.trajectory import FIELDS, Trajectory
 
 DEFAULT_STEPS = 500
@@ -36,7 +37,8 @@ PAGE_BUILD_BYTES_PER_SAMPLE = 2_000
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from sandbox.sim.config import add_sim_arguments
 
-    parser.add_argument("source", metavar="GENOME.npz|RUN_DIR|TRAJ.npz", help="what to replay")
+    parser.add_argument("source", metavar="GENOME.npz|RUN_DIR|TRAJ.npz", type=genome_file,
+                        help="what to replay (champion: the shipped controller)")
     parser.add_argument("--member", type=int, default=None, metavar="K",
                         help="with RUN_DIR: the K-th member of the final front, sorted by hidden units (default 0)")
     parser.add_argument("--steps", type=int, default=None, help=f"control steps to simulate (default {DEFAULT_STEPS}, or the run's)")
@@ -90,10 +92,10 @@ def front_member(run_dir: pathlib.Path, member: int) -> tuple[pathlib.Path, dict
 
 def _run_sim_base(config: dict):
     """The run's own simulator settings, if `run.json` records them under config["sim"]."""
-    from sandbox.sim.config import SimConfig
+    from sandbox.sim.config import recorded_world
 
     sim = config.get("sim") if isinstance(config, dict) else None
-    return SimConfig.from_dict(sim) if isinstance(sim, dict) else None
+    return recorded_world(sim) if isinstance(sim, dict) else None
 
 
 @dataclasses.dataclass
@@ -151,6 +153,26 @@ def _check_compare_engine(source) -> None:
         raise UsageError("--compare-engine mujoco needs MuJoCo: pip install 'sandbox[mujoco]'") from None
 
 
+def check_host(host: str) -> None:
+    """Refuse, before any simulation, a --host this machine cannot listen on (not an address, or
+    not one of its own): the server would try port after port before giving up."""
+    import socket
+
+    numeric = all(part.isdigit() for part in host.split(".")) or ":" in host  # looked up as a name, 999.1.1.1
+    try:  # would wait on a name server: an address is read as one, a name resolved
+        infos = socket.getaddrinfo(host, 0, type=socket.SOCK_STREAM, flags=socket.AI_NUMERICHOST if numeric else 0)
+    except (socket.gaierror, UnicodeError):
+        raise UsageError(f"--host {host} is not an address or a name of this machine (such as 127.0.0.1, "
+                         "localhost, or 0.0.0.0 for every interface)") from None
+    family, kind, _, _, address = infos[0]
+    try:
+        with socket.socket(family, kind) as probe:
+            probe.bind(address)
+    except OSError as exc:
+        raise UsageError(f"cannot listen on --host {host}: {exc.strerror}; it is not an address of this "
+                         "machine") from None
+
+
 def run(args) -> int:
     from sandbox.commands.output import make_place, output_file, wrote
     from sandbox.viewer.scene import creature_views
@@ -158,6 +180,8 @@ def run(args) -> int:
     html = output_file(args.html, "--html", ".html") if args.html is not None else None
     if args.host is not None and not args.serve:
         raise UsageError("--host is an option of --serve (an HTML page is a file, served by nothing)")
+    if args.host is not None:
+        check_host(args.host)
     source = load_source(args)
     if args.compare_engine is not None:
         _check_compare_engine(source)

@@ -1,6 +1,6 @@
 """The one evolution loop: ask, evaluate, tell, until a termination says stop.
 
-    result = run(PDE(PDEConfig(seed=0)), Evaluator(steps=500), MaxGenerations(20), seed=0)
+    result = run(PDE(PDEConfig()), Evaluator(steps=500), MaxGenerations(20), seed=0)
 
 Used by `sandbox evolve`, `sandbox compare`, the benchmarks and the notebooks; the methods
 (`sandbox.evolution.methods`) hold the algorithms, the terminations (`sandbox.evolution.termination`) say when to stop,
@@ -19,8 +19,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from sandbox.evolution import pde
-from sandbox.genome import Genomes
+from sandbox.genome import Genomes, Scores
 from sandbox.evolution.cost import Cost
 from sandbox.evolution.methods.base import Method
 from sandbox.evolution.pareto import HV_REF, hypervolume_2d, non_dominated
@@ -57,7 +56,7 @@ class Evaluator:
 
     def __call__(self, X: Genomes):
         if len(X) == 0:  # nothing bred: nothing to simulate
-            return pde.Scores(np.zeros(0), np.zeros(0, bool))
+            return Scores(np.zeros(0), np.zeros(0, bool))
         if self.evaluate is not None:
             scores = self.evaluate(X)
         elif self.worlds is not None:
@@ -66,7 +65,7 @@ class Evaluator:
 
             per_world = evaluate_in_worlds(X, list(self.worlds), steps=self.steps, threads=self.threads,
                                            objective=self.objective)
-            scores = pde.Scores((self.aggregate or Aggregate()).apply(per_world.distance), per_world.valid.all(axis=1))
+            scores = Scores((self.aggregate or Aggregate()).apply(per_world.distance), per_world.valid.all(axis=1))
         else:
             from sandbox.sim.config import SimConfig
             from sandbox.sim.rollout import evaluate_genomes

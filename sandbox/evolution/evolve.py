@@ -31,36 +31,37 @@ import pathlib
 from collections.abc import Callable
 
 from sandbox import checkpoint as signed, files, study_dir
-from sandbox.evolution import pde
 from sandbox.evolution.driver import Evaluator, RunState, run as drive
 from sandbox.errors import UsageError
 from sandbox.evolution.methods import method_class
 from sandbox.evolution.methods.base import Method
-from sandbox.evolution.methods.pde import PDE
 from sandbox.evolution.methods.settings import config_dict, make_config
 from sandbox.evolution.results import (CSV_FIELDS, RUN_SHAPE, Population, evolution_figure, front, genome_path,
-                                       pde_state, population_of, still_moving_count, summary, with_motion,
-                                       with_test_worlds, write_files, write_run)
+                                       pde_state, population_of, still_moving_count, summary, walking_count,
+                                       with_motion, with_test_worlds, write_files, write_run)
 from sandbox.evolution.termination import MaxGenerations
 
 # the run's outputs, imported from here by the commands, the studies and the tests
 __all__ = ["CSV_FIELDS", "RUN_SHAPE", "EvolveConfig", "Population", "RunResult", "build_method", "check_fits_memory",
            "evolution_figure", "evolve", "evolve_config", "genome_path", "partial_dir", "simulator_evaluator",
-           "still_moving_count", "summary", "write_run"]
+           "still_moving_count", "summary", "walking_count", "write_run"]
 
 HISTORY_FIELDS = ("generation", "front_size", "best_distance", "hypervolume", "evaluations")  # run.json's
 CHECKPOINT = "checkpoint.pkl"
+RUN_FILES = ("genomes", "evaluations.csv", "front.png", "run.json")  # what write_files puts in a run directory
 MOTION = ("front", "best", "none")  # whose 5000-step motion a run measures: every front member, the farthest, nobody
+GENERATIONS = 20  # the paper's at population 30 (30 at population 20)
 
 
 @dataclasses.dataclass(frozen=True)
 class EvolveConfig:
-    pde: pde.PDEConfig = pde.PDEConfig()  # the run's generations and seed; with method "pde" its settings too
+    method: str = "pde"  # a key of sandbox.evolution.methods.METHODS
+    settings: object = None  # the method's settings, its `Config`; None: its defaults (then set to them)
+    generations: int = GENERATIONS  # evaluated populations incl. the initial one, >= 1 (paper: 30, 20)
+    seed: int = 0  # of the run's random stream (the method's `make_rng`), >= 0
     steps: int = 500  # control steps per rollout, >= 1 (paper: 500)
     threads: int = 1  # simulator CPU threads, >= 1; changes the speed, never the result
     sim: object = None  # sandbox.sim.config.SimConfig; None: the simulator's defaults
-    method: str = "pde"  # a key of sandbox.evolution.methods.METHODS
-    settings: object = None  # another method's settings, its `Config` (None: its defaults); pde's are `pde`
     objective: str = "distance"  # what a rollout scores: a spec of sandbox.sim.objectives (NAME or NAME:N)
     motion: str = "none"  # which front members' sustained motion to measure: one of MOTION
     # sandbox.sim.worlds.WorldSet: every genome is scored in each of its worlds (`sim` changed by
@@ -73,6 +74,12 @@ class EvolveConfig:
         from sandbox.sim.objectives import Objective
         from sandbox.sim.worlds import Aggregate, check_held_out, check_objective
 
+        for name in ("steps", "threads"):  # a bool is not a count: steps=True is refused
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise UsageError(f"{name} must be an integer, not {value!r}")
+        if self.sim is not None and type(self.sim).__name__ != "SimConfig":
+            raise UsageError(f"sim must be a SimConfig or None, not {type(self.sim).__name__}")
         Objective.parse(self.objective).check(self.steps, self.sim)
         Aggregate.parse(self.aggregate)
         check_objective(self.worlds, self.objective)
@@ -90,10 +97,14 @@ class EvolveConfig:
             raise UsageError(f"steps must be >= 1, not {self.steps}")
         if self.threads < 1:
             raise UsageError(f"threads must be >= 1, not {self.threads}")
+        for name, least in (("generations", 1), ("seed", 0)):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int) or value < least:
+                raise UsageError(f"{name} must be an integer >= {least}, not {value!r}")
         cls = method_class(self.method)
-        if self.method == PDE.name and self.settings is not None:
-            raise UsageError("pde's settings are EvolveConfig.pde, not EvolveConfig.settings")
-        if self.settings is not None and type(self.settings) is not cls.Config:
+        if self.settings is None:
+            object.__setattr__(self, "settings", cls.Config())
+        if type(self.settings) is not cls.Config:
             raise UsageError(f"{self.method}'s settings must be a {self.method}.Config, "
                              f"not {type(self.settings).__name__}")
 
@@ -108,14 +119,8 @@ class EvolveConfig:
         """One SimConfig per training world, or None for a run in its base world alone."""
         return None if self.worlds is None else self.worlds.configs(self.base_world)
 
-    def method_settings(self):
-        """The method's Config."""
-        if self.method == PDE.name:
-            return PDE.Config.of(self.pde)
-        return self.settings if self.settings is not None else method_class(self.method).Config()
 
-
-def evolve_config(method: str = PDE.name, settings: dict | None = None, generations: int = pde.PDEConfig.generations,
+def evolve_config(method: str = "pde", settings: dict | None = None, generations: int = GENERATIONS,
                   seed: int = 0, steps: int = 500, threads: int = 1, sim=None, where: str = "settings",
                   objective: str = "distance", motion: str = "none", worlds: str | None = None,
                   aggregate: str = "mean", test_worlds: str | None = None) -> EvolveConfig:
@@ -133,11 +138,8 @@ def evolve_config(method: str = PDE.name, settings: dict | None = None, generati
     clock = sim is not None and sim.clock_frequency > 0
     if clock != (config.clock_inputs == "on"):  # the clock's weights and its signal go together
         raise UsageError(f"{where}: clock_frequency > 0 needs clock_inputs on, and clock_inputs on a clock_frequency > 0")
-    if method == PDE.name:
-        return EvolveConfig(pde=config.pde_config(seed, generations), steps=steps, threads=threads, sim=sim,
-                            objective=objective, motion=motion, **sets)
-    return EvolveConfig(pde=pde.PDEConfig(generations=generations, seed=seed), steps=steps, threads=threads, sim=sim,
-                        method=method, settings=config, objective=objective, motion=motion, **sets)
+    return EvolveConfig(method=method, settings=config, generations=generations, seed=seed, steps=steps,
+                        threads=threads, sim=sim, objective=objective, motion=motion, **sets)
 
 
 @dataclasses.dataclass
@@ -151,9 +153,9 @@ class RunResult:
 def check_fits_memory(config: EvolveConfig, what: str, at_once: int = 1) -> None:
     """Refuse (one line) a run whose population the machine cannot hold, before anything is written."""
     from sandbox.sim.config import SimConfig
-    from sandbox.sim.memory import check_evolution_fits
+    from sandbox.sim.footprint import check_evolution_fits
 
-    settings = config.method_settings()
+    settings = config.settings
     worlds = 1 if config.worlds is None else len(config.worlds)  # a population is simulated in every world at once
     check_evolution_fits(config.sim if config.sim is not None else SimConfig(), settings.population * worlds,
                          config.steps, settings.hidden_max, what, at_once)
@@ -173,14 +175,12 @@ def simulator_evaluator(config: EvolveConfig) -> tuple[Callable, dict]:
                          config.world_configs(), Aggregate.parse(config.aggregate)), sim.to_dict()
 
 
-def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = None,
+def evolve(config: EvolveConfig, evaluator: Callable | None = None,
            progress: Callable[[dict], None] | None = None, out_dir: str | os.PathLike | None = None,
-           method: Method | None = None) -> RunResult:
+           method: Method | None = None, resuming: Callable[[int], None] | None = None) -> RunResult:
     """Run the configured method; `progress(info)` is called after every generation; write (or resume)
-    `out_dir` if given. `method` replaces the one built from `config` by a variant with the same
-    state (benchmarks time one)."""
-    if isinstance(config, pde.PDEConfig):
-        config = EvolveConfig(pde=config)
+    `out_dir` if given, calling `resuming(generations_done)` before a resumed run goes on. `method`
+    replaces the one built from `config` by a variant with the same state (benchmarks time one)."""
     simulated = evaluator is None  # only then is sustained motion measured (a fake has no physics)
     if evaluator is None:
         evaluator, sim_dict = simulator_evaluator(config)
@@ -190,8 +190,10 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
         worlds = config.world_configs()  # a fake scores once per genome, but its cost counts every world
         evaluator = Evaluator(steps=config.steps, sim=config.sim, threads=config.threads, evaluate=evaluator,
                               worlds=None if worlds is None else tuple(worlds))
+    from sandbox.sim.config import body_record
+
     run_config = {"method": config.method, **method_record(config), "steps": config.steps,
-                  "threads": config.threads, "sim": sim_dict, **world_record(config)}
+                  "threads": config.threads, "sim": sim_dict, **world_record(config), **body_record(config.sim)}
     if config.objective != "distance":
         from sandbox.sim.objectives import Objective
 
@@ -205,11 +207,13 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
     files.check_output_dir(out_dir)  # before the run, not after minutes of simulation
     signed.key()  # and the checkpoint key: created now, or refused before any work
     partial = partial_dir(out_dir)
-    # the partial build is evolve's own: without a checkpoint, what it holds was left by a kill
-    # during the final write (scratch), and is removed
+    # the partial build is evolve's own: without a checkpoint, the run's files it holds (or a first
+    # checkpoint's temporary) were left by a kill (scratch), and are removed; anything else is refused
     with study_dir.study_directory(partial, CHECKPOINT, run_config, "an interrupted run", key="config",
-                               load=_read_checkpoint, scratch=True) as build:
+                               load=_read_checkpoint, scratch=(*RUN_FILES, CHECKPOINT)) as build:
         resume = build.stored["run"] if build.stored is not None else None
+        if resume is not None and resuming is not None:
+            resuming(resume.generation)
         result = _evolve(config, method, evaluator, run_config, progress, partial, resume, motion, held_out)
         write_files(partial, result.run, result.population, figure=True)
         files.check_output_dir(out_dir)
@@ -220,17 +224,12 @@ def evolve(config: EvolveConfig | pde.PDEConfig, evaluator: Callable | None = No
 
 
 def build_method(config: EvolveConfig) -> Method:
-    if config.method == PDE.name:
-        return PDE(config.pde)
-    return method_class(config.method).build(config.method_settings(), config.pde.seed)
+    return method_class(config.method).build(config.settings, config.seed)
 
 
 def method_record(config: EvolveConfig) -> dict:
     """run.json's record of the method's settings: under its name, with the run's generations and seed."""
-    if config.method == PDE.name:
-        return {"pde": dataclasses.asdict(config.pde)}
-    return {config.method: {**config_dict(config.method_settings()), "generations": config.pde.generations,
-                            "seed": config.pde.seed}}
+    return {config.method: {**config_dict(config.settings), "generations": config.generations, "seed": config.seed}}
 
 
 def world_record(config: EvolveConfig) -> dict:
@@ -257,13 +256,13 @@ def _evolve(config, method, evaluator, run_config, progress, partial, resume, mo
     def report(state: RunState):
         if progress is not None:
             survivors = pde_state(state.method_state)
-            progress({**_run_history(state.history[-1]), "generations": config.pde.generations,
+            progress({**_run_history(state.history[-1]), "generations": config.generations,
                       **({} if survivors is None else {"survivors": int(survivors.survived.sum())})})
 
     def checkpoint(state: RunState):
         files.write_bytes(partial / CHECKPOINT, signed.dumps({"config": run_config, "run": state}))
 
-    final = drive(method, evaluator, MaxGenerations(config.pde.generations), config.pde.seed,
+    final = drive(method, evaluator, MaxGenerations(config.generations), config.seed,
                   progress=report, checkpoint=checkpoint if partial is not None else None, resume=resume)
     state = final.method_state
     population = population_of(method, state)

@@ -1,8 +1,9 @@
-"""Pareto dominance, the PDE survivor rule and the 2-D hypervolume, as pure NumPy over `F`.
+"""The creature's objectives, Pareto dominance, the PDE survivor rule and the 2-D hypervolume, as
+pure NumPy over `F`.
 
 `F` is an objective matrix of shape (n, n_obj), one row per individual. ALL objectives are
 minimised here; callers negate what they maximise (the creature's distance enters as -distance,
-its hidden-unit count as is).
+its hidden-unit count as is: `objectives`, which every method scores its population with).
 """
 
 from __future__ import annotations
@@ -11,6 +12,11 @@ import numpy as np
 
 HV_REF = (0.0, 16.0)  # hypervolume reference in F's minimised form: distance 0 m, 16 hidden units
 FILLS = ("one", "front")  # how step 2(b) tops the labelled set up to three; see `pde_survivors`
+
+
+def objectives(distance: np.ndarray, hidden_units: np.ndarray) -> np.ndarray:
+    """F (n, 2), both minimised: (-distance [m], active hidden units)."""
+    return np.column_stack([-np.asarray(distance, np.float64), np.asarray(hidden_units, np.float64)])
 
 
 def dominates(a: np.ndarray, b: np.ndarray) -> bool:

@@ -3,7 +3,7 @@ directory's files, the figure and the summary that `sandbox evolve` prints. `san
 runs the method; this module turns its final state into these.
 
 DIR/run.json        config (every setting: `method`, the method's settings under its name with the
-                    run's generations and seed (for pde: the PDEConfig), steps, threads, the
+                    run's generations and seed (for pde: its `PDEConfig`), steps, threads, the
                     simulator's), front, history, evaluations, wall_seconds, versions; keys sorted,
                     so one seed gives one file apart from `wall_seconds`
 DIR/genomes/        the final population (the creatures the method would field: a Baldwinian
@@ -13,13 +13,15 @@ DIR/evaluations.csv one row per simulated individual: generation, id, parent_ids
                     next generation; for the last one: would survive); written by the methods
                     built on PDE, which keep these records (not random_search or nsga2, whose
                     genomes are numbered in the final population's order)
-DIR/front.png       the final front (still-moving members filled) and the best distance over
-                    generations
+DIR/front.png       the final front (still-moving members filled, the gait criterion's walkers
+                    ringed) and the best distance over generations
 
 Sustained motion (`motion`, `sandbox.sim.motion`): "front" re-simulates every final front member
 for 5000 steps and adds to its run.json entry `distance_500`, `distance_5000`, `last_fifth` (the
-torso's displacement between steps 4000 and 5000) and `still_moving`; "best" does so for the
-farthest member only (a sweep's cells), "none" (the library default) skips it.
+torso's displacement between steps 4000 and 5000) and `still_moving`; then, from a second, recorded
+5000-step re-simulation, the gait criterion's verdict (`sandbox.sim.gait`): `walks` and
+`gait_fails`, the names of the parts that fail. "best" does so for the farthest member only (a
+sweep's cells), "none" (the library default) skips it.
 
 Held-out worlds (`test_worlds`, `sandbox.sim.worlds`): every front member is re-simulated in each
 test world and in the run's base world, over the run's episode (its `steps`, a long_episode's S),
@@ -40,7 +42,7 @@ import numpy as np
 
 from sandbox import files
 from sandbox.errors import UsageError
-from sandbox.evolution import pde
+from sandbox.evolution.methods import pde
 from sandbox.evolution.methods.base import Method
 from sandbox.evolution.pareto import non_dominated
 from sandbox.genome import Genomes, save_genome
@@ -100,18 +102,23 @@ def front(method: Method, state, population: Population) -> list[dict]:
 
 
 def with_motion(front: list[dict], population: Population, which: str, config) -> list[dict]:
-    """The front, its members (`which`: "front" all, "best" the farthest) with their sustained motion."""
+    """The front, its members (`which`: "front" all, "best" the farthest) with their sustained motion
+    and the gait criterion's verdict."""
     if which == "none" or not front:
         return front
     from sandbox.sim.config import SimConfig
+    from sandbox.sim.gait import judge, measure_gaits
     from sandbox.sim.motion import measure_motion
 
     members = front if which == "front" else [max(front, key=lambda m: m["distance"])]
     row = {int(genome_id): k for k, genome_id in enumerate(population.ids)}
-    motion = measure_motion(population.X[np.array([row[m["id"]] for m in members])],
-                            config.sim if config.sim is not None else SimConfig(), config.threads)
-    for k, member in enumerate(members):
+    X = population.X[np.array([row[m["id"]] for m in members])]
+    sim = config.sim if config.sim is not None else SimConfig()
+    motion = measure_motion(X, sim, config.threads)
+    for k, (member, gait) in enumerate(zip(members, measure_gaits(X, sim, config.threads))):
         member.update(motion.member(k))
+        verdict = judge(gait)
+        member.update(walks=verdict.walks, gait_fails=[part.name for part in verdict.parts if not part.passed])
     return front
 
 
@@ -139,6 +146,13 @@ def still_moving_count(run: dict) -> tuple[int, int] | None:
     """(still moving, measured) over the front members whose motion was measured; None if none was."""
     measured = [m for m in run["front"] if "still_moving" in m]
     return (sum(m["still_moving"] for m in measured), len(measured)) if measured else None
+
+
+def walking_count(run: dict) -> tuple[int, int] | None:
+    """(walking by the gait criterion, judged) over the front members judged; None if none was
+    (a run directory written before the criterion existed has still_moving alone)."""
+    judged = [m for m in run["front"] if "walks" in m]
+    return (sum(m["walks"] for m in judged), len(judged)) if judged else None
 
 
 def summary(run: dict) -> dict:
@@ -210,12 +224,17 @@ def evolution_figure(run: dict):
         if shown:
             front.plot([m["hidden_units"] for m in shown], [m["distance"] for m in shown], "o", color="C0",
                        markerfacecolor=face, label=label)
+    walking = [m for m in members if m.get("walks")]
+    if walking:  # ringed: the gait criterion's walkers (sandbox.sim.gait)
+        front.plot([m["hidden_units"] for m in walking], [m["distance"] for m in walking], "o", markersize=13,
+                   markerfacecolor="none", color="C1", label="walks (gait criterion)")
     if measured:
         front.legend(fontsize="small")
     scored = run["config"].get("objective", "distance")
     front.set(xlabel="active hidden units", ylabel=f"{scored} in {run['config']['steps']} steps [m]",
               title=f"final front ({len(members)} members" + (
-                  f", {sum(bool(m.get('still_moving')) for m in members)} still moving)" if measured else ")"))
+                  f", {sum(bool(m.get('still_moving')) for m in members)} still moving" if measured else "") + (
+                  f", {sum(bool(m['walks']) for m in members if 'walks' in m)} walk" if walking_count(run) else "") + ")")
     front.xaxis.set_major_locator(MaxNLocator(integer=True))  # hidden units are counts
     # counted from 1, as the command's progress counts them (run.json and evaluations.csv number from 0)
     history.plot([h["generation"] + 1 for h in run["history"]], [h["best_distance"] for h in run["history"]], "o-")

@@ -12,8 +12,9 @@ motors do. Then, per step (semi-implicit Euler, sim_dt):
      tangential stick spring whose anchor slides when the force reaches mu * f_n (true static
      friction: no creep under a sub-critical load), or Vortex's box: x and y capped separately
   3. bias forces C(q, qd) by the recursive Newton-Euler algorithm, external forces included
-  4. joint torques: velocity servo clamp(kv (u - qd), +-tau_max) (explicit) and limit springs
-     (implicit in joint space: their stiffness goes on the diagonal of the mass matrix)
+  4. joint torques: velocity servo clamp(kv (u - qd), +-tau_max), implicit while unsaturated with
+     the "implicit" integrator (its rate kv on the diagonal), explicit with "semi_implicit"; limit
+     springs implicit in joint space (their stiffness goes on the diagonal of the mass matrix)
   5. M qdd = tau - C, solved by a Schur complement on the 2 x 2 leg blocks and the 6 x 6 base block
   6. qd += dt qdd, h += dt f_ext, then positions with the new velocities
 
@@ -167,18 +168,28 @@ def box_contact(contact: Contact, mu: float, c: wp.vec3, r: wp.quat, v: wp.spati
 
 @wp.func
 def joint_drive(q: float, qd: float, u: float, motor_on: float, kv: float, tau_max: float, lower: float,
-                upper: float, limit_stiffness: float, limit_damping: float, damping: float, dt: float):
-    """Explicit torque and implicit diagonal term of one joint's servo, limit and damping.
+                upper: float, limit_stiffness: float, limit_damping: float, damping: float, dt: float,
+                implicit_servo: int):
+    """The torque at the current state and the implicit diagonal term of one joint's servo, limit
+    and damping.
 
     A torque tau(qd_new, q_new) linear in the new state is split into its value at the current
     state (returned first) and the coefficient of -qdd (returned second, added to M_jj).
+
+    The servo is a damper of rate kv towards the target u, capped at tau_max. Explicit
+    (`implicit_servo` 0, the semi-implicit integrator) it is unstable beyond kv dt lambda_max(M^-1)
+    = 2, and that product is 1.9 to 2.5 at 8 substeps for this creature (light 1 m limbs, kv 50;
+    docs/physics.md): the joints chatter against the torque cap. Implicit (1), an unsaturated
+    servo's torque is kv (u - qd_new), stable at any step, as MuJoCo's implicitfast integrates
+    velocity actuators; a saturated one gives its cap whatever the velocity, as before.
     """
     tau = -damping * qd
     diag = dt * damping
     if motor_on > 0.5:
-        # Explicit, as specified: continuous in (u, qd), so gradients see no jump where the
-        # servo saturates (kv dt / I is about 0.5 at the default step: stable).
-        tau = tau + wp.clamp(kv * (u - qd), -tau_max, tau_max)
+        servo = kv * (u - qd)
+        tau = tau + wp.clamp(servo, -tau_max, tau_max)
+        if implicit_servo != 0 and wp.abs(servo) < tau_max:
+            diag = diag + dt * kv
     k = limit_stiffness
     c = limit_damping
     if q < lower:

@@ -10,9 +10,14 @@ from __future__ import annotations
 import numpy as np
 import warp as wp
 
-from sandbox.sim.config import FRICTION_MODELS, MASS_GROUPS, SimConfig
+from sandbox.sim.config import FRICTION_MODELS, INTEGRATORS, MASS_GROUPS, SimConfig
 from sandbox.sim.config import HIDDEN_ACTIVATIONS, TOUCH_READINGS
 from sandbox.sim.morphology import BODY_NAMES, LEG_COUNT, LEG_NAMES, Morphology, load_morphology
+from sandbox.sim.startup import init_warp
+
+# Quiet (no banner on stdout), and no missing-CUDA-driver warning on CPU machines: startup.py. Here,
+# where every kernel module and the simulator start, so that the plain settings load no Warp.
+init_warp()
 
 vec8 = wp.types.vector(length=8, dtype=wp.float32)
 
@@ -72,6 +77,7 @@ class Model:
     max_speed: float
     fixed_base: int
     motors: int
+    implicit_servos: int  # 1: unsaturated servos at the end of the step (SimConfig.integrator "implicit")
     # The readings (SimConfig fields of the same names; docs/paper-choices.md), as numbers.
     readings: int  # 1: a sensor or network reading differs from the original: the kernel's extended path
     touch_force: int  # 1: touch reads the foot's normal spring force times touch_scale; 0: contact
@@ -89,7 +95,7 @@ SCALAR_FIELDS = ("substeps", "limit_stiffness", "limit_damping", "joint_damping"
                  "fixed_base", "motors") + CONTACT_FIELDS
 # Settings that are scalars in the kernel but not copied as they are (a name becomes an index, a
 # factor multiplies the MJCF's limits): they too must agree across worlds.
-SHARED_FIELDS = ("control_dt", "mjcf", "friction_model", "motor_speed_scale") + SCALAR_FIELDS
+SHARED_FIELDS = ("control_dt", "mjcf", "friction_model", "integrator", "motor_speed_scale") + SCALAR_FIELDS
 READING_FIELDS = ("touch", "hidden_activation", "angle_encoding", "joint_orientation", "sensor_delay", "clock_frequency")
 SHARED_FIELDS += READING_FIELDS
 STANDARD_GRAVITY = 9.81  # [m/s^2] the force sensor's scale: a constant of the creature, not of the world
@@ -183,6 +189,7 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
         value = getattr(cfg, name)
         setattr(contact if name in CONTACT_FIELDS else m, name, int(value) if isinstance(value, (bool, int)) else float(value))
     contact.friction_model = FRICTION_MODELS.index(cfg.friction_model)
+    m.implicit_servos = INTEGRATORS.index(cfg.integrator)
     m.contact = contact
     _set_readings(m, cfg, morph)
     return m

@@ -15,6 +15,8 @@ Order conventions used everywhere in the sandbox:
 from __future__ import annotations
 
 import dataclasses
+import functools
+import math
 import pathlib
 import xml.etree.ElementTree as ET
 
@@ -101,11 +103,15 @@ def _attr(node: ET.Element, root: ET.Element, attr: str) -> str | None:
     return value if value is not None else _default(root, node.tag, attr)
 
 
+def mjcf_path(path: str | pathlib.Path) -> pathlib.Path:
+    """Where an MJCF name points: as given, or, relative and not found from here, under BASE_DIR."""
+    path = pathlib.Path(path)
+    return BASE_DIR / path if not path.is_absolute() and not path.exists() else path
+
+
 def load_morphology(path: str | pathlib.Path = DEFAULT_MJCF) -> Morphology:
     """Parse the MJCF file into a `Morphology`; raise `MorphologyError` on anything unsupported."""
-    path = pathlib.Path(path)
-    if not path.is_absolute() and not path.exists():
-        path = BASE_DIR / path
+    path = mjcf_path(path)
     try:
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as exc:
@@ -134,6 +140,8 @@ def load_morphology(path: str | pathlib.Path = DEFAULT_MJCF) -> Morphology:
                 raise MorphologyError(f"{path}: body {name} needs exactly one hinge joint")
             joint = joints[0]
             axis = _floats(_attr(joint, root, "axis") or "0 0 1", 3, f"{name} joint axis")
+            if not (np.all(np.isfinite(axis)) and np.linalg.norm(axis) > 0):
+                raise MorphologyError(f"{path}: {name} joint axis {axis.tolist()} is not a direction")
             joint_axis.append(axis / np.linalg.norm(axis))
             joint_anchor.append(body_origin[name] + _floats(joint.get("pos", "0 0 0"), 3, f"{name} joint pos"))
             joint_range.append(_floats(_attr(joint, root, "range"), 2, f"{name} joint range"))
@@ -146,6 +154,8 @@ def load_morphology(path: str | pathlib.Path = DEFAULT_MJCF) -> Morphology:
         rgba.append(_floats(geom.get("rgba", "0.7 0.7 0.7 1"), 4, f"{name} geom rgba"))
         com.append(body_origin[name] + _floats(geom.get("pos", "0 0 0"), 3, f"{name} geom pos"))
 
+    if root.find("worldbody") is None or root.find("actuator") is None:
+        raise MorphologyError(f"{path}: needs a worldbody and an actuator section")
     expected_joints = [j.get("name") for j in root.find("worldbody").iter("joint")]
     if expected_joints != list(JOINT_NAMES):
         raise MorphologyError(f"{path}: joints must be {list(JOINT_NAMES)}, got {expected_joints}")
@@ -164,7 +174,7 @@ def load_morphology(path: str | pathlib.Path = DEFAULT_MJCF) -> Morphology:
     mass_arr = np.array(mass)
     if np.any(half_arr <= 0) or np.any(mass_arr <= 0):
         raise MorphologyError(f"{path}: box sizes and masses must be positive")
-    return Morphology(
+    morphology = Morphology(
         body_half_extents=half_arr,
         body_mass=mass_arr,
         body_inertia=np.array([box_inertia(m, h) for m, h in zip(mass_arr, half_arr)]),
@@ -178,3 +188,56 @@ def load_morphology(path: str | pathlib.Path = DEFAULT_MJCF) -> Morphology:
         motor_v_max=np.array(v_max),
         source=str(path),
     )
+    check_morphology_bounds(morphology)
+    return morphology
+
+
+# Bounds on what an MJCF file may give the creature, as the world options have theirs: each far
+# beyond the shipped creature (a 1 kg torso of 4 x 4 x 1 m, 0.5 kg limbs of 1 m, kv 50, 30 N m,
+# 3 rad/s, hinges within [-1.57, 1.57]) and within what float32 and the explicit integrator at the
+# default step keep finite (with the mass factors of SimConfig on top).
+MJCF_BOUNDS = {  # Morphology field -> (lowest, highest) of every entry, both allowed
+    "body_half_extents": (1.0e-3, 10.0),  # [m]
+    "body_mass": (1.0e-2, 1.0e2),  # [kg]
+    "body_inertia": (1.0e-9, 1.0e5),  # [kg m^2], from the box and its mass
+    "body_com": (-1.0e2, 1.0e2),  # [m]
+    "joint_anchor": (-1.0e2, 1.0e2),  # [m]
+    "joint_range": (-math.pi, math.pi),  # [rad]
+    "motor_kv": (1.0e-2, 1.0e3),  # [N m s / rad]
+    "motor_tau_max": (1.0e-2, 1.0e3),  # [N m]
+    "motor_v_max": (1.0e-2, 1.0e2),  # [rad / s]
+}
+
+
+def check_morphology_bounds(morphology: Morphology) -> None:
+    """Every number finite and within MJCF_BOUNDS and each hinge's range lower < upper; else a
+    one-line MorphologyError naming the body or joint."""
+    names = {"joint_range": JOINT_NAMES, "motor_kv": JOINT_NAMES, "motor_tau_max": JOINT_NAMES,
+             "motor_v_max": JOINT_NAMES, "joint_anchor": JOINT_NAMES}
+    for field, (low, high) in MJCF_BOUNDS.items():
+        values = np.asarray(getattr(morphology, field), dtype=np.float64)
+        bad = ~(np.isfinite(values) & (values >= low) & (values <= high))
+        if bad.any():
+            row = int(np.argwhere(bad)[0][0])
+            who = names.get(field, BODY_NAMES)[row]
+            raise MorphologyError(f"{morphology.source}: {who}'s {field} {values[row].tolist()} is outside "
+                                  f"[{low:g}, {high:g}]")
+    for name, (lower, upper) in zip(JOINT_NAMES, morphology.joint_range):
+        if not lower < upper:
+            raise MorphologyError(f"{morphology.source}: {name}'s range [{lower:g}, {upper:g}] is empty")
+
+
+@functools.lru_cache(maxsize=32)
+def _checked(path: str, stamp: tuple) -> Morphology:
+    return load_morphology(path)
+
+
+def checked_morphology(path: str) -> Morphology:
+    """`load_morphology`, remembered per file and modification time, so that checking a SimConfig's
+    `mjcf` on every construction reads a file once."""
+    resolved = mjcf_path(path)
+    try:
+        info = resolved.stat()
+    except OSError as exc:
+        raise MorphologyError(f"cannot read MJCF {resolved}: {exc.strerror}") from None
+    return _checked(str(resolved), (info.st_mtime_ns, info.st_size, info.st_ino))

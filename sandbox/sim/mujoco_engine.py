@@ -47,16 +47,56 @@ REPRODUCED = ("mjcf", "control_dt", "substeps", "gravity", "friction", "mass_sca
               "start_fold", "motors", "ground", "motor_speed_scale", "motor_torque_scale", "joint_damping", "max_position",
               "max_speed", "touch", "hidden_activation", "angle_encoding", "sensor_delay", "clock_frequency")
 
+# The sandbox's own numerics, which MuJoCo replaces by its own (the MJCF's implicitfast integrator):
+# a world recorded under either sandbox integrator is rebuilt the same way.
+ENGINE_OWN = ("integrator",)
+
 
 def check_world(sim: SimConfig) -> None:
     """Refuse (UsageError, one line) a world setting that the MuJoCo path cannot reproduce."""
     default = SimConfig()
     changed = [f.name for f in dataclasses.fields(SimConfig)
-               if f.name not in REPRODUCED and getattr(sim, f.name) != getattr(default, f.name)]
+               if f.name not in REPRODUCED + ENGINE_OWN and getattr(sim, f.name) != getattr(default, f.name)]
     if changed:
         shown = ", ".join(f"{name}={getattr(sim, name)!r}" for name in changed)
         raise UsageError(f"the MuJoCo engine cannot reproduce the world setting {shown} (it has its own contact "
                          f"model and rebuilds only {', '.join(REPRODUCED)})")
+
+
+@dataclasses.dataclass(frozen=True)
+class MujocoOptions:
+    """MuJoCo's own settings, which no SimConfig field holds: its spread over them says how far
+    one careful model of the creature is from another (the convergence study runs each)."""
+
+    solver: str = "default"  # "default": the MJCF's (Newton, tolerance 1e-8); "tight": Newton, tolerance 1e-12
+    # Where a foot's touch reading comes from: "contacts", the ground contacts of the lower limb's box
+    # (their normal force, or "penetrating" for the contact reading); "site", the MJCF's touch sensor,
+    # a site box 1 cm larger than the lower limb (the normal forces of contacts inside it).
+    touch_sensor: str = "contacts"
+    # (time constant [s], damping ratio) of every contact, MuJoCo's solref; None: the MJCF's (its
+    # default, 0.02 s critically damped). The sandbox's corners are stiffer and less damped.
+    solref: tuple[float, float] | None = None
+
+    def __post_init__(self):
+        if self.solref is not None and not (len(self.solref) == 2 and all(
+                isinstance(v, (int, float)) and 0 < v < 1e3 for v in self.solref)):
+            raise UsageError(f"MuJoCo solref must be two positive numbers (time constant, damping ratio), "
+                             f"got {self.solref!r}")
+        if self.solver not in SOLVERS:
+            raise UsageError(f"MuJoCo solver must be one of {', '.join(SOLVERS)}, got {self.solver!r}")
+        if self.touch_sensor not in TOUCH_SENSORS:
+            raise UsageError(f"MuJoCo touch sensor must be one of {', '.join(TOUCH_SENSORS)}, got {self.touch_sensor!r}")
+
+    @property
+    def label(self) -> str:
+        solref = "" if self.solref is None else f"/solref {self.solref[0]:g},{self.solref[1]:g}"
+        return f"{self.solver}/{self.touch_sensor}{solref}"
+
+
+SOLVERS = ("default", "tight")
+TOUCH_SENSORS = ("contacts", "site")
+TIGHT_TOLERANCE = 1e-12
+TIGHT_ITERATIONS = 1000
 
 
 def _mjcf_path(sim: SimConfig) -> pathlib.Path:
@@ -79,9 +119,11 @@ class MujocoWorld:
     v_max: np.ndarray  # [rad/s] (8,) the servos' speed limits
     actuators: np.ndarray  # (8,) int: each joint's servo, in the sandbox's joint order
     touch_scale: float  # [1/N] a quarter of the standing weight reads 1
+    options: MujocoOptions = MujocoOptions()
+    touch_sensors: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(4, int))  # (4,) sensordata address
 
 
-def build_world(sim: SimConfig) -> MujocoWorld:
+def build_world(sim: SimConfig, options: MujocoOptions = MujocoOptions()) -> MujocoWorld:
     """The MJCF loaded in MuJoCo with the world `sim` applied (checked first)."""
     import mujoco
 
@@ -89,6 +131,13 @@ def build_world(sim: SimConfig) -> MujocoWorld:
     model = mujoco.MjModel.from_xml_path(str(_mjcf_path(sim)))
     name = lambda kind, n: mujoco.mj_name2id(model, kind, n)  # noqa: E731
     model.opt.timestep = sim.control_dt / sim.substeps
+    if options.solref is not None:
+        model.geom_solref[:] = options.solref
+    if options.solver == "tight":
+        model.opt.solver = mujoco.mjtSolver.mjSOL_NEWTON
+        model.opt.tolerance = TIGHT_TOLERANCE
+        model.opt.iterations = TIGHT_ITERATIONS
+        model.opt.ls_tolerance = TIGHT_TOLERANCE
     model.opt.gravity[:] = (0.0, 0.0, -sim.gravity)
     model.geom_friction[:, 0] = sim.friction  # MuJoCo takes the larger of a pair's two: every geom carries it
     mass = model.body_mass.copy()
@@ -123,7 +172,8 @@ def build_world(sim: SimConfig) -> MujocoWorld:
         joint_range=np.array([model.jnt_range[name(mujoco.mjtObj.mjOBJ_JOINT, j)] for j in joints]),
         lower_geoms=lower_geoms, leg_of_geom=leg_of_geom,
         ground_geom=ground, leg_on=sensors_on, actuators=np.array(actuators), v_max=model.actuator_ctrlrange[actuators, 1].copy(),
-        touch_scale=4.0 / (total_mass * STANDARD_GRAVITY))
+        touch_scale=4.0 / (total_mass * STANDARD_GRAVITY), options=options,
+        touch_sensors=np.array([model.sensor_adr[name(mujoco.mjtObj.mjOBJ_SENSOR, f"{leg}_touch")] for leg in LEG_NAMES]))
 
 
 def read_sensors(world: MujocoWorld, data) -> np.ndarray:
@@ -137,7 +187,11 @@ def read_sensors(world: MujocoWorld, data) -> np.ndarray:
         angles = 2.0 * (angles - lo) / (hi - lo) - 1.0
     touch = np.zeros(4)
     force = np.zeros(6)
-    if data.ncon:  # the contact list's arrays at once: a wrapper per contact costs more than the physics
+    if world.options.touch_sensor == "site":
+        touch = data.sensordata[world.touch_sensors] * world.touch_scale
+        if sim.touch != "force":
+            touch = (touch > 0).astype(float)
+    elif data.ncon:  # the contact list's arrays at once: a wrapper per contact costs more than the physics
         contacts = data.contact
         geom1, geom2 = contacts.geom1, contacts.geom2
         for i in np.flatnonzero((geom1 == world.ground_geom) | (geom2 == world.ground_geom)):
@@ -198,6 +252,9 @@ class MujocoRollout:
     torso_path: np.ndarray  # [m] (T+1, 3) the torso centre at the start of each control step, and at the end
     # every sample in the sandbox's `Trajectory` layout, up to the last valid one; None unless recorded
     trajectory: Trajectory | None = None
+    # [N] (samples, 5) when recorded: the ground's normal force on each lower limb (FL FR BL BR), then on
+    # every other box together, from the contact list at each sample
+    ground_force: np.ndarray | None = None
 
 
 def sine_gait(v_max: np.ndarray, time: float) -> np.ndarray:
@@ -243,8 +300,11 @@ def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = No
             u = sine_gait(world.v_max, t * sim.control_dt) if genome == "sine" else np.zeros(8)
         data.ctrl[actuators] = u
         mujoco.mj_step(model, data, nstep=sim.substeps)
-        if not (np.all(np.isfinite(data.qpos)) and np.abs(data.qpos[:3]).max() <= sim.max_position
-                and np.abs(data.qvel).max() <= sim.max_speed):
+        # MuJoCo resets a state whose acceleration is not finite or huge and goes on from the reset
+        # pose (a "Nan, Inf or huge value in QACC" warning): that rollout blew up, however sane it looks
+        blew_up = data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0
+        if blew_up or not (np.all(np.isfinite(data.qpos)) and np.abs(data.qpos[:3]).max() <= sim.max_position
+                           and np.abs(data.qvel).max() <= sim.max_speed):
             valid = False
             path[t + 1:] = np.nan
             break
@@ -253,16 +313,19 @@ def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = No
         if recorder is not None:
             recorder.sample(steps, data)
     distance = float(np.hypot(*(path[steps, :2] - path[0, :2]))) if valid else 0.0
-    return MujocoRollout(distance, valid, path, recorder.trajectory(sim.control_dt) if recorder is not None else None)
+    if recorder is None:
+        return MujocoRollout(distance, valid, path)
+    return MujocoRollout(distance, valid, path, recorder.trajectory(sim.control_dt), recorder.ground_force[:recorder.samples])
 
 
-def rollouts(genomes: Genomes, steps: int, sim: SimConfig, threads: int = 1, record: bool = False) -> list[MujocoRollout]:
+def rollouts(genomes: Genomes, steps: int, sim: SimConfig, threads: int = 1, record: bool = False,
+             options: MujocoOptions = MujocoOptions()) -> list[MujocoRollout]:
     """Every genome's `rollout`, `threads` at a time in one shared world. mj_step releases the GIL
     (the network and the sensors, in Python, do not), so threads overlap the physics; each genome's
     result does not depend on `threads`."""
     import concurrent.futures
 
-    world = build_world(sim)
+    world = build_world(sim, options)
     if threads == 1 or len(genomes) < 2:
         return [rollout(genomes[i], steps, world=world, record=record) for i in range(len(genomes))]
     with concurrent.futures.ThreadPoolExecutor(threads) as pool:
@@ -285,16 +348,26 @@ class _Recorder:
         self.body_quat = np.zeros((steps + 1, len(BODY_NAMES), 4))
         self.joint_angle = np.zeros((steps + 1, 8))
         self.touch = np.zeros((steps + 1, 4))
+        self.ground_force = np.zeros((steps + 1, 5))
         self.samples = 0
 
     def sample(self, t: int, data) -> None:
         self.body_pos[t] = data.geom_xpos[self.geoms]
         self.body_quat[t] = data.xquat[self.bodies][:, [1, 2, 3, 0]]  # MuJoCo's (w, x, y, z) to (x, y, z, w)
         self.joint_angle[t] = data.qpos[self.world.joint_qpos]
+        import mujoco
+
+        force = np.zeros(6)
         for i in range(data.ncon):
             contact = data.contact[i]
-            if self.world.ground_geom in (contact.geom1, contact.geom2) and contact.dist < 0:
-                self.touch[t, np.isin(self.world.lower_geoms, (contact.geom1, contact.geom2))] = 1.0
+            if self.world.ground_geom not in (contact.geom1, contact.geom2):
+                continue
+            other = contact.geom2 if contact.geom1 == self.world.ground_geom else contact.geom1
+            leg = self.world.leg_of_geom[other]
+            if contact.dist < 0 and leg >= 0:
+                self.touch[t, leg] = 1.0
+            mujoco.mj_contactForce(self.world.model, data, i, force)
+            self.ground_force[t, leg if leg >= 0 else 4] += abs(force[0])
         self.samples = t + 1
 
     def trajectory(self, control_dt: float) -> Trajectory:

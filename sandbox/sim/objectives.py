@@ -10,7 +10,7 @@ no extra simulation: only the torso's position at a few steps is kept (`Simulato
 
 distance           |p(T) - p(0)|, the paper's fitness (Teo & Abbass 2002), the default; computed by
                    the simulator's own distance kernel, so its results are bitwise unchanged.
-last_window:L      |p(T) - p(T - L)|, the displacement over the last L steps (default 100): the
+last_window:L      |p(T) - p(T - L)|, the displacement over the last L <= T steps (default 100): the
                    sliding speed window of old Revolve (ci-group/revolve, pyrevolve's
                    `online_old_revolve` fitness over the robot manager's `speed_window`), times the
                    window's length. Alone it can select a push timed to the window.
@@ -111,8 +111,8 @@ class Objective:
     def path_steps(self, steps: int) -> tuple[int, ...]:
         """The control steps, 0 and the episode's end included, at which the torso is sampled."""
         T = self.episode_steps(steps)
-        if self.name == "last_window":
-            return (0, T - self.parameter, T)
+        if self.name == "last_window":  # a window of the whole episode starts at 0, already sampled
+            return (0, T - self.parameter, T) if self.parameter < T else (0, T)
         if self.name in ("weighted_windows", "min_windows"):
             return tuple(k * T // self.parameter for k in range(self.parameter + 1))
         return (0, T)
@@ -120,8 +120,8 @@ class Objective:
     def score(self, xy: np.ndarray) -> np.ndarray:
         """(n,) from the torso's horizontal positions xy (n, len(path_steps), 2) [m]."""
         xy = np.asarray(xy, dtype=np.float64)
-        if self.name == "last_window":
-            return _norm(xy[:, 2] - xy[:, 1])
+        if self.name == "last_window":  # from T - L (or 0, for L = T) to T
+            return _norm(xy[:, -1] - xy[:, -2])
         if self.name in ("weighted_windows", "min_windows"):
             d = _norm(np.diff(xy, axis=1))  # (n, K) window displacements
             K = d.shape[1]

@@ -76,3 +76,17 @@ def spatial_momentum(morph: Morphology, p, r, q, base_velocity, qd, masses=None,
         linear += m * v
         angular += rot @ np.diag(inertia) @ rot.T @ omega + np.cross(c, m * v)
     return np.concatenate([angular, linear])
+
+
+def mass_matrix(morph: Morphology, q, p=(0.0, 0.0, 2.5), r=(0.0, 0.0, 0.0, 1.0)) -> np.ndarray:
+    """(14, 14) the generalized mass matrix over (torso angular, torso centre linear velocity, 8
+    hinge rates): the kinetic energy's Hessian, sum over bodies of m v_i . v_j + w_i . I w_j."""
+    p, r, q = np.asarray(p, float), np.asarray(r, float), np.asarray(q, float)
+    _, rots, _, _ = body_frames(morph, p, r, q)
+    inertias = [rot @ np.diag(i) @ rot.T for rot, i in zip(rots, morph.body_inertia)]
+    columns = [body_velocities(morph, p, r, q, e[:6], e[6:]) for e in np.eye(14)]
+    omega = np.stack([c[0] for c in columns])  # (14, 9, 3)
+    velocity = np.stack([c[1] for c in columns])
+    linear = np.einsum("b,ibk,jbk->ij", morph.body_mass, velocity, velocity)
+    angular = np.einsum("ibk,bkl,jbl->ij", omega, np.array(inertias), omega)
+    return linear + angular

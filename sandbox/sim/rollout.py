@@ -67,7 +67,7 @@ def _controller_and_config(controller, sim: SimConfig):
 
 
 def check_steps(steps: int) -> int:
-    if not (isinstance(steps, (int, np.integer)) and 1 <= steps <= 1_000_000):
+    if isinstance(steps, (bool, np.bool_)) or not (isinstance(steps, (int, np.integer)) and 1 <= steps <= 1_000_000):
         raise UsageError(f"steps must be an integer in [1, 1000000], got {steps}")
     return int(steps)
 
@@ -86,8 +86,7 @@ def rollout(controller, steps: int = 500, sim: SimConfig | None = None, record: 
     motor_u = None
     if record:
         rec = batch.record
-        trajectory = Trajectory(t=rec["t"], torso_pos=rec["body_pos"][0, :, 0], body_pos=rec["body_pos"][0],
-                                body_quat=rec["body_quat"][0], joint_angle=rec["joint_angle"][0], touch=rec["touch"][0])
+        trajectory = Trajectory.from_record(rec, 0)
         motor_u = rec["motor_u"][0]
     return RolloutResult(float(batch.distance[0]), bool(batch.valid[0]), batch.final_torso[0], steps,
                          cfg.control_dt, cfg, trajectory, motor_u)

@@ -15,12 +15,14 @@ so is a `cancel` event: a long batch stops within a fraction of a second, in eve
 from __future__ import annotations
 
 import dataclasses
+import functools
 import threading
 
 import numpy as np
 import warp as wp
 
 from sandbox.errors import UsageError, check_positive_int
+from sandbox.sim.memory import check_fits
 from sandbox.sim.config import SimConfig
 from sandbox.genome import HIDDEN_MAX, SENSOR_COUNT, acting_weights
 from sandbox.sim.morphology import BODY_COUNT, load_morphology
@@ -109,8 +111,6 @@ class Simulator:
         # references alone is 8 GB.
         given = None if isinstance(sim, SimConfig) else _configs(sim, world_count)
         if world_count > 2 or steps > 2:  # not the tiny simulators that the estimate itself measures
-            from sandbox.sim.memory import check_fits, simulator_bytes
-
             check_fits(simulator_bytes(sim if given is None else given[0], world_count, steps, differentiable, record),
                        f"a simulator of {world_count} worlds and {steps} steps")
         configs = _configs(sim, world_count) if given is None else given
@@ -369,3 +369,38 @@ def _optional(values: np.ndarray | None, placeholder: tuple, requires_grad: bool
     if values is None:
         return wp.zeros(placeholder, dtype=float)
     return wp.array(np.asarray(values, np.float32), dtype=float, requires_grad=requires_grad)
+
+
+# -- the simulator's footprint, measured from the simulator itself: the arrays of three tiny
+# simulators give the bytes shared, per world and per world and step (the differentiable simulator
+# keeps every substep's state and its adjoint, about 15 MB per 1000 steps of one creature), so the
+# estimate follows any change to the state it keeps
+
+def _array_bytes(simulator) -> int:
+    total = 0
+    values = list(vars(simulator).values())
+    state = getattr(simulator, "state", None)
+    if state is not None:  # the physics state's arrays live in sandbox.sim.state.State
+        values += list(vars(state).values())
+    for value in values:
+        if isinstance(value, wp.array):
+            total += value.capacity + (value.grad.capacity if value.grad is not None else 0)
+    return total
+
+
+@functools.lru_cache(maxsize=None)
+def _footprint(sim, differentiable: bool, record: bool) -> tuple[int, int, int]:
+    """(bytes shared by all worlds, per world, per world and control step) of a simulator's arrays,
+    from three tiny simulators: one world of one step, one of two steps, two worlds of one step."""
+    def size(worlds, steps):
+        return _array_bytes(Simulator(sim, worlds, steps, differentiable=differentiable, record=record))
+
+    one, longer, wider = size(1, 1), size(1, 2), size(2, 1)
+    per_step, per_world = longer - one, wider - one
+    return one - per_world, per_world - per_step, per_step
+
+
+def simulator_bytes(sim, world_count: int, steps: int, differentiable: bool = False, record: bool = False) -> int:
+    """Bytes of the arrays of `Simulator(sim, world_count, steps, differentiable, record)`."""
+    shared, per_world, per_step = _footprint(sim, differentiable, record)
+    return shared + world_count * (per_world + steps * per_step)

@@ -49,8 +49,16 @@ def native_stderr_without(fragment: str):
                 os.write(2, kept.encode())
 
 
+_started = False
+
+
 def init_warp() -> None:
-    """Quiet Warp and start its runtime without the missing-CUDA-driver line; real warnings pass."""
+    """Quiet Warp and start its runtime without the missing-CUDA-driver line; real warnings pass.
+    Once per process: later calls return at once."""
+    global _started
+    if _started:
+        return
+    _started = True
     wp.config.quiet = True
     wp.config.log_level = wp.LOG_WARNING
     with native_stderr_without(CUDA_DRIVER_MISSING):

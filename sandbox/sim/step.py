@@ -191,10 +191,10 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
         jk = 2 * l + 1
         tau_h, d_h = joint_drive(q[jh], qd[jh], u[jh], motor_on, model.motor_kv[jh], tau_max[jh],
                                  model.joint_lower[jh], model.joint_upper[jh], model.limit_stiffness,
-                                 model.limit_damping, model.joint_damping, dt)
+                                 model.limit_damping, model.joint_damping, dt, model.implicit_servos)
         tau_k, d_k = joint_drive(q[jk], qd[jk], u[jk], motor_on, model.motor_kv[jk], tau_max[jk],
                                  model.joint_lower[jk], model.joint_upper[jk], model.limit_stiffness,
-                                 model.limit_damping, model.joint_damping, dt)
+                                 model.limit_damping, model.joint_damping, dt, model.implicit_servos)
         r_h = tau_h - wp.dot(sh, f_up)
         r_k = tau_k - wp.dot(sk, f_lo)
         fh = f_hip[l]

@@ -35,6 +35,13 @@ class Trajectory:
     def steps(self) -> int:
         return len(self.t) - 1
 
+    @staticmethod
+    def from_record(record: dict, world: int) -> "Trajectory":
+        """World `world`'s trajectory from a recording simulator's `records()` (the torso is body 0)."""
+        return Trajectory(t=record["t"], torso_pos=record["body_pos"][world, :, 0], body_pos=record["body_pos"][world],
+                          body_quat=record["body_quat"][world], joint_angle=record["joint_angle"][world],
+                          touch=record["touch"][world])
+
     def save(self, path: str | os.PathLike) -> None:
         """Write the arrays to an .npz atomically (temporary file, then rename)."""
         from sandbox.files import atomic_file

@@ -147,10 +147,9 @@ def load_world_set(spec: str, seed: int = 0, stream: int = WORLD_STREAM) -> Worl
 
 def _random_count(spec: str) -> int:
     _, _, count = spec.partition(":")
-    try:
-        n = int(count)
-    except ValueError:
-        n = 0
+    # digits only: int() would also take " 2", "+2" and "1_0", each a second spelling of a set
+    plain = count.isascii() and count.isdigit() and not count.startswith("0") and len(count) <= len(str(RANDOM_MAX))
+    n = int(count) if plain else 0
     if not 1 <= n <= RANDOM_MAX:
         raise UsageError(f"world set {spec!r}: random:N needs a count N in [1, {RANDOM_MAX}]")
     return n
@@ -211,15 +210,18 @@ def _file_condition(table: dict, k: int, where: str) -> Condition:
     changes = {}
     for key in ("friction", "motor_torque_scale"):
         if key in table:
-            changes[key] = _number(table[key], f"{here}: {key}")
+            changes[key] = finite_number(table[key], f"{here}: {key}")
     if "gravity" in table:
         value = table["gravity"]
-        changes["gravity"] = parse_gravity(value) if isinstance(value, str) else _number(value, f"{here}: gravity")
+        try:
+            changes["gravity"] = parse_gravity(value) if isinstance(value, str) else finite_number(value, f"{here}: gravity")
+        except UsageError as exc:
+            raise UsageError(str(exc) if str(exc).startswith(here) else f"{here}: {exc}") from None
     if "mass_scale" in table:
         value = table["mass_scale"]
         if not isinstance(value, dict):
             raise UsageError(f"{here}: mass_scale must be a table such as {{front_legs = 2}}, not {value!r}")
-        changes["mass_scale"] = tuple((str(p), _number(f, f"{here}: mass_scale.{p}")) for p, f in value.items())
+        changes["mass_scale"] = tuple((str(p), finite_number(f, f"{here}: mass_scale.{p}")) for p, f in value.items())
     if "disabled_legs" in table:
         value = table["disabled_legs"]
         if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
@@ -228,9 +230,14 @@ def _file_condition(table: dict, k: int, where: str) -> Condition:
     return Condition(name, "file", **changes)
 
 
-def _number(value, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise UsageError(f"{what} must be a finite number, not {value!r}")
+def finite_number(value, what: str) -> float:
+    """`value` as a float if it is a finite real number (not a bool), else a one-line UsageError naming `what`."""
+    try:
+        finite = not isinstance(value, bool) and isinstance(value, (int, float)) and math.isfinite(value)
+    except OverflowError:  # an integer of hundreds of digits
+        finite = False
+    if not finite:
+        raise UsageError(f"{what} must be a finite number, not {str(value)[:40]!r}")
     return float(value)
 
 

@@ -28,9 +28,10 @@ import time
 import numpy as np
 
 from sandbox import files
-from sandbox.evolution import pde
 from sandbox.errors import UsageError
+from sandbox.evolution.methods import pde
 from sandbox.evolution.methods.pde import PDE
+from sandbox.evolution.methods.settings import config_dict
 from sandbox.evolution.methods.random_search import RANDOM_SEARCH_KEY
 from sandbox.options import add_threads_argument
 
@@ -87,9 +88,9 @@ def one_seed(config, seed: int, out_dir: pathlib.Path, random_count: int) -> dic
     """One PDE run and its random-search baselines; a row of the per-seed table."""
     from sandbox.evolution.evolve import evolve, simulator_evaluator
 
-    config = dataclasses.replace(config, pde=dataclasses.replace(config.pde, seed=seed))
+    config = dataclasses.replace(config, seed=seed)
     evaluator = TimedEvaluator(simulator_evaluator(config)[0])
-    method = TimedPDE(config.pde)
+    method = TimedPDE(config.settings)
     start, cpu = time.perf_counter(), time.process_time()
     result = evolve(config, evaluator, out_dir=out_dir, method=method)
     total, cpu = time.perf_counter() - start, time.process_time() - cpu
@@ -97,7 +98,7 @@ def one_seed(config, seed: int, out_dir: pathlib.Path, random_count: int) -> dic
     sims = run["evaluations"]
     start = time.perf_counter()
     random = random_search(seed, max(random_count, sims), config.steps, config.sim, config.threads,
-                           config.pde.hidden_max)
+                           config.settings.hidden_max)
     return {
         "seed": seed,
         "simulations": sims,
@@ -129,7 +130,7 @@ def evolve_vs_random(config, seeds: list[int], out_dir: pathlib.Path, random_cou
 
     source = files.source_state()  # before the runs: the code they ran
     start = time.perf_counter()  # the warm-up: kernels loaded or compiled once, outside every run
-    evaluate_genomes(Genomes.random(np.random.default_rng(0), config.pde.population), steps=config.steps,
+    evaluate_genomes(Genomes.random(np.random.default_rng(0), config.settings.population), steps=config.steps,
                      sim=config.sim, threads=config.threads)
     warmup = time.perf_counter() - start
     rows = []
@@ -140,7 +141,7 @@ def evolve_vs_random(config, seeds: list[int], out_dir: pathlib.Path, random_cou
     columns = ("pde_best", "random_same_best", f"random_{random_count}_best", "simulations", "run_seconds",
                "simulation_seconds", "bookkeeping_seconds", "cpu_seconds")
     return {
-        "settings": {"pde": {k: v for k, v in dataclasses.asdict(config.pde).items() if k != "seed"}, "steps": config.steps,
+        "settings": {"pde": {**config_dict(config.settings), "generations": config.generations}, "steps": config.steps,
                      "threads": config.threads, "sim": config.sim.to_dict(), "seeds": seeds,
                      "random_count": random_count, "random_search_key": RANDOM_SEARCH_KEY},
         "rows": rows,
@@ -190,12 +191,14 @@ def benchmark_markdown(result: dict) -> str:
 
 
 def add_evolve_vs_random_arguments(parser: argparse.ArgumentParser) -> None:
+    from sandbox.evolution.evolve import GENERATIONS
+
     d = pde.PDEConfig()
     parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
     parser.add_argument("--first-seed", type=int, default=0, help="start the seeds here (default 0)")
     parser.add_argument("--population", type=int, default=d.population, help=f"M (default {d.population}, the paper's)")
-    parser.add_argument("--generations", type=int, default=d.generations,
-                        help=f"evaluated populations (default {d.generations})")
+    parser.add_argument("--generations", type=int, default=GENERATIONS,
+                        help=f"evaluated populations (default {GENERATIONS})")
     parser.add_argument("--crossover", type=float, default=d.crossover, help=f"CR (default {d.crossover})")
     parser.add_argument("--mutation", type=float, default=d.mutation, help=f"MR (default {d.mutation})")
     parser.add_argument("--steps", type=int, default=500, help="control steps per rollout (default 500)")
@@ -213,8 +216,8 @@ def run_evolve_vs_random(args: argparse.Namespace) -> int:
         raise UsageError("--seeds and --random-count must be >= 1 and --first-seed >= 0")
     out_dir = pathlib.Path(args.out)
     files.check_output_dir(out_dir)
-    config = EvolveConfig(pde=pde.PDEConfig(population=args.population, generations=args.generations,
-                                            crossover=args.crossover, mutation=args.mutation),
+    config = EvolveConfig(settings=pde.PDEConfig(population=args.population, crossover=args.crossover,
+                                                 mutation=args.mutation), generations=args.generations,
                           steps=args.steps, threads=args.threads, sim=SimConfig())
     print(header(args.random_count), flush=True)
     result = evolve_vs_random(config, list(range(args.first_seed, args.first_seed + args.seeds)), out_dir,

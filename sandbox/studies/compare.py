@@ -24,8 +24,10 @@ DIR/settings.json           the CompareConfig, each method's settings, grad_cost
 DIR/cells/METHOD-SEED.json  one finished cell: front, hypervolume, best distance, spread, cost,
                             wall time, history; written atomically, so a re-run skips it
 DIR/compare.json            the summary: per method median and IQR, hypervolume-vs-budget curves,
-                            two-sided Mann-Whitney U of each method against pure PDE
-                            (`sandbox.studies.compare_report` builds it from the cells)
+                            each method against pure PDE paired by seed: Wilcoxon signed-rank
+                            (Holm), Hodges-Lehmann differences with 95 % intervals, each test's
+                            power, walker counts by exact McNemar (`sandbox.studies.compare_report`
+                            builds it from the cells)
 DIR/compare.md              the summary as a Markdown table
 DIR/hypervolume_vs_budget.png, DIR/final_metrics.png
 DIR is locked while a comparison runs in it (`sandbox.study_dir.study_directory`).
@@ -41,14 +43,13 @@ import time
 import numpy as np
 
 from sandbox import files, study_dir
-from sandbox.evolution import pde
-from sandbox.sim.config import SimConfig
+from sandbox.sim.config import SimConfig, body_record
 from sandbox.evolution.driver import Evaluator, run as drive
 from sandbox.errors import UsageError
 from sandbox.evolution.methods import METHODS, method_class
 from sandbox.evolution.methods.settings import config_dict, configs_for
 from sandbox.grad.timing import GRAD_COST
-from sandbox.evolution.pareto import HV_REF, hypervolume_2d, non_dominated
+from sandbox.evolution.pareto import HV_REF, hypervolume_2d, non_dominated, objectives
 # the summary's names, imported from here by the command and the notebooks
 from sandbox.studies.compare_report import (METRICS, MOTION_FIELDS, budget_curve, compare_markdown,  # noqa: F401
                                             compare_walkers, plot_comparison, summarize_cells)
@@ -79,6 +80,9 @@ class CompareConfig:
     def __post_init__(self):
         if not self.methods:
             raise UsageError(f"methods must be some of {', '.join(METHODS)}")
+        twice = sorted({m for m in self.methods if list(self.methods).count(m) > 1})
+        if twice:  # the same method twice would be two identical rows of every table
+            raise UsageError(f"method {twice[0]} is named twice; name each method once")
         classes = [method_class(name) for name in self.methods]
         extra = sorted(set(self.method_settings) - set(self.methods))
         if extra:
@@ -140,7 +144,7 @@ class CompareConfig:
                 "method_settings": {m: config_dict(c) for m, c in self.method_settings.items()},
                 # only when not the defaults, so a comparison directory of earlier versions still resumes
                 **({"objective": self.objective} if self.objective != "distance" else {}),
-                **({} if self.motion else {"motion": False}), **self._worlds_dict()}
+                **({} if self.motion else {"motion": False}), **self._worlds_dict(), **body_record(self.sim)}
 
     def result_settings(self) -> dict:
         """The settings a cell's result depends on, but its method's (not which methods or how many seeds)."""
@@ -190,7 +194,7 @@ def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_co
         distance = evaluate_genomes(X, steps=config.steps, sim=ordinary, threads=threads).distance
     else:  # re-scored as evolution scored them: the aggregate over the same worlds
         distance = evaluator_for(config.steps, ordinary, threads, None, world_set.configs(ordinary), aggregate)(X).distance
-    F = pde.objectives(distance, X.hidden_units)
+    F = objectives(distance, X.hidden_units)
     front = non_dominated(F)
     order = np.flatnonzero(front)[np.argsort(F[front, 1], kind="stable")]
     spent = budget.cost(final.spent.forward_steps, final.spent.differentiated_steps)
@@ -220,11 +224,15 @@ def run_compare_cell(config: CompareConfig, method_name: str, seed: int, grad_co
 
 
 def _best_motion(X, distance: np.ndarray, sim: SimConfig, threads: int) -> dict:
-    """The farthest controller's 5000-step re-simulation: best_distance_5000, best_last_fifth, best_still_moving."""
+    """The farthest controller's 5000-step re-simulations: best_distance_5000, best_last_fifth,
+    best_still_moving (`sandbox.sim.motion`) and best_walks (the gait criterion, `sandbox.sim.gait`)."""
+    from sandbox.sim.gait import judge, measure_gaits
     from sandbox.sim.motion import measure_motion
 
-    figures = measure_motion(X[np.array([int(np.argmax(distance))])], sim, threads).member(0)
-    return {f"best_{k}": figures[k] for k in ("distance_5000", "last_fifth", "still_moving")}
+    best = X[np.array([int(np.argmax(distance))])]
+    figures = measure_motion(best, sim, threads).member(0)
+    return {**{f"best_{k}": figures[k] for k in ("distance_5000", "last_fifth", "still_moving")},
+            "best_walks": judge(measure_gaits(best, sim, threads)[0]).walks}
 
 
 def _settings(config: CompareConfig, out: pathlib.Path, saved: dict | None) -> dict:
@@ -259,10 +267,25 @@ def _settings(config: CompareConfig, out: pathlib.Path, saved: dict | None) -> d
     return saved
 
 
+# What the summary reads from a cell file (run_compare_cell writes it): checked when a resumed
+# comparison re-reads it, so a damaged cell is one line naming it, as a sweep's are.
+CELL_SHAPE = {"method": str, "seed": int, "hypervolume": files.NUMBER, "best_distance": files.NUMBER,
+              "front_spread": int, "simulations": files.NUMBER, "wall_seconds": files.NUMBER, "generations": int,
+              "tuned": int, "improved": (int, type(None)), "non_finite": int,
+              "front": files.Items({"hidden_units": int, "distance": files.NUMBER}),
+              "history": files.Items({"spent": files.NUMBER, "hypervolume": files.NUMBER}, least=1)}
+MOTION_SHAPE = {"best_distance_5000": files.MAYBE_NUMBER, "best_last_fifth": files.MAYBE_NUMBER,
+                "best_still_moving": (bool, type(None))}
+
+
 def _load_cell(path: pathlib.Path, method: str, seed: int) -> dict:
     cell = files.read_json(path, "comparison cell")
     if not isinstance(cell, dict) or cell.get("method") != method or cell.get("seed") != seed:
         raise UsageError(f"comparison cell {path} does not hold method {method} seed {seed}; remove it to rerun it")
+    motion = {key: shape for key, shape in MOTION_SHAPE.items() if key in cell}
+    problem = files.shape_problem(cell, {**CELL_SHAPE, **motion})
+    if problem is not None:
+        raise UsageError(f"comparison cell {path} is not one the sandbox wrote: {problem}; remove it to rerun it")
     return cell
 
 
@@ -312,7 +335,8 @@ def check_before_writing(config: CompareConfig, at_once: int = 1) -> None:
     fit in memory (`at_once` cells at a time), and the budget pays for each method's first
     generation. With grad_cost None (measured later) a gradient method's first generation is
     checked once the cost is measured, by the run itself."""
-    from sandbox.sim.memory import check_cells_fit, check_evolution_fits
+    from sandbox.sim.footprint import check_evolution_fits
+    from sandbox.sim.memory import check_cells_fit
     from sandbox.evolution.termination import Progress
 
     cells = config.seeds * len(config.methods)

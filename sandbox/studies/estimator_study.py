@@ -50,14 +50,13 @@ class EstimatorStudyConfig:
 
 
 def genome_sets(config: EstimatorStudyConfig) -> dict[str, Genomes]:
-    from sandbox.evolution import pde
     from sandbox.evolution.evolve import EvolveConfig, evolve
     from sandbox.genome import load_genome
 
     sets = {"random": Genomes.random(np.random.default_rng(config.seed), config.random_genomes)}
     evolved = []
     for seed in config.evolved_seeds:
-        state = evolve(EvolveConfig(pde=pde.PDEConfig(seed=seed), threads=config.threads)).state
+        state = evolve(EvolveConfig(seed=seed, threads=config.threads)).state
         evolved.append(state.X[[int(np.argmax(state.distance))]])
     if evolved:
         sets["evolved"] = Genomes.concatenate(evolved)

@@ -9,6 +9,7 @@ import pathlib
 import numpy as np
 
 from sandbox import files
+from sandbox.studies.readings_catalog import CONFIRM_FIRST, READING_NAMES, TEXT, reading, screen_source
 from sandbox.studies.statistics import wilcoxon_paired
 
 
@@ -42,7 +43,6 @@ def _paired(cells: dict, reference: dict | None, key: str) -> float | None:
 
 
 def reading_row(name: str, cells: dict, reference: dict | None, screen) -> dict:
-    from sandbox.studies.readings import TEXT, reading
 
     r = reading(name)
     seeds = sorted(cells)
@@ -69,7 +69,6 @@ def reading_row(name: str, cells: dict, reference: dict | None, screen) -> dict:
 def summarize(out: pathlib.Path, study) -> dict:
     """Every reading with cells in DIR, in the registry's order, for the seeds that choose and the
     seeds that confirm; each p against the same group's baseline cells."""
-    from sandbox.studies.readings import CONFIRM_FIRST, READING_NAMES, reading, screen_source
 
     runs, screens = _cells(out)
     groups = {"choice": lambda s: s < CONFIRM_FIRST, "confirm": lambda s: s >= CONFIRM_FIRST}
@@ -116,7 +115,6 @@ def table(rows: list[dict]) -> list[str]:
 
 def markdown(summary: dict) -> str:
     from sandbox.sim.motion import LAST_FIFTH, LONG_STEPS, STILL_MOVING_M
-    from sandbox.studies.readings import TEXT
 
     study = summary["study"]
     lines = ["# Readings: a push or a gait", "",

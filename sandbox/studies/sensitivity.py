@@ -114,11 +114,11 @@ def _cell_dir(out: pathlib.Path, name: str, seed: int) -> pathlib.Path:
 
 def run_sensitivity_cell(study: SensitivityConfig, name: str, seed: int, threads: int) -> tuple[dict, object]:
     """One PDE run of a reading: its record and the population's genomes (sorted as the state)."""
-    from sandbox.evolution import pde
+    from sandbox.evolution.methods import pde
     from sandbox.evolution.evolve import EvolveConfig, evolve
 
-    config = EvolveConfig(pde=pde.PDEConfig(population=study.population, generations=study.generations,
-                                            crossover=study.crossover, mutation=study.mutation, seed=seed),
+    config = EvolveConfig(settings=pde.PDEConfig(population=study.population, crossover=study.crossover,
+                                                 mutation=study.mutation), generations=study.generations, seed=seed,
                           steps=study.steps, threads=threads, sim=sensitivity_reading(name).sim())
     result = evolve(config)
     front = result.run["front"]

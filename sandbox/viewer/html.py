@@ -25,7 +25,7 @@ _TEMPLATE = """<!DOCTYPE html>
 <head>
 <meta charset="utf-8">
 <title>{title}</title>
-<style>body {{ margin: 0; }} #meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}</style>
+<style>body {{ margin: 0; }} #meshcat-pane {{ width: 100vw; height: calc(100vh - {footer_px}px); overflow: hidden; }}</style>
 </head>
 <body>
 <div id="meshcat-pane"></div>
@@ -40,7 +40,9 @@ sandboxCommands.forEach(function (text) {{
   for (var i = 0; i < raw.length; i++) bytes[i] = raw.charCodeAt(i);
   viewer.handle_command_bytearray(bytes);
 }});
+{footer_js}
 </script>
+{footer}
 </body>
 </html>
 """
@@ -75,25 +77,31 @@ def meshcat_js() -> str:
     return path.read_text(encoding="utf-8")
 
 
-def commands_html(commands: list[bytes], title: str = "sandbox gait viewer") -> str:
-    """The page that loads meshcat's viewer and applies `commands` (msgpack bytes) in order."""
+def commands_html(commands: list[bytes], title: str = "sandbox gait viewer", footer: tuple[str, str, int] = ("", "", 0)) -> str:
+    """The page that loads meshcat's viewer and applies `commands` (msgpack bytes) in order;
+    `footer` (HTML, a script run after the commands, its height in px) goes under the scene."""
     main_js = meshcat_js()
     if "</script" in main_js.lower():  # would end the inline script early
         raise RuntimeError("meshcat's main.min.js contains '</script'; it cannot be inlined")
     encoded = json.dumps([base64.b64encode(c).decode("ascii") for c in commands])
-    return _TEMPLATE.format(title=title, main_js=main_js, commands=encoded)
+    footer_html, footer_js, footer_px = footer
+    return _TEMPLATE.format(title=title, main_js=main_js, commands=encoded, footer=footer_html, footer_js=footer_js,
+                            footer_px=footer_px)
 
 
 def views_html(views: list[CreatureView], morph: Morphology | None = None, title: str = "sandbox gait viewer",
                edit=None) -> str:
-    """The page of a looping replay of `views`; `edit(vis)`, if given, runs after the scene is built."""
+    """The page of a looping replay of `views`, with each one's footfall strip under the scene
+    (`sandbox.viewer.footfalls`); `edit(vis)`, if given, runs after the scene is built."""
     from sandbox.viewer.animation import load
+    from sandbox.viewer.footfalls import footfall_footer
 
     vis, recorder = recording_visualizer()
     load(vis, views, morph or load_morphology())
     if edit is not None:
         edit(vis)
-    return commands_html(recorder.commands, title)
+    footer = footfall_footer([v.trajectory for v in views], [v.label for v in views])
+    return commands_html(recorder.commands, title, footer)
 
 
 def trajectory_html(trajectories: Trajectory | list[Trajectory], labels: list[str] | None = None, **kwargs) -> str:

@@ -35,7 +35,7 @@ def bridge_class():
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     parser.add_argument("--host", default="127.0.0.1")
     bridge = bridge_class()(parser.parse_args().host)
     print(f"zmq_url={bridge.zmq_url}", flush=True)

@@ -12,6 +12,7 @@ convention pytest's plugins use), e.g. in its pyproject.toml:
 
 from __future__ import annotations
 
+import sys
 from importlib.metadata import entry_points
 
 from sandbox.errors import UsageError
@@ -32,22 +33,35 @@ METHODS: dict[str, type[Method]] = {m.name: m for m in (PDE, Lamarckian, Baldwin
                                                         GradientsEarly, NSGA2, *VARIANTS)}
 
 
-def installed_methods() -> dict[str, type[Method]]:
-    """The methods installed packages register in the `sandbox.methods` entry-point group."""
+def installed_methods(warn=lambda line: print(line, file=sys.stderr)) -> dict[str, type[Method]]:
+    """The methods installed packages register in the `sandbox.methods` entry-point group. A plugin
+    that fails to load (an import error, a `sys.exit` while importing) or is not a proper method is
+    named in one line through `warn`, and the sandbox goes on without it: someone else's broken
+    package must neither end a command silently nor stop the commands that do not use it."""
     found = {}
     for point in entry_points(group=ENTRY_POINT_GROUP):
         try:
-            method = point.load()
-        except Exception as exc:  # a broken plugin is named, not a traceback from deep inside it
-            raise UsageError(f"cannot load method {point.name!r} ({point.value}) of entry-point group "
-                             f"{ENTRY_POINT_GROUP}: {exc}") from None
-        if not (isinstance(method, type) and issubclass(method, Method) and method.name == point.name):
-            raise UsageError(f"entry point {point.name!r} ({point.value}) of group {ENTRY_POINT_GROUP} must be a "
-                             f"Method subclass with name = {point.name!r}")
-        if point.name in METHODS and METHODS[point.name] is not method:
-            raise UsageError(f"entry point {point.name!r} ({point.value}) would replace a method of the same name")
+            method = _load(point)
+        except UsageError as exc:
+            warn(f"sandbox: warning: {exc}; going on without it")
+            continue
         found[point.name] = method
     return found
+
+
+def _load(point) -> type[Method]:
+    where = f"method plugin {point.name!r} ({point.value}) of entry-point group {ENTRY_POINT_GROUP}"
+    try:
+        method = point.load()
+    except KeyboardInterrupt:
+        raise
+    except BaseException as exc:  # SystemExit included: a plugin must not end the command
+        raise UsageError(f"{where} failed to load: {type(exc).__name__}: {exc}") from None
+    if not (isinstance(method, type) and issubclass(method, Method) and method.name == point.name):
+        raise UsageError(f"{where} is not a Method subclass with name = {point.name!r}")
+    if point.name in METHODS and METHODS[point.name] is not method:
+        raise UsageError(f"{where} would replace the method of the same name")
+    return method
 
 
 METHODS.update(installed_methods())

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import dataclasses
 
-from sandbox.evolution import pde
 from sandbox.errors import UsageError
 from sandbox.evolution.methods.lamarckian import Lamarckian
 from sandbox.evolution.methods.tuning import TuningConfig
@@ -32,7 +31,7 @@ class GradientsEarly(Lamarckian):
             if self.tune_until < 1:
                 raise UsageError(f"tune_until must be >= 1, not {self.tune_until}")
 
-    def __init__(self, config: pde.PDEConfig, tuning: TuningConfig = TuningConfig(), until: int = UNTIL):
+    def __init__(self, config: Lamarckian.Config, tuning: TuningConfig = TuningConfig(), until: int = UNTIL):
         super().__init__(config, tuning)
         if until < 1:
             raise UsageError(f"tune_until must be >= 1, not {until}")
@@ -40,7 +39,7 @@ class GradientsEarly(Lamarckian):
 
     @classmethod
     def build(cls, config: GradientsEarly.Config, seed: int) -> GradientsEarly:
-        return cls(config.pde_config(seed), config.tuning(), config.tune_until)
+        return cls(config, config.tuning(), config.tune_until)
 
     def _tunes(self, state) -> bool:
         return state.pde.generation < self.until and super()._tunes(state)

@@ -36,11 +36,11 @@ import dataclasses
 
 import numpy as np
 
-from sandbox.evolution import pde
 from sandbox.errors import check_all
 from sandbox.genome import active_mask, unflatten_all
 from sandbox.grad.tape import window_starts
 from sandbox.evolution.cost import Cost
+from sandbox.evolution.methods import pde
 from sandbox.evolution.methods.pde import PDE, children
 
 
@@ -103,7 +103,7 @@ class Guided(PDE):
 
     @classmethod
     def build(cls, config: Guided.Config, seed: int) -> Guided:
-        return cls(config.pde_config(seed), config)  # a Guided.Config is a GuidedConfig
+        return cls(config, config)  # a Guided.Config is a PDEConfig and a GuidedConfig
 
     def init(self, rng):
         return GuidedState(pde.init(self.config, rng))

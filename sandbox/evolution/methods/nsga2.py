@@ -56,7 +56,7 @@ class NSGA2Config:
         ])
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(frozen=True)
 class AskedGenomes(Genomes):
     """Genomes from `ask`, with the pymoo algorithm and population they were decoded from."""
 

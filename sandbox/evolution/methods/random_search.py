@@ -14,11 +14,10 @@ import dataclasses
 
 import numpy as np
 
-from sandbox.evolution import pde
 from sandbox.genome import HIDDEN_MAX, Genomes
 from sandbox.evolution.cost import Cost
 from sandbox.evolution.methods.base import Method
-from sandbox.evolution.pareto import non_dominated
+from sandbox.evolution.pareto import non_dominated, objectives
 
 RANDOM_SEARCH_KEY = 0x52414E44  # "RAND"
 
@@ -58,7 +57,7 @@ class RandomSearch(Method):
                             np.asarray(scores.distance, np.float64), 0.0)
         pool = X if state.X is None else Genomes.concatenate([state.X, X])
         pool_distance = np.concatenate([state.distance, distance])
-        keep = non_dominated(pde.objectives(pool_distance, pool.hidden_units))
+        keep = non_dominated(objectives(pool_distance, pool.hidden_units))
         return ArchiveState(pool[keep], pool_distance[keep], state.distances + tuple(distance.tolist()),
                             state.generation + 1), Cost()
 
@@ -66,7 +65,7 @@ class RandomSearch(Method):
         return Cost(forward_steps=self.population * evaluator.genome_steps)
 
     def objectives(self, state):
-        return pde.objectives(state.distance, state.X.hidden_units)
+        return objectives(state.distance, state.X.hidden_units)
 
     def controllers(self, state):
         return state.X

@@ -21,7 +21,7 @@ import re
 import textwrap
 
 from sandbox.errors import UsageError, check_all
-from sandbox.genome import CONNECTIVITIES, HIDDEN_MAX
+from sandbox.genome import CONNECTIVITIES, HIDDEN_MAX, check_init_scale
 
 
 def choice(default: str, choices: tuple[str, ...]):
@@ -50,12 +50,10 @@ def check_method_config(config: MethodConfig) -> None:
          f"hidden_max must be in [1, {HIDDEN_MAX}], not {config.hidden_max}"),
         (config.connectivity in CONNECTIVITIES,
          f"connectivity must be one of {', '.join(CONNECTIVITIES)}, not {config.connectivity!r}"),
-        (isinstance(config.init_scale, (int, float)) and not isinstance(config.init_scale, bool)
-         and math.isfinite(config.init_scale) and config.init_scale > 0,
-         f"init_scale must be a positive number, not {config.init_scale!r}"),
         (config.clock_inputs in ("off", "on"), f"clock_inputs must be off or on, not {config.clock_inputs!r}"),
     ]
     check_all(checks)
+    check_init_scale(config.init_scale)
 
 
 def _is_int(value) -> bool:

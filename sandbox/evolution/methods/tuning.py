@@ -17,11 +17,12 @@ import dataclasses
 
 import numpy as np
 
-from sandbox.evolution import pde
 from sandbox.errors import UsageError
 from sandbox.evolution.cost import Cost
+from sandbox.evolution.methods import pde
 from sandbox.evolution.methods.pde import PDE, children
 from sandbox.evolution.methods.settings import choice
+from sandbox.genome import Scores
 from sandbox.grad.estimators import KINDS, EstimatorConfig
 from sandbox.grad.finetune import FinetuneConfig, finetune, planned_cost
 
@@ -77,7 +78,7 @@ class GradientTuned(PDE):
                                       clip=self.clip or None, smoothing=self.smoothing, estimator=estimator)
             return TuningConfig(tune_count=self.tune_count, every=self.every, finetune=finetune)
 
-    def __init__(self, config: pde.PDEConfig, tuning: TuningConfig = TuningConfig()):
+    def __init__(self, config: GradientTuned.Config | pde.PDEConfig, tuning: TuningConfig = TuningConfig()):
         super().__init__(config)
         self.tuning = tuning
 
@@ -85,7 +86,7 @@ class GradientTuned(PDE):
 
     @classmethod
     def build(cls, config: GradientTuned.Config, seed: int):
-        return cls(config.pde_config(seed), config.tuning(cls.estimator_kind))
+        return cls(config, config.tuning(cls.estimator_kind))  # PDE reads its own fields of config
 
     def init(self, rng):
         return TunedState(pde.init(self.config, rng), {})
@@ -122,7 +123,7 @@ class GradientTuned(PDE):
             non_finite += int(np.count_nonzero(result.stopped_at >= 0))
             distance[pick] = np.where(result.kept, result.after, result.before)
             X = self.adopt(X, pick, result.genomes, phenotypes, state.pde.next_id)
-        told = pde.tell(state.pde, X, pde.Scores(distance, valid))
+        told = pde.tell(state.pde, X, Scores(distance, valid))
         alive = set(int(i) for i in told.ids)
         phenotypes = {i: g for i, g in phenotypes.items() if i in alive}
         return TunedState(told, phenotypes, tuned, improved, non_finite), spent

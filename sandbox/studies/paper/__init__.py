@@ -6,9 +6,10 @@
 
 `config` says what runs (`PaperConfig`, `QUICK`), `stages` simulates into DIR resumably (the sweep,
 the runs at the paper's settings, the typical run's members, the champion, the robustness study),
-`measures` gives the paper's qualitative words measured definitions, `claims` tests them, `evidence`
-turns the stages' output into the claims' numbers, `figures` redraws the paper's figures, `report`
-and `markdown` write DIR/REPORT.md and DIR/paper.json.
+`measures` gives the paper's qualitative words measured definitions, `claims` tests them part by
+part and grades each claim from its parts, `evidence` turns the stages' output into the claims'
+numbers, `figures` redraws the paper's figures, `report` and `markdown` write DIR/REPORT.md and
+DIR/paper.json.
 """
 
 from __future__ import annotations

@@ -15,7 +15,8 @@ import dataclasses
 import pathlib
 
 from sandbox.sim.morphology import BASE_DIR
-from sandbox.evolution.pde import PDEConfig
+from sandbox.evolution.methods.pde import PDEConfig
+from sandbox.evolution.methods.settings import config_dict
 from sandbox.studies.sweep.grid import PAPER_TOML
 
 # Relative, as the MJCF default is, so that config.json names no directory of the machine: a relative
@@ -39,14 +40,16 @@ hidden_max = [15]
 @dataclasses.dataclass(frozen=True)
 class PaperConfig:
     seeds: int = 10  # runs at the paper's settings; the typical run is one of them
-    pde: PDEConfig = PDEConfig(population=30, generations=20, crossover=0.2, mutation=0.1, hidden_max=15)
+    pde: PDEConfig = PDEConfig(population=30, crossover=0.2, mutation=0.1, hidden_max=15)
+    generations: int = 20  # of every run at the paper's settings, the initial population included
     steps: int = 500  # [control steps] of the runs' episodes (the paper's fitness window)
     long_steps: int = 5000  # [control steps] of every analysis (paths, correlations, robustness)
     sweep_grid: str = PAPER_TOML  # TOML of the parameter study, unless an existing sweep is given
     champion: str = CHAMPION  # the shipped champion's genome, analysed beside the typical run
     # Which run is "typical" (stages.TYPICAL_RULES): "walker", the median run among those whose best
-    # member still walks at step 5000 (the paper analyses a walking controller: its Figure 4 paths
-    # are sustained), or "median", the median of all runs whatever they do.
+    # member walks by the gait criterion (sandbox.sim.gait; the paper analyses a walking controller:
+    # its Figure 4 paths are sustained), falling back to "moving" if none does; "moving", the median
+    # run among those whose best member still moves at step 5000; "median", the median of all runs.
     typical: str = "walker"
 
     def champion_path(self) -> pathlib.Path:
@@ -55,10 +58,12 @@ class PaperConfig:
         return path if path.is_absolute() or path.exists() else BASE_DIR / path
 
     def to_dict(self) -> dict:
-        return {**dataclasses.asdict(self), "pde": dataclasses.asdict(self.pde)}
+        """config.json's form: the runs' generations (and seed 0, which the seeds replace) under "pde"."""
+        record = {k: v for k, v in dataclasses.asdict(self).items() if k != "generations"}
+        return {**record, "pde": {**config_dict(self.pde), "generations": self.generations, "seed": 0}}
 
 
-QUICK = PaperConfig(seeds=3, pde=PDEConfig(population=8, generations=3, crossover=0.2, mutation=0.1, hidden_max=15),
+QUICK = PaperConfig(seeds=3, pde=PDEConfig(population=8, crossover=0.2, mutation=0.1, hidden_max=15), generations=3,
                     steps=60, long_steps=400, sweep_grid=QUICK_TOML)
 
 

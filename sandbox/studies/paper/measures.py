@@ -127,4 +127,16 @@ def describe(path: np.ndarray, sigma: float = SMOOTHING_SIGMA_STEPS) -> dict:
         "curvature": turn / length if length >= MIN_SHAPE_M else 0.0,  # [1/m] mean signed curvature
         "second_half_straightness": straightness(xy[half:]) if half > 0 else math.nan,
         "height_std": float(np.std(path[:, 2])),  # [m] vertical movement of the torso
+        "vertical_share": vertical_share(path),
     }
+
+
+def vertical_share(path: np.ndarray) -> float:
+    """The share of the torso's movement that is vertical: its path length along z over that along z
+    plus that in x-y, both on the raw path (a creature that bobs in place: near 1; one that glides: 0).
+    Raw, not smoothed: the paper's "movement" at friction 0 is the bobbing itself."""
+    path = np.asarray(path, np.float64)
+    step = np.diff(path, axis=0)
+    vertical = float(np.abs(step[:, 2]).sum())
+    total = vertical + float(np.linalg.norm(step[:, :2], axis=1).sum())
+    return vertical / total if total > 0 else math.nan

@@ -47,7 +47,8 @@ def write_paper_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, swee
     for subject in SUBJECTS:
         worlds[subject], paths[subject] = evidence.worlds(out_dir / "robustness" / subject)
     results = {
-        "typical": {1: claims.claim_1([{"hidden_units": m["hidden_units"], "distance": m["distance"]} for m in members]),
+        "typical": {1: claims.claim_1([{"hidden_units": m["hidden_units"], "distance": m["distance"],
+                                        "late_distance": m["measures"]["late_distance"]} for m in members]),
                     2: claims.from_sweep(2, sweep_claims.claim_2(sweep_df)),
                     3: claims.from_sweep(3, sweep_claims.claim_3(sweep_df)),
                     **evidence.claims_of([best], smaller, worlds["typical"])},
@@ -73,6 +74,7 @@ def write_paper_report(out_dir: pathlib.Path, config, runs: dict, sweep_df, swee
     sweep_source = {**sweep_source, "same_runs": same_runs_in_sweep(config, runs, sweep_df)}
     data = {"made": made, "config": config.to_dict(), "sweep": sweep_source, "typical": typical_info,
             "walkers": paper_walkers(typical_info, runs, sweep_df),
+            "gait_walkers": paper_gait_walkers(typical_info, runs, sweep_df),
             "members": [_strip(m) for m in members], "champion": _strip(champion[0]),
             "worlds": worlds, "claims": {s: {str(k): v for k, v in r.items()} for s, r in results.items()},
             "versions": versions()}
@@ -96,11 +98,26 @@ def paper_walkers(typical_info: dict, runs: dict, df) -> dict:
             "sweep": [int(sum(flags)), len(flags), len(df)]}
 
 
+def paper_gait_walkers(typical_info: dict, runs: dict, df) -> dict:
+    """Who walks by the gait criterion (`sandbox.sim.gait`), counted as `paper_walkers` counts the
+    still moving: each (walking, judged, of), judged 0 where directories predate the criterion."""
+    from sandbox.studies.sweep.report import gait_flags
+
+    front = typical_info.get("front_motion") or []
+    judged_front = [m for m in front if "walks" in m]
+    bests = [max(r["front"], key=lambda m: m["distance"]) for r in runs.values()]
+    judged = [m for m in bests if "walks" in m]
+    flags = gait_flags(df).dropna() if len(df) else []
+    return {"typical_front": [int(sum(m["walks"] for m in judged_front)), len(judged_front), len(front)],
+            "seeds": [int(sum(m["walks"] for m in judged)), len(judged), len(runs)],
+            "sweep": [int(sum(flags)), len(flags), len(df)]}
+
+
 def same_runs_in_sweep(config, runs: dict, df) -> dict:
     """The sweep's cells with the runs' settings and seeds, and whether each gave the same best distance
     (one seed, one run: a check that the two stages agree bit for bit)."""
     pde = config.pde
-    match = df[(df["population"] == pde.population) & (df["generations"] == pde.generations) &
+    match = df[(df["population"] == pde.population) & (df["generations"] == config.generations) &
                (df["crossover"] == pde.crossover) & (df["mutation"] == pde.mutation) &
                (df["hidden_max"] == pde.hidden_max) & (df["steps"] == config.steps)]
     found = {int(seed): float(best) for seed, best in zip(match["seed"], match["best_distance"]) if int(seed) in runs}

@@ -4,7 +4,8 @@ DIR/sweep/                 the parameter study (`sandbox.studies.sweep`, resumab
                            an existing sweep directory is given
 DIR/seeds/                 `seeds` runs at the paper's settings, a sweep of one cell per seed
 DIR/typical/               the typical run's front members, one per size, simulated `long_steps`:
-                           typical.json (the rule, every seed's best distance, the members, and
+                           typical.json (the rule and the pool it took the median of, every seed's
+                           best distance and its best member's gait verdict, the members, and
                            `front_motion`: every front member's 5000-step re-simulation,
                            `sandbox.sim.motion`) and records.npz (torso paths, joint angles, touch
                            sensors)
@@ -84,8 +85,9 @@ def seeds_grid(config):
     """The runs at the paper's settings as a grid: one cell per seed, named seed=K."""
     from sandbox.studies.sweep import grid_from_dict
 
-    settings = {k: [getattr(config.pde, k)] for k in ("population", "generations", "crossover", "mutation",
-                                                      "hidden_max")}
+    pde = config.pde
+    settings = {"population": [pde.population], "generations": [config.generations], "crossover": [pde.crossover],
+                "mutation": [pde.mutation], "hidden_max": [pde.hidden_max]}
     return grid_from_dict({"seeds": config.seeds, "grid": {**settings, "steps": [config.steps]}})
 
 
@@ -106,23 +108,56 @@ def run_dir(out_dir: pathlib.Path, seed: int) -> pathlib.Path:
     return out_dir / "seeds" / "runs" / f"seed={seed}"
 
 
+_MEDIAN = ("the one whose best distance at the runs' episode length is the median (the lower middle one for an "
+           "even count), the smaller seed on a tie")
 TYPICAL_RULES = {
-    "walker": "among the seeds whose best member still moves over steps 4000-5000 of a 5000-step re-simulation "
-              "(sandbox.sim.motion; all seeds if none does), the one whose best distance at the runs' episode "
-              "length is the median (the lower middle one for an even count), the smaller seed on a tie",
-    "median": "the seed whose best distance at the runs' episode length is the median over the seeds (the lower "
-              "middle one for an even count), the smaller seed on a tie",
+    "walker": "among the seeds whose best member walks by the gait criterion over steps 1000-5000 of a 5000-step "
+              "re-simulation (sandbox.sim.gait); if none walks, among those whose best member still moves over "
+              "steps 4000-5000 (sandbox.sim.motion); if none moves, among all seeds: " + _MEDIAN,
+    "moving": "among the seeds whose best member still moves over steps 4000-5000 of a 5000-step re-simulation "
+              "(sandbox.sim.motion; all seeds if none does), " + _MEDIAN,
+    "median": "among all seeds, " + _MEDIAN,
 }
 
 
-def typical_seed(runs: dict[int, dict], rule: str = "median", still_moving: dict[int, bool] | None = None) -> int:
-    """The seed `TYPICAL_RULES[rule]` names: the lower median so that it is a run that happened.
-    "walker" needs `still_moving` (seed -> whether its best member still moves)."""
-    pool = list(runs)
-    if rule == "walker":
-        pool = [s for s in runs if still_moving[s]] or pool
+def typical_pool(runs: dict[int, dict], rule: str, still_moving: dict[int, bool] | None = None,
+                 walks: dict[int, bool] | None = None) -> tuple[list[int], str]:
+    """The seeds `TYPICAL_RULES[rule]` takes the median of, and what they share ("walks", "still
+    moving" or "all"): the first non-empty of the walkers ("walker" only), the still moving ("walker",
+    "moving"), all seeds. `still_moving` and `walks`: seed -> that of its best member."""
+    if rule == "walker" and any(walks[s] for s in runs):
+        return [s for s in runs if walks[s]], "walks"
+    if rule in ("walker", "moving") and any(still_moving[s] for s in runs):
+        return [s for s in runs if still_moving[s]], "still moving"
+    if rule not in TYPICAL_RULES:
+        raise ValueError(f"unknown typical-run rule {rule!r}")
+    return list(runs), "all"
+
+
+def typical_seed(runs: dict[int, dict], rule: str = "median", still_moving: dict[int, bool] | None = None,
+                 walks: dict[int, bool] | None = None) -> int:
+    """The seed `TYPICAL_RULES[rule]` names: the lower median so that it is a run that happened."""
+    pool, _ = typical_pool(runs, rule, still_moving, walks)
     ranked = sorted(pool, key=lambda s: (runs[s]["history"][-1]["best_distance"], s))
     return ranked[(len(ranked) - 1) // 2]
+
+
+def best_members_gait(out_dir: pathlib.Path, runs: dict[int, dict], threads: int) -> dict[int, dict]:
+    """Every seed's farthest front member judged by the gait criterion: run.json's verdict where the
+    run recorded one (a sweep cell judges its best), else re-simulated and judged here."""
+    from sandbox.genome import Genomes, load_genome
+    from sandbox.sim.gait import judge, measure_gaits
+
+    best = {s: max(runs[s]["front"], key=lambda m: m["distance"]) for s in sorted(runs)}
+    found = {s: {"walks": bool(m["walks"]), "gait_fails": list(m.get("gait_fails", []))}
+             for s, m in best.items() if "walks" in m}
+    missing = [s for s in best if s not in found]
+    if missing:
+        genomes = Genomes.concatenate([load_genome(run_dir(out_dir, s) / best[s]["genome"]) for s in missing])
+        for s, gait in zip(missing, measure_gaits(genomes, threads=threads)):
+            verdict = judge(gait)
+            found[s] = {"walks": verdict.walks, "gait_fails": [p.name for p in verdict.parts if not p.passed]}
+    return {s: {"id": best[s]["id"], **found[s]} for s in sorted(found)}
 
 
 def best_members_motion(out_dir: pathlib.Path, runs: dict[int, dict], threads: int) -> dict[int, dict]:
@@ -177,8 +212,12 @@ def typical_stage(config, out_dir: pathlib.Path, runs: dict[int, dict], threads:
     if stage.is_dir():
         return stage
     start = time.perf_counter()
-    best_motion = best_members_motion(out_dir, runs, threads) if config.typical == "walker" else None
-    seed = typical_seed(runs, config.typical, best_motion and {s: m["still_moving"] for s, m in best_motion.items()})
+    best_motion = best_members_motion(out_dir, runs, threads) if config.typical in ("walker", "moving") else None
+    best_gait = best_members_gait(out_dir, runs, threads) if config.typical == "walker" else None
+    moving = best_motion and {s: m["still_moving"] for s, m in best_motion.items()}
+    walks = best_gait and {s: m["walks"] for s, m in best_gait.items()}
+    _, pool = typical_pool(runs, config.typical, moving, walks)
+    seed = typical_seed(runs, config.typical, moving, walks)
     members = one_per_size(runs[seed]["front"])
     genomes = Genomes.concatenate([load_genome(run_dir(out_dir, seed) / m["genome"]) for m in members])
     records = simulate(genomes, config.long_steps, threads)
@@ -186,8 +225,10 @@ def typical_stage(config, out_dir: pathlib.Path, runs: dict[int, dict], threads:
     with atomic_dir(stage) as tmp:
         _save_records(tmp / "records.npz", records)
         write_json(tmp / "typical.json", {
-            "rule": TYPICAL_RULES[config.typical], "typical": config.typical, "seed": seed,
-            **({"best_motion": {str(s): m for s, m in best_motion.items()}} if best_motion else {}), "run": relative(run_dir(out_dir, seed), out_dir),
+            "rule": TYPICAL_RULES[config.typical], "typical": config.typical, "seed": seed, "pool": pool,
+            **({"best_motion": {str(s): m for s, m in best_motion.items()}} if best_motion else {}),
+            **({"best_gait": {str(s): m for s, m in best_gait.items()}} if best_gait else {}),
+            "run": relative(run_dir(out_dir, seed), out_dir),
             "best_distances": {str(s): runs[s]["history"][-1]["best_distance"] for s in sorted(runs)},
             "members": [{**m, f"distance_{config.long_steps}": float(d), "valid": bool(v)}
                         for m, d, v in zip(members, records["distance"], records["valid"])],
@@ -196,13 +237,17 @@ def typical_stage(config, out_dir: pathlib.Path, runs: dict[int, dict], threads:
 
 
 def _front_motion(out_dir: pathlib.Path, seed: int, front: list[dict], threads: int) -> list[dict]:
-    """Every front member of the typical run, re-simulated for 5000 steps: is it still moving?"""
+    """Every front member of the typical run, re-simulated for 5000 steps: is it still moving, and
+    does it walk by the gait criterion?"""
     from sandbox.genome import Genomes, load_genome
+    from sandbox.sim.gait import judge, measure_gaits
     from sandbox.sim.motion import measure_motion
 
     genomes = Genomes.concatenate([load_genome(run_dir(out_dir, seed) / m["genome"]) for m in front])
     motion = measure_motion(genomes, threads=threads)
-    return [{"id": m["id"], "hidden_units": m["hidden_units"], "distance": m["distance"], **motion.member(k)}
+    verdicts = [judge(gait) for gait in measure_gaits(genomes, threads=threads)]
+    return [{"id": m["id"], "hidden_units": m["hidden_units"], "distance": m["distance"], **motion.member(k),
+             "walks": verdicts[k].walks, "gait_fails": [p.name for p in verdicts[k].parts if not p.passed]}
             for k, m in enumerate(front)]
 
 

@@ -127,7 +127,7 @@ def engines(args) -> dict:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
     parser.add_argument("benchmark", choices=("split", "overhead", "paper", "engines"))
     parser.add_argument("--cells", type=int, default=16)
     parser.add_argument("--rounds", type=int, default=2)

@@ -16,17 +16,17 @@ import csv
 import io
 import os
 import pathlib
-import shutil
 import socket
 import time
 
-from sandbox.files import atomic_dir, atomic_file, check_shape, read_json, write_json
-from sandbox.studies.sweep.grid import (METHOD_SETTINGS, PDE_SETTINGS, SETTINGS, SIM_SETTINGS, WORLD_SETTINGS, Cell,
+from sandbox.files import TEMP_MARK, atomic_dir, atomic_file, check_real, check_shape, read_json, remove, write_json
+from sandbox.studies.sweep.grid import (DEFAULT_SETTINGS, METHOD_SETTINGS, SETTINGS, SIM_SETTINGS, WORLD_SETTINGS, Cell,
                                         cell_evolve_config, jsonable)
 
 RESULTS = ("front_size", "spread", "quality", "best_distance", "hypervolume", "simulations")
-# the best member's 5000-step re-simulation (sandbox.sim.motion); empty where not measured (older cells)
-MOTION = ("best_distance_5000", "best_last_fifth", "best_still_moving")
+# the best member's 5000-step re-simulations (sandbox.sim.motion; the gait criterion, sandbox.sim.gait);
+# empty where not measured (older cells)
+MOTION = ("best_distance_5000", "best_last_fifth", "best_still_moving", "best_walks")
 PLACEMENT = ("wall_seconds", "host", "worker", "engine", "threads")  # differ between engines and runs
 COLUMNS = ("cell", *SETTINGS, "seed", *RESULTS, *MOTION, *PLACEMENT)  # a method or world setting only when a cell has it
 CELL_SHAPE = {"cell": str, "engine": str, "host": (str, type(None)), "worker": (int, str, type(None))}  # cell.json
@@ -71,11 +71,13 @@ def write_failure(out_dir: pathlib.Path, cell: Cell, error: str, traceback: str,
 
 
 def remove_temporaries(out_dir: pathlib.Path) -> None:
-    """Delete half-built cells of a killed sweep (hidden entries of DIR/runs/); call under the lock."""
+    """Delete half-built cells of a killed sweep (the temporaries of DIR/runs/, `.CELL.tmp-...`);
+    call under the lock. Nothing else there is touched: the sandbox made only those."""
     runs = runs_dir(out_dir)
+    check_real(runs, "the sweep's runs directory")
     if runs.is_dir():
-        for entry in runs.glob(".*"):
-            shutil.rmtree(entry, ignore_errors=True) if entry.is_dir() else entry.unlink(missing_ok=True)
+        for entry in runs.glob(f".*{TEMP_MARK}*"):
+            remove(entry, "a half-built cell")
 
 
 def finished_rows(out_dir: pathlib.Path) -> dict[str, dict]:
@@ -109,7 +111,7 @@ def sweep_row(run: dict, placement: dict) -> dict:
     last = run["history"][-1]
     method = config.get("method", "pde")
     own = config[method]  # the method's settings with the run's generations and seed
-    settings = {"method": method, **{k: own.get(k, "") for k in PDE_SETTINGS},
+    settings = {"method": method, "generations": own["generations"], **{k: own.get(k, "") for k in DEFAULT_SETTINGS},
                 **{k: own[k] for k in METHOD_SETTINGS if k in own}, "steps": config["steps"],
                 "objective": config.get("objective", "distance"),
                 **({"worlds": config["worlds"]["set"], "aggregate": config["worlds"]["aggregate"]} if "worlds" in config
@@ -130,7 +132,7 @@ def best_motion(front: list[dict]) -> dict:
     if "last_fifth" not in best:
         return {k: "" for k in MOTION}
     return {"best_distance_5000": best["distance_5000"], "best_last_fifth": best["last_fifth"],
-            "best_still_moving": int(best["still_moving"])}
+            "best_still_moving": int(best["still_moving"]), "best_walks": int(best["walks"]) if "walks" in best else ""}
 
 
 def _cell_text(value):

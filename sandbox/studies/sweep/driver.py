@@ -70,7 +70,7 @@ def check_grid_fits(grid: Grid, workers: int) -> None:
     for cell in {largest.name: largest, cells[0].name: cells[0]}.values():  # the biggest, and the defaults'
         config = cell_evolve_config(cell, threads=1)
         try:
-            check_fits_memory(config, f"{at_once} runs at once of population {config.method_settings().population}",
+            check_fits_memory(config, f"{at_once} runs at once of population {config.settings.population}",
                               at_once)
         except MorphologyError:  # no simulator to measure: the cell fails by itself, into failures/
             continue

@@ -12,8 +12,8 @@ A grid file is TOML (stdlib `tomllib`); `PAPER_TOML`, the built-in `paper` grid,
     mutation = 0
 
 A key that names a setting is an axis of that setting. Any other key is a linked axis: its values
-are tables of settings that change together (population with its generations). Settings: every
-field of `sandbox.evolution.pde.PDEConfig` but the seed, `steps`, `objective` (a spec of
+are tables of settings that change together (population with its generations). Settings:
+`generations`, every method's settings (below), `steps`, `objective` (a spec of
 `sandbox.sim.objectives`, NAME or NAME:N, as `sandbox evolve --objective` takes it), and every
 `worlds` and `aggregate` (a world set, paper, random:N drawn from each cell's seed or a TOML file,
 and mean|min|quantile:Q, as `sandbox evolve --worlds` and `--aggregate` take them), and every
@@ -51,21 +51,25 @@ import re
 import tomllib
 
 from sandbox.sim.config import SimConfig, parse_gravity
+from sandbox.sim.worlds import finite_number
 from sandbox.errors import UsageError
 from sandbox.evolution.methods import METHODS
+from sandbox.evolution.evolve import EvolveConfig
 from sandbox.evolution.methods import settings as method_settings
-from sandbox.evolution.pde import PDEConfig
 
-PDE_SETTINGS = tuple(f.name for f in dataclasses.fields(PDEConfig) if f.name != "seed")
+RUN = EvolveConfig()  # a cell's defaults: `sandbox evolve`'s, with its default method
 SIM_SETTINGS = tuple(f.name for f in dataclasses.fields(SimConfig))
-# the other methods' own settings, as their options spell them (tune_count, lr, guided_alpha, ...)
+# the default method's settings, as its options spell them: sweep.csv always has their columns
+DEFAULT_SETTINGS = tuple(method_settings.options(type(RUN.settings)))
+# the other methods' own settings (tune_count, lr, guided_alpha, ...): their columns only when a cell has them
 METHOD_SETTINGS = tuple(sorted({k for m in METHODS.values() for k in method_settings.options(m.Config)}
-                               - set(PDE_SETTINGS)))
+                               - set(DEFAULT_SETTINGS)))
 WORLD_SETTINGS = ("worlds", "aggregate")  # evolution over a set of worlds; sweep.csv's columns only when a cell has one
-SETTINGS = ("method", *PDE_SETTINGS, *METHOD_SETTINGS, "steps", "objective", *WORLD_SETTINGS,
+SETTINGS = ("method", "generations", *DEFAULT_SETTINGS, *METHOD_SETTINGS, "steps", "objective", *WORLD_SETTINGS,
             *SIM_SETTINGS)  # sweep.csv's columns
-DEFAULTS = {"method": "pde", **{name: getattr(PDEConfig(), name) for name in PDE_SETTINGS}, "steps": 500,
-            "objective": "distance", "worlds": None, "aggregate": "mean",
+DEFAULTS = {"method": RUN.method, "generations": RUN.generations,
+            **{key: option.default for key, option in method_settings.options(type(RUN.settings)).items()},
+            "steps": RUN.steps, "objective": RUN.objective, "worlds": None, "aggregate": RUN.aggregate,
             **{name: getattr(SimConfig(), name) for name in SIM_SETTINGS}}
 
 PAPER_TOML = """\
@@ -101,6 +105,9 @@ class Grid:
     seeds: tuple[int, ...]
     exclude: tuple[dict, ...] = ()  # each a dict setting (or "seed") -> value
     method_axes: tuple[tuple[str, Axes], ...] = ()  # (method, axes only its cells take)
+    # (path, SHA-256) of every file the cells read (world sets, MJCF files), as sweep.json records
+    # them: a resume after one of them changed is refused, so one sweep.csv never mixes two versions
+    files: tuple[tuple[str, str], ...] = ()
 
     def cells(self) -> list[Cell]:
         cells = []
@@ -126,6 +133,8 @@ class Grid:
                 "exclude": [jsonable(rule) for rule in self.exclude]}
         if self.method_axes:  # only then: a grid without them keeps the form it always had
             data["method_axes"] = [{"method": m, "axes": _axes_dict(axes)} for m, axes in self.method_axes]
+        if self.files:  # likewise
+            data["files"] = dict(self.files)
         return data
 
 
@@ -145,7 +154,7 @@ def _default(name: str, method: str):
     option = method_settings.options(METHODS[method].Config).get(name)
     if option is not None:
         return option.default
-    if name in METHOD_SETTINGS or (name in PDE_SETTINGS and name != "generations"):
+    if name in METHOD_SETTINGS or name in DEFAULT_SETTINGS:
         return None  # a setting this method does not have matches no rule
     return DEFAULTS[name]
 
@@ -177,7 +186,8 @@ def grid_from_canonical(data: dict) -> Grid:
 
     exclude = tuple({k: (v if k == "seed" else value(k, v)) for k, v in rule.items()} for rule in data["exclude"])
     method_axes = tuple((entry["method"], axes(entry["axes"])) for entry in data.get("method_axes", ()))
-    return Grid(axes=axes(data["axes"]), seeds=tuple(data["seeds"]), exclude=exclude, method_axes=method_axes)
+    return Grid(axes=axes(data["axes"]), seeds=tuple(data["seeds"]), exclude=exclude, method_axes=method_axes,
+                files=tuple(sorted(data.get("files", {}).items())))
 
 
 def setting_name(key: str) -> str:
@@ -212,7 +222,7 @@ def grid_value(name: str, value):
     if name == "mass_scale":
         if not isinstance(value, dict):
             raise UsageError(f"mass_scale values must be tables such as {{front_legs = 2}}, not {value!r}")
-        return tuple((str(part), grid_value("friction", k)) for part, k in value.items())
+        return tuple((str(part), finite_number(k, f"mass_scale.{part}")) for part, k in value.items())
     if name == "disabled_legs":
         if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
             raise UsageError(f"disabled_legs values must be lists of legs such as [\"FR\"], not {value!r}")
@@ -225,9 +235,7 @@ def grid_value(name: str, value):
         if isinstance(value, bool) or not isinstance(value, int):
             raise UsageError(f"{name} must be an integer, not {value!r}")
         return value
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise UsageError(f"{name} must be a number, not {value!r}")
-    return float(value)
+    return finite_number(value, name)
 
 
 def _world_value(name: str, value) -> str:
@@ -319,7 +327,18 @@ def grid_from_dict(data: dict, fixed: dict | None = None) -> Grid:
     names = [c.name for c in cells]
     if len(set(names)) != len(names):
         raise UsageError("two cells of the grid get the same name; make the values' text differ")
-    return grid
+    return dataclasses.replace(grid, files=read_files(cells))
+
+
+def read_files(cells) -> tuple[tuple[str, str], ...]:
+    """(path, SHA-256) of every file the cells read: a TOML world set, an MJCF other than the shipped one."""
+    from sandbox.files import file_sha256
+    from sandbox.sim.morphology import mjcf_path
+
+    worlds = {c.settings["worlds"] for c in cells if str(c.settings.get("worlds")).endswith(".toml")}
+    bodies = {c.settings["mjcf"] for c in cells if c.settings.get("mjcf", SimConfig().mjcf) != SimConfig().mjcf}
+    return tuple(sorted([(path, file_sha256(path)) for path in worlds] +
+                        [(path, file_sha256(mjcf_path(path))) for path in bodies]))
 
 
 def _axis_settings(table: dict) -> set:
