@@ -35,6 +35,9 @@ JOINT_ORIENTATIONS = ("paper", "front_back", "left_right", "both")
 READING_CHOICES = {"touch": TOUCH_READINGS, "hidden_activation": HIDDEN_ACTIVATIONS,
                    "angle_encoding": ANGLE_ENCODINGS, "joint_orientation": JOINT_ORIENTATIONS}
 ORIGINAL_READINGS = (("touch", "contact"), ("hidden_activation", "logistic"))
+MOTOR_TARGETS = ("velocity", "position")  # index = the kernel's Model.position_targets
+TOUCH_FILTER_MAX = 10.0  # [s] far slower than any stride; beyond it the touch reading is a constant
+POSITION_GAIN_MAX = 1.0e3  # [1/s] beyond the physics step's rate (480 Hz): the servo would only chatter
 SENSOR_DELAY_MAX = 10_000  # [control steps] a bound on the delay line, far beyond any episode of interest
 
 # Named groups of bodies for mass scaling; every body and leg name is a part too.
@@ -114,6 +117,15 @@ class SimConfig:
     # [Hz] beyond the paper: > 0 feeds sin and cos (2 pi f t) to the network as two more inputs (an
     # oscillator, as central pattern generators use); their weights are the genome's clock weights. 0: off.
     clock_frequency: float = 0.0
+    # [s] the touch sensors read through a first-order low-pass of this time constant (0: off): the
+    # network sees a load that builds and fades over a few control steps rather than every bounce
+    # of a corner. Applied at each control step: f += a (s - f), a = control_dt / (touch_filter + control_dt).
+    touch_filter: float = 0.0
+    # What the outputs set. "velocity" (the paper's velocity motors): u = v_max (2 y - 1).
+    # "position" (beyond the paper): the output places a target angle in the joint's range,
+    # q* = lo + (hi - lo) y, which the velocity servo tracks, u = clamp(position_gain (q* - q), +-v_max).
+    motor_targets: str = "velocity"
+    position_gain: float = 10.0  # [1/s] position targets only: a 0.3 rad error asks for the full 3 rad/s
 
     @property
     def sim_dt(self) -> float:
@@ -292,6 +304,12 @@ def _validate_readings(cfg: SimConfig) -> None:
         _fail("sensor_delay", f"must be an integer in [0, {SENSOR_DELAY_MAX}] control steps, got {cfg.sensor_delay!r}")
     if not cfg.clock_frequency >= 0:
         _fail("clock_frequency", f"must be a non-negative number [Hz], got {_shown(cfg.clock_frequency)}")
+    if not 0 <= cfg.touch_filter <= TOUCH_FILTER_MAX:
+        _fail("touch_filter", f"must be a time constant in [0, {TOUCH_FILTER_MAX:g}] s, got {_shown(cfg.touch_filter)}")
+    if cfg.motor_targets not in MOTOR_TARGETS:
+        _fail("motor_targets", f"must be one of {', '.join(MOTOR_TARGETS)}, got {cfg.motor_targets!r}")
+    if not 0 < cfg.position_gain <= POSITION_GAIN_MAX:
+        _fail("position_gain", f"must be a rate in (0, {POSITION_GAIN_MAX:g}] 1/s, got {_shown(cfg.position_gain)}")
 
 
 # The simulator computes in float32: a setting beyond +-3.4e38 becomes inf there, and one below
@@ -414,6 +432,13 @@ def add_sim_arguments(parser: argparse.ArgumentParser) -> None:
                           help="control steps by which the network's sensor readings lag (default 0)")
     readings.add_argument("--clock-frequency", type=float, default=None, metavar="HZ",
                           help="beyond the paper: sin, cos (2 pi f t) as two more network inputs (default 0: off)")
+    readings.add_argument("--touch-filter", type=float, default=None, metavar="SECONDS",
+                          help="time constant of a low-pass on the touch readings (default 0: off)")
+    readings.add_argument("--motor-targets", choices=MOTOR_TARGETS, default=None,
+                          help="velocity: the outputs set servo velocities (the paper's, default); position "
+                               "(beyond the paper): target angles in each joint's range, tracked by the servo")
+    readings.add_argument("--position-gain", type=float, default=None, metavar="PER_SECOND",
+                          help="position targets: servo velocity per radian of error (default 10)")
 
 
 def sim_config_from_args(args: argparse.Namespace, base: SimConfig | None = None) -> SimConfig:
@@ -451,7 +476,7 @@ def _changes_from_args(args: argparse.Namespace) -> dict:
         changes["integrator"] = args.integrator
     if getattr(args, "contact_smoothing", None) is not None:
         changes["contact_smoothing"] = args.contact_smoothing
-    for name in (*READING_CHOICES, "sensor_delay", "clock_frequency"):
+    for name in (*READING_CHOICES, "sensor_delay", "clock_frequency", "touch_filter", "motor_targets", "position_gain"):
         if getattr(args, name, None) is not None:
             changes[name] = getattr(args, name)
     return changes

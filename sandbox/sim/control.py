@@ -107,6 +107,18 @@ def sense_readings(model: Model, wg: int, w: int, slot: int, base_pos: wp.array2
 
 
 @wp.func
+def low_pass_touch(model: Model, previous: vec12, s: vec12) -> vec12:
+    """One step of the touch readings' first-order low-pass, previous + a (s - previous) with
+    a = model.touch_filter; the angles pass unfiltered."""
+    a = model.touch_filter
+    weight = vec12(1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, a, a, a, a)
+    touch = previous + wp.cw_mul(weight, s - previous)
+    angles_now = vec12(s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], 0.0, 0.0, 0.0, 0.0)
+    touch_only = vec12(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, touch[8], touch[9], touch[10], touch[11])
+    return angles_now + touch_only
+
+
+@wp.func
 def clock_inputs(model: Model, time: float) -> wp.vec2:
     """sin and cos of the clock's phase 2 pi f t (zero when the clock is off)."""
     c = wp.vec2()
@@ -161,13 +173,15 @@ def network(model: Model, w: int, angles: vec8, touch: wp.vec4, w_ih: wp.array3d
 
 
 @wp.func
-def network_readings(model: Model, w: int, s: vec12, clock: wp.vec2, w_ih: wp.array3d(dtype=float),
+def network_readings(model: Model, w: int, s: vec12, clock: wp.vec2, q: vec8, w_ih: wp.array3d(dtype=float),
                      w_ho: wp.array3d(dtype=float), rho: wp.array2d(dtype=float), w_io: wp.array3d(dtype=float),
                      w_ch: wp.array3d(dtype=float)) -> vec8:
     """`network` under the readings: tanh or logistic hidden units, the clock's two inputs into the
     hidden units (w_ch (2, 15), gated by rho) and direct input-to-output weights w_io (14, 8), rows
     0..11 the sensors, 12, 13 the clock, not gated by rho. A w_io or w_ch of one row is a
-    placeholder: that genome has no such weights."""
+    placeholder: that genome has no such weights. With position targets (`model.position_targets`)
+    output y places the target angle lo + (hi - lo) y in joint o's range, and the servo velocity is
+    the gain times the error from the joint's angle q, capped at v_max."""
     # Whole-vector accumulation only (Warp 1.19's in-place component adjoint, see `network`).
     direct = w_io.shape[1] > 1
     clocked = w_ch.shape[1] > 1 and model.clock_frequency > 0.0
@@ -191,7 +205,12 @@ def network_readings(model: Model, w: int, s: vec12, clock: wp.vec2, w_ih: wp.ar
             out = out + clock[0] * weight_row(w_io, w, 12) + clock[1] * weight_row(w_io, w, 13)
     u = vec8()
     for o in range(8):
-        u[o] = model.motor_v_max[o] * (2.0 * logistic(out[o]) - 1.0)
+        y = logistic(out[o])
+        if model.position_targets != 0:
+            target = model.joint_lower[o] + (model.joint_upper[o] - model.joint_lower[o]) * y
+            u[o] = wp.clamp(model.position_gain * (target - q[o]), -model.motor_v_max[o], model.motor_v_max[o])
+        else:
+            u[o] = model.motor_v_max[o] * (2.0 * y - 1.0)
     return u
 
 

@@ -10,8 +10,8 @@ launch would have.
 
 import warp as wp
 
-from sandbox.sim.control import (ControllerKind, clamp_targets, clock_inputs, network, network_readings, sense,
-                                 sense_readings, sine_gait, vec12)
+from sandbox.sim.control import (ControllerKind, clamp_targets, clock_inputs, low_pass_touch, network,
+                                 network_readings, sense, sense_readings, sine_gait, vec12)
 from sandbox.sim.dynamics import leg_pose
 from sandbox.sim.flags import use_compiler_flags
 from sandbox.sim.model import Model, vec8
@@ -92,13 +92,16 @@ def rollout_kernel(
             u = vec8()
             if controller == ControllerKind.NETWORK and (model.readings != 0 or w_io.shape[1] > 1):
                 s = sense_readings(model, wg, w, slot_in, base_pos, base_rot, joint_q)
-                if model.sensor_delay > 0:
-                    # before the first `delay` steps have passed, the network reads the first reading
+                if model.sensor_delay > 0 or model.touch_filter < 1.0:
+                    # The line holds the (filtered) readings; the filter starts from the first reading,
+                    # and before the first `delay` steps have passed the network reads the first one.
                     history_slots = sensor_history.shape[1]
+                    if model.touch_filter < 1.0 and t > 0:
+                        s = low_pass_touch(model, sensor_history[w, (t - 1) % history_slots], s)
                     sensor_history[w, t % history_slots] = s
                     s = sensor_history[w, wp.max(t - model.sensor_delay, 0) % history_slots]
                 clock = clock_inputs(model, float(t) * control_dt)
-                u = network_readings(model, w, s, clock, w_ih, w_ho, rho, w_io, w_ch)
+                u = network_readings(model, w, s, clock, joint_q[w, slot_in], w_ih, w_ho, rho, w_io, w_ch)
             elif controller == ControllerKind.NETWORK:
                 angles, touch, contact = sense(model, wg, w, slot_in, base_pos, base_rot, joint_q)
                 u = network(model, w, angles, touch, w_ih, w_ho, rho)

@@ -11,7 +11,7 @@ import numpy as np
 import warp as wp
 
 from sandbox.sim.config import FRICTION_MODELS, INTEGRATORS, MASS_GROUPS, SimConfig
-from sandbox.sim.config import HIDDEN_ACTIVATIONS, TOUCH_READINGS
+from sandbox.sim.config import HIDDEN_ACTIVATIONS, MOTOR_TARGETS, TOUCH_READINGS
 from sandbox.sim.morphology import BODY_NAMES, LEG_COUNT, LEG_NAMES, Morphology, load_morphology
 from sandbox.sim.startup import init_warp
 
@@ -86,6 +86,9 @@ class Model:
     angle_unit: int  # 1: angles scaled to [-1, 1] over each joint's range; 0: radians
     sensor_delay: int  # [control steps]
     clock_frequency: float  # [Hz] 0: no clock inputs
+    touch_filter: float  # the touch low-pass's weight a = control_dt / (tau + control_dt); 1: unfiltered
+    position_targets: int  # 1: outputs are target angles tracked at position_gain; 0: target velocities
+    position_gain: float  # [1/s]
 
 
 # SimConfig fields copied into the Model's scalars and its Contact (flags become 0/1 ints).
@@ -96,7 +99,8 @@ SCALAR_FIELDS = ("substeps", "limit_stiffness", "limit_damping", "joint_damping"
 # Settings that are scalars in the kernel but not copied as they are (a name becomes an index, a
 # factor multiplies the MJCF's limits): they too must agree across worlds.
 SHARED_FIELDS = ("control_dt", "mjcf", "friction_model", "integrator", "motor_speed_scale") + SCALAR_FIELDS
-READING_FIELDS = ("touch", "hidden_activation", "angle_encoding", "joint_orientation", "sensor_delay", "clock_frequency")
+READING_FIELDS = ("touch", "hidden_activation", "angle_encoding", "joint_orientation", "sensor_delay", "clock_frequency",
+                  "touch_filter", "motor_targets", "position_gain")
 SHARED_FIELDS += READING_FIELDS
 STANDARD_GRAVITY = 9.81  # [m/s^2] the force sensor's scale: a constant of the creature, not of the world
 
@@ -198,10 +202,14 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
 def _set_readings(m: Model, cfg: SimConfig, morph: Morphology) -> None:
     # The orientation needs no flag: it is in the joint ranges, which both paths read.
     m.readings = int(cfg.touch != "contact" or cfg.hidden_activation != "logistic" or cfg.angle_encoding != "raw"
-                     or cfg.sensor_delay != 0 or cfg.clock_frequency != 0)
+                     or cfg.sensor_delay != 0 or cfg.clock_frequency != 0 or cfg.touch_filter != 0
+                     or cfg.motor_targets != "velocity")
     m.touch_force = TOUCH_READINGS.index(cfg.touch)
     m.touch_scale = 4.0 / (morph.total_mass * STANDARD_GRAVITY)
     m.hidden_tanh = HIDDEN_ACTIVATIONS.index(cfg.hidden_activation)
     m.angle_unit = int(cfg.angle_encoding == "unit")
     m.sensor_delay = int(cfg.sensor_delay)
     m.clock_frequency = float(cfg.clock_frequency)
+    m.touch_filter = float(cfg.control_dt / (cfg.touch_filter + cfg.control_dt))
+    m.position_targets = MOTOR_TARGETS.index(cfg.motor_targets)
+    m.position_gain = float(cfg.position_gain)

@@ -45,7 +45,8 @@ STANDARD_GRAVITY = 9.81  # [m/s^2] the force touch's scale, as the sandbox's (mo
 # The settings this path reproduces; every other SimConfig field must keep its default.
 REPRODUCED = ("mjcf", "control_dt", "substeps", "gravity", "friction", "mass_scale", "disabled_legs", "drop_height",
               "start_fold", "motors", "ground", "motor_speed_scale", "motor_torque_scale", "joint_damping", "max_position",
-              "max_speed", "touch", "hidden_activation", "angle_encoding", "sensor_delay", "clock_frequency")
+              "max_speed", "touch", "hidden_activation", "angle_encoding", "sensor_delay", "clock_frequency",
+              "touch_filter", "motor_targets", "position_gain")
 
 # The sandbox's own numerics, which MuJoCo replaces by its own (the MJCF's implicitfast integrator):
 # a world recorded under either sandbox integrator is rebuilt the same way.
@@ -213,9 +214,17 @@ def logistic(x: np.ndarray) -> np.ndarray:
         return 1.0 / (1.0 + np.exp(-x))
 
 
-def network(genome: Genomes, sim: SimConfig, v_max: np.ndarray, s: np.ndarray, time: float) -> np.ndarray:
-    """[rad/s] (8,) motor targets of genome 0 from the 12 sensors `s`: `control.network_readings` in float64."""
-    return Network(genome)(sim, v_max, s, time)
+def network(genome: Genomes, sim: SimConfig, v_max: np.ndarray, s: np.ndarray, time: float,
+            q: np.ndarray | None = None, joint_range: np.ndarray | None = None) -> np.ndarray:
+    """[rad/s] (8,) motor targets of genome 0 from the 12 sensors `s`: `control.network_readings` in
+    float64 (position targets need the joint angles `q` and ranges (8, 2))."""
+    return Network(genome)(sim, v_max, s, time, q, joint_range)
+
+
+def low_pass_touch(sim: SimConfig, previous: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """`control.low_pass_touch`: the touches (the last 4 of 12) low-passed, the angles as read."""
+    a = sim.control_dt / (sim.touch_filter + sim.control_dt)
+    return np.concatenate([s[:8], previous[8:] + a * (s[8:] - previous[8:])])
 
 
 class Network:
@@ -228,7 +237,8 @@ class Network:
         self.w_ho_bias, self.w_ho_on = w_ho[-1], np.where(self.on[:, None], w_ho[:-1], 0.0)
         self.w_ch, self.w_io, self.w_co = as64(genome.w_ch), as64(genome.w_io), as64(genome.w_co)
 
-    def __call__(self, sim: SimConfig, v_max: np.ndarray, s: np.ndarray, time: float) -> np.ndarray:
+    def __call__(self, sim: SimConfig, v_max: np.ndarray, s: np.ndarray, time: float,
+                 q: np.ndarray | None = None, joint_range: np.ndarray | None = None) -> np.ndarray:
         clock = np.zeros(2)
         if sim.clock_frequency > 0:
             phase = 2.0 * np.pi * sim.clock_frequency * time
@@ -242,6 +252,9 @@ class Network:
             out = out + s @ self.w_io
         if self.w_co is not None:
             out = out + clock @ self.w_co
+        if sim.motor_targets == "position":
+            lo, hi = joint_range[:, 0], joint_range[:, 1]
+            return np.clip(sim.position_gain * (lo + (hi - lo) * logistic(out) - q), -v_max, v_max)
         return v_max * (2.0 * logistic(out) - 1.0)
 
 
@@ -292,10 +305,12 @@ def rollout(genome: Genomes | str | None, steps: int, sim: SimConfig | None = No
         if recorder is not None:
             recorder.sample(t, data)
         s = read_sensors(world, data)
+        if sim.touch_filter > 0 and history:
+            s = low_pass_touch(sim, history[-1], s)
         history.append(s)
         s = history[max(t - sim.sensor_delay, 0)]
         if net is not None:
-            u = net(sim, world.v_max, s, t * sim.control_dt)
+            u = net(sim, world.v_max, s, t * sim.control_dt, data.qpos[world.joint_qpos], world.joint_range)
         else:
             u = sine_gait(world.v_max, t * sim.control_dt) if genome == "sine" else np.zeros(8)
         data.ctrl[actuators] = u

@@ -145,9 +145,10 @@ class Simulator:
         # The sensor delay line: delay + 1 slots reused, or one per step when differentiable (a
         # slot written twice would lose its adjoint). Not part of the physics state: a simulation
         # resumed from `set_state` starts a fresh line (and a fresh clock, counted from step 0).
-        delay = self.config.sensor_delay
-        history = (world_count, steps + 1 if differentiable else delay + 1) if delay > 0 else (1, 1)
-        self.sensor_history = wp.zeros(history, dtype=vec12, requires_grad=differentiable and delay > 0)
+        # The touch filter keeps its last output there too (at least 2 slots: the previous and this).
+        delay, line = self.config.sensor_delay, self.config.sensor_delay > 0 or self.config.touch_filter > 0
+        history = (world_count, steps + 1 if differentiable else max(delay + 1, 2)) if line else (1, 1)
+        self.sensor_history = wp.zeros(history, dtype=vec12, requires_grad=differentiable and line)
         self.reset()  # run() resets again; this makes a fresh simulator usable by simulate()
 
     # -- state ---------------------------------------------------------------------------
