@@ -197,8 +197,15 @@ def test_the_plan_names_its_readings_with_their_baselines_and_its_seeds():
                                                                            range(10))
     names, seeds = readings.plan(("force_tanh_cr0.5_mr0.2", "tanh"), 3, confirm=True)
     assert names == ("original", "search_cr0.5_mr0.2", "force_tanh_cr0.5_mr0.2", "tanh") and seeds == range(10, 13)
-    assert readings.plan(None, 10, confirm=False) == (readings.READING_NAMES, range(10))
+    names, seeds = readings.plan(None, 10, confirm=False)
+    assert sorted(names) == sorted(readings.READING_NAMES) and seeds == range(10)
+    for name in names:  # every baseline is computed before the readings judged against it
+        assert names.index(readings.reading(name).baseline) <= names.index(name)
     assert readings.plan(("tanh",), 1, confirm=False)[1] == range(1)
+    names, seeds = readings.plan(("force_tanh_filter",), None, confirm=True, first=50)
+    assert names == ("original", "force_tanh", "force_tanh_filter") and seeds == range(50, 70)
+    with pytest.raises(UsageError, match="starts at seed 10 or 50"):
+        readings.plan(("force_tanh_filter",), None, confirm=True, first=30)
 
 
 @pytest.mark.parametrize("names, seeds, confirm, message", [

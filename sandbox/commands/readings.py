@@ -24,6 +24,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "(default 20)")
     parser.add_argument("--confirm", action="store_true",
                         help="seeds 10-29, which the choice never saw, for the named --readings and their baselines")
+    parser.add_argument("--unseen", action="store_true",
+                        help="with --confirm: seeds 50-69 instead, which no earlier study used")
     add_threads_argument(parser, 2)
     parser.add_argument("--tiny", action="store_true",
                         help="population 6, 2 generations, 20 steps, 100-step re-simulation, a 6-genome screen: "
@@ -37,11 +39,13 @@ def run(args: argparse.Namespace) -> int:
     if names == ():  # an empty subset is not "all": it would run the whole study
         raise UsageError(f"--readings {args.readings!r} names no reading; leave it out for all of them")
     seeds = args.seeds if args.seeds is not None or not args.tiny else 2
-    readings, seed_range = plan(names, seeds, args.confirm)
+    if args.unseen and not args.confirm:
+        raise UsageError("--unseen applies to a confirmation: add --confirm and --readings")
+    readings, seed_range = plan(names, seeds, args.confirm, 50 if args.unseen else 10)
     study = TINY if args.tiny else ReadingsConfig()
     summary = run_readings_study(args.out, study, readings, seed_range, args.threads,
                         log=lambda line: print(line, file=sys.stderr, flush=True))
-    rows = len(summary["choice"]) + len(summary["confirm"])
+    rows = len(summary["choice"]) + len(summary["confirm"]) + len(summary["unseen"])
     seeds = f"seeds {seed_range.start}-{seed_range.stop - 1}"
     print(f"wrote {args.out}/readings.md and readings.json ({rows} rows, {seeds})")
     return 0

@@ -39,8 +39,8 @@ from sandbox.errors import UsageError
 from sandbox.sim.config import ORIGINAL_READINGS, SimConfig
 # the readings and their seeds, re-exported as the study's own names
 from sandbox.studies.readings_catalog import (CHOICE_SEEDS, CONFIRM_FIRST, CONFIRM_SEEDS, READING_NAMES, READINGS,
-                                              SEARCH, SEARCH_KEYS, TEXT, Reading, missing_settings, reading,
-                                              screen_source)
+                                              SEARCH, SEARCH_KEYS, TEXT, UNSEEN_FIRST, Reading, missing_settings,
+                                              reading, screen_source)
 from sandbox.studies.readings_report import markdown, summarize
 
 @dataclasses.dataclass(frozen=True)
@@ -152,10 +152,14 @@ def ensure(out: pathlib.Path, study: ReadingsConfig, r: Reading, seed: int | Non
     return _load(directory, name, r)
 
 
-def plan(names: tuple[str, ...] | None, seeds: int | None, confirm: bool) -> tuple[tuple[str, ...], range]:
-    """The readings (with the baselines their p needs) and seeds a command runs; bad input is a UsageError."""
+def plan(names: tuple[str, ...] | None, seeds: int | None, confirm: bool,
+         first: int = CONFIRM_FIRST) -> tuple[tuple[str, ...], range]:
+    """The readings (with the baselines their p needs) and seeds a command runs (a confirmation's
+    from `first`: 10, or the unseen 50); bad input is a UsageError."""
     if confirm and not names:
         raise UsageError("--confirm needs --readings: the readings chosen on seeds 0-9")
+    if first not in (CONFIRM_FIRST, UNSEEN_FIRST):
+        raise UsageError(f"a confirmation starts at seed {CONFIRM_FIRST} or {UNSEEN_FIRST}, not {first}")
     chosen = [reading(n) for n in (names or READING_NAMES)]
     if seeds is not None and not confirm and not 1 <= seeds <= CHOICE_SEEDS:
         raise UsageError(f"--seeds must be in [1, {CHOICE_SEEDS}] (seeds 0-{CHOICE_SEEDS - 1} choose), not {seeds}")
@@ -167,7 +171,7 @@ def plan(names: tuple[str, ...] | None, seeds: int | None, confirm: bool) -> tup
         if missing:
             raise UsageError(f"reading {n} needs the setting {missing[0]}, which this sandbox does not have")
     count = seeds or (CONFIRM_SEEDS if confirm else CHOICE_SEEDS)
-    return tuple(needed), range(CONFIRM_FIRST, CONFIRM_FIRST + count) if confirm else range(count)
+    return tuple(needed), range(first, first + count) if confirm else range(count)
 
 
 def run_readings_study(out: str | os.PathLike, study: ReadingsConfig, names: tuple[str, ...], seeds: range, threads: int = 2,

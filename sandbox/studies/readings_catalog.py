@@ -37,6 +37,7 @@ class Reading:
 SEARCH = (("crossover", 0.5), ("mutation", 0.2))  # the champion's rates, inside the paper's band
 FORCE, TANH, DIRECT = ("touch", "force"), ("hidden_activation", "tanh"), ("connectivity", "direct")
 CLOCK, CLOCK_INPUTS = ("clock_frequency", 1.0), ("clock_inputs", "on")  # the clock's signal and its weights
+FRONT_BACK, FILTER, POSITION = ("joint_orientation", "front_back"), ("touch_filter", 0.05), ("motor_targets", "position")
 READINGS = (
     Reading("original", "the original readings: binary touch, logistic hidden units, layered network", "original"),
     Reading("search_cr0.5_mr0.2", "CR 0.5, MR 0.2: another point of the paper's high-quality band", "allowed",
@@ -72,9 +73,20 @@ READINGS = (
     Reading("direct_tanh", "tanh with input-to-output weights", "adds", sim=(TANH,), method=(DIRECT,)),
     Reading("clock_direct", "the 1 Hz clock with input-to-output weights", "beyond",
             sim=(CLOCK,), method=(DIRECT, CLOCK_INPUTS)),
+    # On top of the defaults (force touch, tanh), the readings the gait audit points at: each
+    # judged against force_tanh, the reading it would replace.
+    Reading("force_tanh_front_back", "force, tanh, back legs mirrored as a real quadruped's", "allowed",
+            sim=(FORCE, TANH, FRONT_BACK), baseline="force_tanh"),
+    Reading("force_tanh_filter", "force, tanh, touch low-passed over 50 ms (3 control steps)", "allowed",
+            sim=(FORCE, TANH, FILTER), baseline="force_tanh"),
+    Reading("force_tanh_filter_front_back", "force, tanh, filtered touch, back legs mirrored", "allowed",
+            sim=(FORCE, TANH, FILTER, FRONT_BACK), baseline="force_tanh"),
+    Reading("force_tanh_position", "force, tanh, outputs as joint-angle targets: the motors set velocities",
+            "excluded", sim=(FORCE, TANH, POSITION), baseline="force_tanh"),
 )
 READING_NAMES = tuple(r.name for r in READINGS)
 CHOICE_SEEDS, CONFIRM_FIRST, CONFIRM_SEEDS = 10, 10, 20  # seeds 0-9 choose, 10-29 confirm
+UNSEEN_FIRST = 50  # seeds 50-69 confirm a second choice, made after 10-29 had been used
 
 
 def reading(name: str) -> Reading:

@@ -9,7 +9,7 @@ import pathlib
 import numpy as np
 
 from sandbox import files
-from sandbox.studies.readings_catalog import CONFIRM_FIRST, READING_NAMES, TEXT, reading, screen_source
+from sandbox.studies.readings_catalog import CONFIRM_FIRST, READING_NAMES, TEXT, UNSEEN_FIRST, reading, screen_source
 from sandbox.studies.statistics import wilcoxon_paired
 
 
@@ -55,6 +55,8 @@ def reading_row(name: str, cells: dict, reference: dict | None, screen) -> dict:
         "settings": r.record(), "seeds": seeds,
         "best_distance_median": _median([b["distance"] for b in best]),
         "still_moving_seeds": [s for s, b in zip(seeds, best) if b["still_moving"]],
+        # by the gait criterion (sandbox.sim.gait); None for cells made before it was recorded
+        "walking_seeds": ([s for s, b in zip(seeds, best) if b["walks"]] if all("walks" in b for b in best) else None),
         "best_distance_5000_median": _median([b["distance_5000"] for b in best]),
         "zero_hidden_median": _median([z["distance"] for z in zero if z is not None]),
         "zero_hidden_seeds": [s for s, z in zip(seeds, zero) if z is not None],
@@ -71,15 +73,16 @@ def summarize(out: pathlib.Path, study) -> dict:
     seeds that confirm; each p against the same group's baseline cells."""
 
     runs, screens = _cells(out)
-    groups = {"choice": lambda s: s < CONFIRM_FIRST, "confirm": lambda s: s >= CONFIRM_FIRST}
+    groups = {"choice": lambda s: s < CONFIRM_FIRST, "confirm": lambda s: CONFIRM_FIRST <= s < UNSEEN_FIRST,
+              "unseen": lambda s: s >= UNSEEN_FIRST}
     tables = {}
     for group, member in groups.items():
         picked = {n: {s: c for s, c in runs.get(n, {}).items() if member(s)} for n in READING_NAMES}
         tables[group] = [reading_row(n, picked[n], picked[reading(n).baseline] or None,
                              screens.get(screen_source(reading(n)).name)) for n in READING_NAMES if picked[n]]
     screen_seconds = [t["seconds"] for _, t in screens.values()]
-    return {"study": dataclasses.asdict(study), "choice": tables["choice"],
-            "confirm": tables["confirm"], "screen_seconds_median": _median(screen_seconds)}
+    return {"study": dataclasses.asdict(study), "choice": tables["choice"], "confirm": tables["confirm"],
+            "unseen": tables["unseen"], "screen_seconds_median": _median(screen_seconds)}
 
 
 def _m(value) -> str:
@@ -96,16 +99,21 @@ def _zero(r: dict) -> str:
     return f"{_m(r['zero_hidden_median'])} ({len(r['zero_hidden_seeds'])}/{len(r['seeds'])} fronts)"
 
 
+def _seeds(picked: list[int] | None, r: dict) -> str:
+    if picked is None:
+        return "-"
+    return f"{len(picked)}/{len(r['seeds'])}" + (f" ({', '.join(map(str, picked))})" if picked else "")
+
+
 def table(rows: list[dict]) -> list[str]:
     lines = ["| reading | text | screen: still moving | median best distance [m] | seeds best still moving | "
-             "median best 5000-step distance [m] | 0-hidden member [m] | front members still moving | "
+             "seeds best walks | median best 5000-step distance [m] | 0-hidden member [m] | front members still moving | "
              "p (distance) | p (5000-step distance) | against | wall [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        moving = r["still_moving_seeds"]
-        seeds = f"{len(moving)}/{len(r['seeds'])}" + (f" ({', '.join(map(str, moving))})" if moving else "")
+        seeds, walking = _seeds(r["still_moving_seeds"], r), _seeds(r.get("walking_seeds"), r)
         screen = "-" if r["screen"] is None else f"{r['screen'][0]}/{r['screen'][1]}"
-        lines.append(f"| {r['reading']} | {r['text']} | {screen} | {_m(r['best_distance_median'])} | {seeds} | "
+        lines.append(f"| {r['reading']} | {r['text']} | {screen} | {_m(r['best_distance_median'])} | {seeds} | {walking} | "
                      f"{_m(r['best_distance_5000_median'])} | {_zero(r)} | "
                      f"{r['front_moving'][0]}/{r['front_moving'][1]} | "
                      f"{_p(r['p_distance'])} | {_p(r['p_distance_5000'])} | "
@@ -124,11 +132,14 @@ def markdown(summary: dict) -> str:
              f"when its torso travels more than {STILL_MOVING_M} m between steps {LAST_FIFTH[0]} and {LAST_FIFTH[1]}. "
              f"Screen: of "
              f"{study['screen_genomes']} genomes of the reading's initial distribution (seed {study['screen_seed']}), "
-             f"how many still move. p: paired Wilcoxon signed-rank over seeds against the baseline reading.", ""]
-    for group, title in (("choice", "Seeds 0-9 (the choice)"), ("confirm", "Seeds 10-29 (the confirmation)")):
-        if summary[group]:
+             f"how many still move. Walks: the best member meets the gait criterion (sandbox.sim.gait) over the "
+             f"re-simulation. p: paired Wilcoxon signed-rank over seeds against the baseline reading.", ""]
+    groups = (("choice", "Seeds 0-9 (the choice)"), ("confirm", "Seeds 10-29 (the confirmation)"),
+              ("unseen", "Seeds 50-69 (the confirmation on unseen seeds)"))
+    for group, title in groups:
+        if summary.get(group):
             lines += [f"## {title}", "", *table(summary[group]), ""]
-    rows = {r["reading"]: r for group in ("choice", "confirm") for r in summary[group]}
+    rows = {r["reading"]: r for group, _ in groups for r in summary.get(group, [])}
     lines += ["## The readings", "", "| reading | settings | why | text |", "|---|---|---|---|"]
     for name, r in rows.items():
         changes = [f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
