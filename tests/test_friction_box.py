@@ -139,7 +139,7 @@ def test_box_gradients_agree_with_central_differences_on_smoothed_contact(mu):
 
 
 def test_friction_settings_are_checked_and_reach_the_config_from_the_command_line():
-    with pytest.raises(UsageError, match="friction model"):
+    with pytest.raises(UsageError, match="friction_model must be one of cone, box"):
         SimConfig().replace(friction_model="pyramid")
     with pytest.raises(UsageError, match="box friction model only"):
         SimConfig().replace(friction_reference_load=5.0)

@@ -12,6 +12,7 @@ import warp as wp
 
 from sandbox.sim.config import FRICTION_MODELS, INTEGRATORS, MASS_GROUPS, SimConfig
 from sandbox.sim.config import HIDDEN_ACTIVATIONS, TOUCH_READINGS
+from sandbox.sim import world_options
 from sandbox.sim.morphology import BODY_NAMES, LEG_COUNT, LEG_NAMES, Morphology, load_morphology
 from sandbox.sim.startup import init_warp
 
@@ -88,16 +89,13 @@ class Model:
     clock_frequency: float  # [Hz] 0: no clock inputs
 
 
-# SimConfig fields copied into the Model's scalars and its Contact (flags become 0/1 ints).
-CONTACT_FIELDS = ("ground", "contact_stiffness", "contact_damping", "friction_stiffness", "friction_damping",
-                  "contact_smoothing", "friction_reference_load")
-SCALAR_FIELDS = ("substeps", "limit_stiffness", "limit_damping", "joint_damping", "max_position", "max_speed",
-                 "fixed_base", "motors") + CONTACT_FIELDS
-# Settings that are scalars in the kernel but not copied as they are (a name becomes an index, a
-# factor multiplies the MJCF's limits): they too must agree across worlds.
-SHARED_FIELDS = ("control_dt", "mjcf", "friction_model", "integrator", "motor_speed_scale") + SCALAR_FIELDS
-READING_FIELDS = ("touch", "hidden_activation", "angle_encoding", "joint_orientation", "sensor_delay", "clock_frequency")
-SHARED_FIELDS += READING_FIELDS
+# Where the kernel finds each SimConfig field, from the fields' declarations (sandbox.sim.world_options).
+CONTACT_FIELDS = world_options.names(SimConfig, kernel="contact")  # copied by name into Model.contact
+SCALAR_FIELDS = world_options.names(SimConfig, kernel="scalar") + CONTACT_FIELDS  # copied by name (flags: 0/1 ints)
+WORLD_FIELDS = world_options.names(SimConfig, kernel="world")  # copied by name into a (W,) float array, per world
+# Settings that must agree across the worlds of one Model: its scalars, and those build_model turns
+# into something else (a name into an index, a factor on the MJCF's limits, a reading's flag).
+SHARED_FIELDS = world_options.names(SimConfig, batch="shared")
 STANDARD_GRAVITY = 9.81  # [m/s^2] the force sensor's scale: a constant of the creature, not of the world
 
 # Legs whose joint ranges a joint orientation mirrors, in LEG_NAMES order (FL, FR, BL, BR).
@@ -177,7 +175,8 @@ def build_model(configs: SimConfig | list[SimConfig], morphology: Morphology | N
     if gravity_vectors is None:
         gravity_vectors = np.array([[0.0, 0.0, -c.gravity] for c in configs])
     m.gravity = wp.array(_per_world(list(np.asarray(gravity_vectors, dtype=np.float64))), dtype=wp.vec3)
-    m.friction = wp.array(_per_world([np.array(c.friction) for c in configs]).reshape(-1), dtype=float)
+    for name in WORLD_FIELDS:  # friction
+        setattr(m, name, wp.array(_per_world([np.array(getattr(c, name)) for c in configs]).reshape(-1), dtype=float))
     enabled = [np.array([0.0 if leg in c.disabled_legs else 1.0 for leg in LEG_NAMES]) for c in configs]
     m.leg_enabled = wp.array(_per_world(enabled), dtype=float)
     # float32 of the same float64 product as when it was one shared vector: bitwise the same limits

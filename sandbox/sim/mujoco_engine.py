@@ -36,20 +36,19 @@ import numpy as np
 
 from sandbox.errors import UsageError
 from sandbox.genome import Genomes
+from sandbox.sim import world_options
 from sandbox.sim.config import MASS_GROUPS, SimConfig
 from sandbox.sim.control import SINE_FREQUENCY, SINE_KNEE_LEAD
 from sandbox.sim.morphology import BASE_DIR, BODY_NAMES, LEG_NAMES
 from sandbox.sim.trajectory import Trajectory
 
 STANDARD_GRAVITY = 9.81  # [m/s^2] the force touch's scale, as the sandbox's (model.touch_scale)
-# The settings this path reproduces; every other SimConfig field must keep its default.
-REPRODUCED = ("mjcf", "control_dt", "substeps", "gravity", "friction", "mass_scale", "disabled_legs", "drop_height",
-              "start_fold", "motors", "ground", "motor_speed_scale", "motor_torque_scale", "joint_damping", "max_position",
-              "max_speed", "touch", "hidden_activation", "angle_encoding", "sensor_delay", "clock_frequency")
-
+# The settings this path reproduces, from their declarations (sandbox.sim.world_options); every
+# other SimConfig field must keep its default.
+REPRODUCED = world_options.names(SimConfig, mujoco="rebuilt")
 # The sandbox's own numerics, which MuJoCo replaces by its own (the MJCF's implicitfast integrator):
 # a world recorded under either sandbox integrator is rebuilt the same way.
-ENGINE_OWN = ("integrator",)
+ENGINE_OWN = world_options.names(SimConfig, mujoco="own")
 
 
 def check_world(sim: SimConfig) -> None:

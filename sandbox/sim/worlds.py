@@ -39,43 +39,62 @@ import tomllib
 import numpy as np
 
 from sandbox.errors import UsageError
-from sandbox.sim.config import GRAVITY_PRESETS, MASS_GROUPS, SimConfig, parse_gravity
+from sandbox.sim import world_options
+from sandbox.sim.config import GRAVITY_PRESETS, MASS_GROUPS, SimConfig
 from sandbox.sim.morphology import BODY_NAMES
 
 
-@dataclasses.dataclass(frozen=True)
+# The settings that may differ between the worlds of one batched simulation, from their
+# declarations (sandbox.sim.world_options): what a Condition, a world of a set, may change.
+PER_WORLD = world_options.names(SimConfig, batch="per_world")
+_COMBINE = {name: world_options.declared(SimConfig)[name].combine for name in PER_WORLD}
+_UNCHANGED = {name: None if combine == "replace" else () for name, combine in _COMBINE.items()}
+
+
+@dataclasses.dataclass(frozen=True, init=False)
 class Condition:
+    """A world of a set: its name, its group and the per-world settings it changes, each read as an
+    attribute (`condition.friction`: the value, or None; `mass_scale`, `disabled_legs`: () for none)."""
+
     name: str
     group: str  # the paper's section (world, friction, gravity, mass, failure), or random, file
-    friction: float | None = None
-    gravity: float | None = None
-    mass_scale: tuple[tuple[str, float], ...] = ()
-    disabled_legs: tuple[str, ...] = ()
-    motor_torque_scale: float | None = None
+    changes: tuple[tuple[str, object], ...]  # (setting, value) in PER_WORLD order, the unchanged left out
+
+    def __init__(self, name: str, group: str, **changes):
+        unknown = sorted(set(changes) - set(PER_WORLD))
+        if unknown:
+            raise TypeError(f"a condition changes only {', '.join(PER_WORLD)}, not {unknown[0]}")
+        object.__setattr__(self, "name", name)
+        object.__setattr__(self, "group", group)
+        object.__setattr__(self, "changes", tuple((key, changes[key]) for key in PER_WORLD
+                                                  if changes.get(key, _UNCHANGED[key]) != _UNCHANGED[key]))
+
+    def __getattr__(self, key):  # only for what is not an attribute: the per-world settings
+        if key not in _UNCHANGED:
+            raise AttributeError(key)
+        return dict(self.changes).get(key, _UNCHANGED[key])
 
     def apply(self, base: SimConfig) -> SimConfig:
-        return base.replace(
-            friction=base.friction if self.friction is None else self.friction,
-            gravity=base.gravity if self.gravity is None else self.gravity,
-            mass_scale=base.mass_scale + self.mass_scale,
-            disabled_legs=base.disabled_legs + tuple(leg for leg in self.disabled_legs if leg not in base.disabled_legs),
-            motor_torque_scale=base.motor_torque_scale if self.motor_torque_scale is None else self.motor_torque_scale,
-        )
+        """`base` changed: a value replaces the base's, mass factors come after the base's own, a
+        disabled leg is added to the base's (each setting's `combine`)."""
+        return base.replace(**{key: _combined(_COMBINE[key], getattr(base, key), value) for key, value in self.changes})
 
     def to_dict(self) -> dict:
         """The condition as run.json records it: its name and the settings it changes."""
-        data = {"name": self.name}
-        for key in ("friction", "gravity", "motor_torque_scale"):
-            if getattr(self, key) is not None:
-                data[key] = getattr(self, key)
-        if self.mass_scale:
-            data["mass_scale"] = [list(p) for p in self.mass_scale]
-        if self.disabled_legs:
-            data["disabled_legs"] = list(self.disabled_legs)
-        return data
+        return {"name": self.name, **{key: _jsonable(value) for key, value in self.changes}}
 
 
-PER_WORLD = ("friction", "gravity", "mass_scale", "disabled_legs", "motor_torque_scale")
+def _combined(combine: str, base, value):
+    if combine == "append":
+        return base + value
+    if combine == "add":
+        return base + tuple(v for v in value if v not in base)
+    return value
+
+
+def _jsonable(value):
+    return [_jsonable(v) for v in value] if isinstance(value, tuple) else value
+
 
 PAPER_CONDITIONS = (
     Condition("unchanged", "world"),
@@ -207,27 +226,28 @@ def _file_condition(table: dict, k: int, where: str) -> Condition:
                              f"a world may set {', '.join(PER_WORLD)}")
         if key not in (*PER_WORLD, "name"):
             raise UsageError(f"{here}: unknown key {key!r}; a world may set name, {', '.join(PER_WORLD)}")
-    changes = {}
-    for key in ("friction", "motor_torque_scale"):
-        if key in table:
-            changes[key] = finite_number(table[key], f"{here}: {key}")
-    if "gravity" in table:
-        value = table["gravity"]
-        try:
-            changes["gravity"] = parse_gravity(value) if isinstance(value, str) else finite_number(value, f"{here}: gravity")
-        except UsageError as exc:
-            raise UsageError(str(exc) if str(exc).startswith(here) else f"{here}: {exc}") from None
-    if "mass_scale" in table:
-        value = table["mass_scale"]
+    changes = {key: _file_value(key, value, here) for key, value in table.items() if key != "name"}
+    return Condition(name, "file", **changes)
+
+
+def _file_value(key: str, value, here: str):
+    """A world file's value of a per-world setting: a table of mass factors, a list of legs, a
+    number, or a text the setting's command-line parser reads (gravity's presets)."""
+    if key == "mass_scale":
         if not isinstance(value, dict):
             raise UsageError(f"{here}: mass_scale must be a table such as {{front_legs = 2}}, not {value!r}")
-        changes["mass_scale"] = tuple((str(p), finite_number(f, f"{here}: mass_scale.{p}")) for p, f in value.items())
-    if "disabled_legs" in table:
-        value = table["disabled_legs"]
+        return tuple((str(p), finite_number(f, f"{here}: mass_scale.{p}")) for p, f in value.items())
+    if key == "disabled_legs":
         if not (isinstance(value, list) and all(isinstance(v, str) for v in value)):
             raise UsageError(f"{here}: disabled_legs must be a list of legs such as [\"FR\"], not {value!r}")
-        changes["disabled_legs"] = tuple(v.upper() for v in value)
-    return Condition(name, "file", **changes)
+        return tuple(v.upper() for v in value)
+    parse = world_options.declared(SimConfig)[key].parse
+    if isinstance(value, str) and parse is not None:
+        try:
+            return parse(value)
+        except UsageError as exc:
+            raise UsageError(str(exc) if str(exc).startswith(here) else f"{here}: {exc}") from None
+    return finite_number(value, f"{here}: {key}")
 
 
 def finite_number(value, what: str) -> float:
