@@ -71,8 +71,8 @@ def test_world_options_override_the_saved_world_and_say_so_in_one_line(moon_run,
                      "--friction", "5", "--json"]) == 0
     captured = capsys.readouterr()
     notes = [line for line in captured.err.splitlines() if "override" in line]
-    assert notes == [f"sandbox: --friction, --gravity override the world saved with {genome} "  # declaration order
-                     "(friction 20 -> 5; gravity 1.62 -> 9.81)"]
+    assert notes == [f"sandbox: --gravity, --friction override the world saved with {genome} "
+                     "(gravity 1.62 -> 9.81; friction 20 -> 5)"]
     summary = json.loads(captured.out)
     assert summary["sim"]["gravity"] == 9.81 and summary["sim"]["friction"] == 5.0
     # an option that repeats the saved world overrides nothing

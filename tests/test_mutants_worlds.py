@@ -42,9 +42,9 @@ def test_a_random_set_without_a_count_in_range_is_refused(spec):
     ("[[world]]\nname = 5\n", ": world 1's name must be text, not 5"),
     ("[[world]]\nfriction = 1.0\n[[world]]\nname = \"\"\n", ": world 2's name must be text, not ''"),
     ("[[world]]\nname = \"a\"\nsubsteps = 4\n", ": world 'a': substeps is shared by every world of a batch (set it "
-                                               "for the run); a world may set friction, gravity, mass_scale, "
+                                               "for the run); a world may set gravity, friction, mass_scale, "
                                                "disabled_legs, motor_torque_scale"),
-    ("[[world]]\nname = \"a\"\nwind = 4\n", ": world 'a': unknown key 'wind'; a world may set name, friction, gravity, "
+    ("[[world]]\nname = \"a\"\nwind = 4\n", ": world 'a': unknown key 'wind'; a world may set name, gravity, friction, "
                                            "mass_scale, disabled_legs, motor_torque_scale"),
     ("[[world]]\nname = \"a\"\ngravity = true\n", ": world 'a': gravity must be a finite number, not 'True'"),
     ("[[world]]\nname = \"a\"\nmass_scale = {torso = \"x\"}\n",

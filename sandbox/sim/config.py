@@ -95,6 +95,19 @@ class SimConfig:
     control_dt: float = world_option(  # the paper's 1/60 s; a control step of 0.1 ms to 1 s
         1.0 / 60.0, "one paper timestep; motor targets are held this long", unit="s", sign="positive",
         bounds=(1.0e-4, 1.0), mujoco="rebuilt")
+    substeps: int = world_option(
+        8, "physics steps per control step (sim_dt = control_dt / substeps)", bounds=(1, 1000), kernel="scalar",
+        mujoco="rebuilt", help="physics steps per 1/60 s control step (default {default})")
+    # "implicit": unsaturated velocity servos taken at the end of each physics step (stable at any
+    # step); "semi_implicit": explicit servos, unstable near 8 substeps (the earlier physics).
+    integrator: str = world_option(
+        "implicit", "how a physics step integrates the servos (docs/physics.md)", choices=INTEGRATORS, mujoco="own",
+        help="implicit: servos at the end of each physics step (default); semi_implicit: explicit servos, the "
+             "earlier physics (docs/physics.md)")
+    gravity: float = world_option(  # bounded at 40 Jupiters
+        9.81, "gravity along -z; presets moon, mars, earth, jupiter", unit="m/s^2", sign="non_negative",
+        bounds=(0.0, 1.0e3), batch="per_world", mujoco="rebuilt", parse=parse_gravity,
+        help="m/s^2 or moon|mars|earth|jupiter (default earth)")
     friction: float = world_option(  # 20 already means the feet never slip
         20.0, "Coulomb coefficient of the ground (the paper's 20)", sign="non_negative", bounds=(0.0, 1.0e4),
         batch="per_world", kernel="world", mujoco="rebuilt", help="ground friction coefficient (default {default})")
@@ -112,10 +125,6 @@ class SimConfig:
         sign="non_negative", bounds=(0.0, 1.0e4), kernel="contact", metavar="N",
         help="box only: the limit per corner and axis is friction x this load [N], a constant, instead of friction "
              "x the normal force")
-    gravity: float = world_option(  # bounded at 40 Jupiters
-        9.81, "gravity along -z; presets moon, mars, earth, jupiter", unit="m/s^2", sign="non_negative",
-        bounds=(0.0, 1.0e3), batch="per_world", mujoco="rebuilt", parse=parse_gravity,
-        help="m/s^2 or moon|mars|earth|jupiter (default earth)")
     mass_scale: tuple[tuple[str, float], ...] = world_option(
         (), "(part, factor) pairs, applied in order; each body's product in [0.1, 1000]", batch="per_world",
         combine="append", mujoco="rebuilt", flag="--mass-scale", metavar="PART=K", parse=parse_mass_scale,
@@ -131,15 +140,6 @@ class SimConfig:
     start_fold: float = world_option(
         0.0, "start with hips at -fold, knees at +fold (feet stay flat)", unit="rad", sign="non_negative",
         batch="start", mujoco="rebuilt")
-    substeps: int = world_option(
-        8, "physics steps per control step (sim_dt = control_dt / substeps)", bounds=(1, 1000), kernel="scalar",
-        mujoco="rebuilt", help="physics steps per 1/60 s control step (default {default})")
-    # "implicit": unsaturated velocity servos taken at the end of each physics step (stable at any
-    # step); "semi_implicit": explicit servos, unstable near 8 substeps (the earlier physics).
-    integrator: str = world_option(
-        "implicit", "how a physics step integrates the servos (docs/physics.md)", choices=INTEGRATORS, mujoco="own",
-        help="implicit: servos at the end of each physics step (default); semi_implicit: explicit servos, the "
-             "earlier physics (docs/physics.md)")
     motors: bool = world_option(True, "false: every joint is passive (the \"off\" gait)", kernel="scalar",
                                 mujoco="rebuilt")
     ground: bool = world_option(True, "false: no ground plane (free flight)", kernel="contact", mujoco="rebuilt")
