@@ -3,6 +3,7 @@
     sandbox sweep --grid paper --out runs/paper                 # the paper's 480 runs, all cores
     sandbox sweep --grid my.toml --out runs/my --engine ray --address auto
     sandbox sweep --report runs/paper                           # report.md of a (partial) sweep
+    sandbox sweep --grid paper --friction 5 --out runs/slippery # every cell in another world
 
 A progress bar (cells done of total, failures, elapsed, ETA) goes to stderr; stdout gets a short
 summary, or with `--json` the summary as JSON. Exit status 1 when a cell failed (re-run to retry).
@@ -33,6 +34,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_threads_argument(parser, 1, "--threads-per-run", each=" of each run (1 measured fastest: docs/sweep.md)")
     add_world_arguments(parser)  # every cell's, unless the grid has worlds or aggregate axes
     parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
+    from sandbox.sim.config import add_sim_arguments
+
+    add_sim_arguments(parser)  # every cell's world, as for evolve, unless the grid has an axis of the setting
 
 
 def run(args: argparse.Namespace) -> int:
@@ -43,7 +47,8 @@ def run(args: argparse.Namespace) -> int:
     if args.out is None:
         raise UsageError("--out DIR is required with --grid")
     fixed = {"worlds": args.worlds, "aggregate": None if args.aggregate == "mean" else args.aggregate}
-    grid = load_grid(args.grid, {k: v for k, v in fixed.items() if v is not None})  # every cell's
+    fixed = {**{k: v for k, v in fixed.items() if v is not None}, **_world_axes(args)}
+    grid = load_grid(args.grid, fixed)  # every cell's
     engine = make_engine(args.engine, workers=args.workers, threads_per_task=args.threads_per_run,
                          address=args.address)
     summary = run_sweep(grid, args.out, engine, threads_per_run=args.threads_per_run)
@@ -60,6 +65,27 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _world_axes(args) -> dict:
+    """The world options given, as a grid spells their values (mass_scale a table, legs a list):
+    one-value axes, so the cells keep their names and sweep.json records them. They are checked
+    first by the validator of every world, so a bad one is named by its option."""
+    from sandbox.sim import world_options
+    from sandbox.sim.config import SimConfig, option_name, sim_config_from_args
+
+    sim = sim_config_from_args(args)
+    axes = {}
+    for name in world_options.cli_names(SimConfig):
+        if world_options.given(args, SimConfig, name):
+            value = getattr(sim, name)
+            if name == "mass_scale":
+                if len(dict(value)) < len(value):
+                    raise UsageError(f"{option_name(name)} names a part twice; a grid's mass_scale is a table of "
+                                     "parts, each once")
+                value = dict(value)
+            axes[name] = list(value) if isinstance(value, tuple) else value
+    return axes
+
+
 def _report(out_dir: pathlib.Path, args) -> int:
     from sandbox.studies.sweep.driver import report_sweep
 
@@ -67,6 +93,12 @@ def _report(out_dir: pathlib.Path, args) -> int:
         raise UsageError("--report DIR takes no --out")
     if args.worlds is not None or args.aggregate != "mean":
         raise UsageError("--report DIR takes no --worlds or --aggregate (the cells record theirs)")
+    from sandbox.sim import world_options
+    from sandbox.sim.config import SimConfig, option_name
+
+    given = [name for name in world_options.cli_names(SimConfig) if world_options.given(args, SimConfig, name)]
+    if given:
+        raise UsageError(f"--report DIR takes no world option such as {option_name(given[0])} (the cells record theirs)")
     summary = report_sweep(out_dir)
     if args.json:
         print(to_json(summary))

@@ -50,7 +50,7 @@ import pathlib
 import re
 import tomllib
 
-from sandbox.sim.config import SimConfig, parse_gravity
+from sandbox.sim.config import SimConfig, option_name, parse_gravity
 from sandbox.sim.worlds import finite_number
 from sandbox.errors import UsageError
 from sandbox.evolution.methods import METHODS
@@ -358,7 +358,7 @@ def _with_fixed(table: dict, fixed: dict) -> dict:
     named = _axis_settings(table)
     for name in fixed:
         if name in named:
-            raise UsageError(f"the grid has a {name} axis; --{name} would override it")
+            raise UsageError(f"the grid has a {name} axis; {option_name(name)} would override it")
     return {**table, **{name: [value] for name, value in fixed.items()}}
 
 
