@@ -34,8 +34,8 @@ from sandbox.errors import UsageError
 # The values of WorldOption's classifying fields, each with what it means (the docs table's legend).
 BATCHES = {
     "shared": "every world of one batched simulation has the same value (the run's)",
-    "per_world": "may differ between the worlds of one batch; a world of a world set may change it",
-    "start": "the start state: may differ per creature, but is the run's (no world set changes it)",
+    "per_world": "may differ between the worlds of one batch, and a world of a world set may change it",
+    "start": "the start state, which may differ per creature but no world set changes",
 }
 KERNEL_PLACES = {
     "scalar": "copied by name into the kernel's Model",
@@ -45,8 +45,8 @@ KERNEL_PLACES = {
 }
 MUJOCO = {
     "rebuilt": "the MuJoCo engine rebuilds it",
-    "own": "MuJoCo's own numerics replace it: any value is accepted",
-    "refused": "the sandbox's only: the MuJoCo engine refuses a world that changes it",
+    "own": "MuJoCo's own numerics replace it, so any value is accepted",
+    "refused": "the sandbox's only, so the MuJoCo engine refuses a world that changes it",
 }
 SIGNS = {"": None, "positive": "> 0", "non_negative": ">= 0"}
 # How a world of a world set meets its base world's value: it replaces it, comes after it (mass
@@ -291,18 +291,18 @@ def table(cls) -> str:
     rows = ["| option | setting | default | range | unit | worlds | MuJoCo | what it is |",
             "|---|---|---|---|---|---|---|---|"]
     for name, option in declared(cls).items():
-        flag = f"`{option_name(cls, name)}`" if option.help else ""
+        flag = f"`{' '.join(filter(None, (option_name(cls, name), option.metavar)))}`" if option.help else ""
         cells = (flag, f"`{name}`", f"`{shown_default(default_of(cls, name))}`", _range(option), option.unit,
                  option.batch.replace("_", " "), option.mujoco, option.doc.replace("|", "\\|"))
         rows.append("| " + " | ".join(cells) + " |")
-    legend = ["", "worlds: " + "; ".join(f"{k.replace('_', ' ')}: {v}" for k, v in BATCHES.items()) + ".",
-              "MuJoCo: " + "; ".join(f"{k}: {v}" for k, v in MUJOCO.items()) + "."]
+    legend = ["", "Worlds: " + "; ".join(f"*{k.replace('_', ' ')}*, {v}" for k, v in BATCHES.items()) + ".",
+              "", "MuJoCo: " + "; ".join(f"*{k}*, {v}" for k, v in MUJOCO.items()) + "."]
     return "\n".join(rows + legend)
 
 
 def with_table(text: str, cls) -> str:
     """`text` (docs/commands.md) with the generated table between its markers."""
-    pattern = re.compile(re.escape(TABLE_START) + r"\n.*?\n" + re.escape(TABLE_END), re.S)
+    pattern = re.compile(re.escape(TABLE_START) + r"\n(?:.*?\n)?" + re.escape(TABLE_END), re.S)
     if not pattern.search(text):
         raise ValueError("the text has no world-option table between the markers")
     return pattern.sub(lambda _: f"{TABLE_START}\n{table(cls)}\n{TABLE_END}", text)
