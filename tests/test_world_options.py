@@ -120,7 +120,8 @@ def test_a_new_declared_option_appears_in_every_derived_list():
     parser = argparse.ArgumentParser()
     world_options.add_arguments(parser, Windy)
     (action,) = [a for a in parser._actions if a.dest == "wind"]
-    assert action.option_strings == ["--wind"] and action.type is float and action.help.endswith("(default 0: still air)")
+    assert action.option_strings == ["--wind"] and action.type is float
+    assert action.help.endswith("(default 0: still air)")
     changes = world_options.changes_from_args(parser.parse_args(["--wind", "3", "--friction", "5"]), Windy)
     assert Windy(**changes).wind == 3.0 and Windy(**changes).friction == 5.0
     assert "| `--wind` | `wind` | `0` | [0, 1000] | N | per world | refused |" in world_options.table(Windy)

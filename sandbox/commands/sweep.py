@@ -74,15 +74,14 @@ def _world_axes(args) -> dict:
 
     sim = sim_config_from_args(args)
     axes = {}
-    for name in world_options.cli_names(SimConfig):
-        if world_options.given(args, SimConfig, name):
-            value = getattr(sim, name)
-            if name == "mass_scale":
-                if len(dict(value)) < len(value):
-                    raise UsageError(f"{option_name(name)} names a part twice; a grid's mass_scale is a table of "
-                                     "parts, each once")
-                value = dict(value)
-            axes[name] = list(value) if isinstance(value, tuple) else value
+    for name in world_options.given_names(args, SimConfig):
+        value = getattr(sim, name)
+        if name == "mass_scale":
+            if len(dict(value)) < len(value):
+                raise UsageError(f"{option_name(name)} names a part twice; a grid's mass_scale is a table of "
+                                 "parts, each once")
+            value = dict(value)
+        axes[name] = list(value) if isinstance(value, tuple) else value
     return axes
 
 
@@ -96,9 +95,10 @@ def _report(out_dir: pathlib.Path, args) -> int:
     from sandbox.sim import world_options
     from sandbox.sim.config import SimConfig, option_name
 
-    given = [name for name in world_options.cli_names(SimConfig) if world_options.given(args, SimConfig, name)]
+    given = world_options.given_names(args, SimConfig)
     if given:
-        raise UsageError(f"--report DIR takes no world option such as {option_name(given[0])} (the cells record theirs)")
+        raise UsageError(f"--report DIR takes no world option such as {option_name(given[0])} "
+                         "(the cells record theirs)")
     summary = report_sweep(out_dir)
     if args.json:
         print(to_json(summary))

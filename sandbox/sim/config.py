@@ -16,7 +16,8 @@ import math
 from sandbox.errors import UsageError
 from sandbox.sim import world_options
 from sandbox.sim.morphology import BODY_NAMES, DEFAULT_MJCF, LEG_NAMES, MorphologyError, checked_morphology
-from sandbox.sim.world_options import FLOAT32_MAX, FLOAT32_TINY, SettingError, fail, real, world_option  # noqa: F401 (the first three: read from here too)
+# FLOAT32_MAX, FLOAT32_TINY and SettingError are read from here too
+from sandbox.sim.world_options import FLOAT32_MAX, FLOAT32_TINY, SettingError, fail, real, world_option  # noqa: F401
 
 FRICTION_MODELS = ("cone", "box")  # index = the kernel's Contact.friction_model
 # How a physics step integrates the servos (docs/physics.md, "The integrator"); index = the

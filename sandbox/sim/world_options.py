@@ -251,14 +251,18 @@ def given(args: argparse.Namespace, cls, name: str) -> bool:
     return getattr(args, _dest(cls, name), None) not in (None, [])
 
 
+def given_names(args: argparse.Namespace, cls) -> tuple[str, ...]:
+    """The fields the command line set, in declaration order."""
+    return tuple(name for name in cli_names(cls) if given(args, cls, name))
+
+
 def changes_from_args(args: argparse.Namespace, cls) -> dict:
     """field -> value of every option given, parsed (a bad text raises the parser's SettingError)."""
     changes = {}
-    for name in cli_names(cls):
-        if given(args, cls, name):
-            option, value = declared(cls)[name], getattr(args, _dest(cls, name))
-            parse = option.parse or (lambda text: text)
-            changes[name] = tuple(parse(v) for v in value) if option.repeat else parse(value)
+    for name in given_names(args, cls):
+        option, value = declared(cls)[name], getattr(args, _dest(cls, name))
+        parse = option.parse or (lambda text: text)
+        changes[name] = tuple(parse(v) for v in value) if option.repeat else parse(value)
     return changes
 
 
