@@ -109,11 +109,11 @@ def test_tape_gradient_covers_the_reading(reading):
 
 
 @pytest.mark.parametrize("changes, message", [
-    (dict(touch_filter=-0.1), "touch_filter must be a time constant"),
-    (dict(touch_filter=11.0), "touch_filter must be a time constant"),
+    (dict(touch_filter=-0.1), r"touch_filter must be a non-negative number \[s\]"),
+    (dict(touch_filter=11.0), r"touch_filter must be in \[0, 10\]"),
     (dict(motor_targets="torque"), "motor_targets must be one of velocity, position"),
-    (dict(position_gain=0.0), "position_gain must be a rate"),
-    (dict(position_gain=1e4), "position_gain must be a rate"),
+    (dict(position_gain=0.0), r"position_gain must be a positive number \[1/s\]"),
+    (dict(position_gain=1e4), r"position_gain must be in \[0, 1000\]"),
 ])
 def test_bad_values_are_one_line_usage_errors(changes, message):
     with pytest.raises(UsageError, match=message):
