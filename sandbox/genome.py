@@ -287,7 +287,7 @@ def active_mask(rho: np.ndarray, extras: tuple[str, ...] = ()) -> np.ndarray:
 def save_genome(path: str | os.PathLike, genomes: Genomes, index: int = 0, sim=None) -> None:
     """Write genome `index` of the batch to `path` atomically (temporary file, then rename). `sim`
     (a SimConfig) is the world the genome was evolved or tuned in: stored as JSON text in the entry
-    `sim`, so that a replay of the file uses it (`load_genome_world`)."""
+    `sim`, so that a replay of the file uses it (`sandbox.sim.genome_files.load_genome_world`)."""
     from sandbox.files import atomic_file, to_json
 
     entries = {"w_ih": genomes.w_ih[index], "w_ho": genomes.w_ho[index], "rho": genomes.rho[index]}
@@ -323,19 +323,6 @@ def check_genome_arrays(arrays: dict, where: str) -> None:
         if np.any(np.abs(weights) > FLOAT32_MAX):
             raise UsageError(f"{where}: {_entry(name, weights, np.abs(weights) > FLOAT32_MAX)}, "
                              f"beyond float32's range (+-{FLOAT32_MAX:.4g})")
-
-
-SHIPPED = ("champion",)  # controllers in the package's assets, named on the command line as `--genome champion`
-
-
-def shipped_genome(text: str) -> str:
-    """`text`, or the path of the shipped controller it names when no file of that name is here, so
-    that `--genome champion` works from any directory."""
-    if text in SHIPPED and not os.path.exists(text):
-        from sandbox.sim.morphology import ASSETS_DIR
-
-        return str(ASSETS_DIR / f"{text}.npz")
-    return text
 
 
 SIM_TEXT_MAX = 1 << 16  # [characters] of the entry sim: a world's JSON takes about 1,000
@@ -415,12 +402,10 @@ def load_genome(path: str | os.PathLike) -> Genomes:
         raise UsageError(f"genome file {path}: {exc}") from None
 
 
-def load_genome_world(path: str | os.PathLike):
-    """The world (SimConfig) saved with a genome file, or None for a file without one (written
-    before genomes carried their world, or by hand), which replays in the default world."""
+def load_genome_sim(path: str | os.PathLike) -> dict | None:
+    """The settings saved in a genome file's entry `sim` (the JSON object of its world's SimConfig),
+    or None for a file without one; `sandbox.sim.genome_files.load_genome_world` makes them a world."""
     import json
-
-    from sandbox.sim.config import recorded_world
 
     try:
         check_genome_headers(_npz_headers(path), f"genome file {path}")
@@ -438,7 +423,4 @@ def load_genome_world(path: str | os.PathLike):
             raise ValueError("not a JSON object")
     except ValueError as exc:
         raise UsageError(f"genome file {path}: entry sim is not the JSON of a world ({exc})") from None
-    try:
-        return recorded_world(settings)
-    except (UsageError, TypeError) as exc:
-        raise UsageError(f"genome file {path}: entry sim: {exc}") from None
+    return settings

@@ -29,7 +29,7 @@ def add_threads_argument(parser, default: int, option: str = "--threads", each: 
 
 def genome_file(text: str) -> str:
     """An argparse type: a genome file's path, or the name of a shipped controller (`champion`)."""
-    from sandbox.genome import shipped_genome  # numpy only: no Warp
+    from sandbox.sim.genome_files import shipped_genome  # numpy and the SimConfig only: no Warp
 
     return shipped_genome(text)
 

@@ -95,7 +95,8 @@ def watch_half_step(genome_path: pathlib.Path, args) -> float:
 def mujoco_ratio(genome_path: pathlib.Path, sandbox_500: float) -> float | None:
     """MuJoCo's 500-step distance over the sandbox's, in the genome's world (None if MuJoCo cannot
     rebuild it or the sandbox's creature does not move)."""
-    from sandbox.genome import load_genome, load_genome_world
+    from sandbox.genome import load_genome
+    from sandbox.sim.genome_files import load_genome_world
     from sandbox.sim import mujoco_engine
 
     result = mujoco_engine.rollout(load_genome(genome_path), 500, sim=load_genome_world(genome_path))

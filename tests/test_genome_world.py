@@ -8,7 +8,8 @@ import pytest
 
 from sandbox import cli
 from sandbox.errors import UsageError
-from sandbox.genome import Genomes, load_genome, load_genome_world, save_genome
+from sandbox.genome import Genomes, load_genome, save_genome
+from sandbox.sim.genome_files import load_genome_world
 from sandbox.sim.config import SimConfig
 
 MOON = ["--gravity", "moon"]

@@ -18,7 +18,8 @@ from hypothesis import HealthCheck, example, given, settings, strategies as st
 
 from sandbox import cli
 from sandbox.errors import UsageError
-from sandbox.genome import load_genome, load_genome_world
+from sandbox.genome import load_genome
+from sandbox.sim.genome_files import load_genome_world
 from sandbox.sim import config as sim_config
 from sandbox.sim.config import FLOAT32_MAX, FLOAT32_TINY, WORLD_BOUNDS, SimConfig, recorded_world
 from sandbox.sim.morphology import DEFAULT_MJCF, MJCF_BOUNDS, MorphologyError, load_morphology

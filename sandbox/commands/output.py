@@ -39,7 +39,7 @@ def genome_world(args, path, base=None):
     it, and how."""
     import dataclasses
 
-    from sandbox.genome import load_genome_world
+    from sandbox.sim.genome_files import load_genome_world
     from sandbox.sim.config import option_name, sim_config_from_args
 
     recorded = base if base is not None else load_genome_world(path)

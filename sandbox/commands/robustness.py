@@ -106,7 +106,7 @@ def controllers_from_args(args) -> list:
 def _labelled(text: str) -> tuple[str, str, bool]:
     """(label, path, whether the label was given) of LABEL=PATH, or of a bare PATH (an existing path
     with '=' in it is a path); a PATH `champion` names the shipped controller."""
-    from sandbox.genome import shipped_genome
+    from sandbox.sim.genome_files import shipped_genome
 
     label, sep, path = text.partition("=")
     if sep and label and path and "/" not in label and not pathlib.Path(text).exists():

@@ -33,7 +33,7 @@ def add_arguments(parser) -> None:
 
 def _members(source: pathlib.Path) -> tuple[list[dict], object, int | None]:
     """([{"name", "genome" path}], world SimConfig, the run's steps or None) of a run or a genome file."""
-    from sandbox.genome import load_genome_world
+    from sandbox.sim.genome_files import load_genome_world
     from sandbox.sim.config import SimConfig, recorded_world
 
     if source.is_file():

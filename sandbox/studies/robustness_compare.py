@@ -59,7 +59,8 @@ def side_by_side(controllers: list[Controller], steps: int = 5000, bases=None, t
                  conditions=PAPER_CONDITIONS) -> dict:
     """Every controller in every condition; `bases` (one SimConfig per controller; None: each one's
     saved world) is the world its conditions change. Returns robustness.json's rows."""
-    from sandbox.genome import load_genome, load_genome_world
+    from sandbox.genome import load_genome
+    from sandbox.sim.genome_files import load_genome_world
     from sandbox.sim.config import SimConfig
     from sandbox.sim.rollout import check_steps, evaluate_in_worlds
 
