@@ -9,6 +9,7 @@ import pytest
 
 from sandbox.cli import main
 from sandbox.errors import UsageError
+from sandbox.evolution.driver import evaluator_for
 from sandbox.genome import Genomes
 from sandbox.sim import mujoco_engine
 from sandbox.sim.config import SimConfig
@@ -21,16 +22,23 @@ STEPS = 60
 
 def test_transfer_min_scores_the_smaller_of_the_two_engines_distances_computed_apart():
     """Each engine's distance computed on its own (the batched sandbox, one MuJoCo rollout per genome);
-    the objective's score is their minimum, bit for bit, at one thread or two. The genomes are such
-    that each engine is the smaller one for some of them, so neither distance alone passes."""
+    the objective's score (the evolution's evaluator of it) is their minimum, bit for bit, at one
+    thread or two. The genomes are such that each engine is the smaller one for some of them, so
+    neither distance alone passes; a genome with a non-finite weight scores 0 in both, unsimulated."""
     X = Genomes.random(np.random.default_rng(1), 6)
     sandbox = evaluate_genomes(X, STEPS, SIM).distance.astype(np.float64)
     mujoco = np.array([mujoco_engine.rollout(X[i], STEPS, SIM).distance for i in range(len(X))])
     assert (sandbox < mujoco).any() and (mujoco < sandbox).any()
     for threads in (1, 2):
-        scores = evaluate_genomes(X, STEPS, SIM, threads=threads, objective=Objective.parse("transfer-min"))
+        scores = evaluator_for(STEPS, SIM, threads, Objective.parse("transfer-min"))(X)
         np.testing.assert_array_equal(scores.distance, np.minimum(sandbox, mujoco))
         assert scores.valid.all()
+    broken = Genomes.concatenate([X[:2], X[2:3].replace(w_ih=np.full_like(X.w_ih[2:3], np.nan)), X[3:]])
+    scores = evaluator_for(STEPS, SIM, 1, Objective.parse("transfer-min"))(broken)
+    np.testing.assert_array_equal(scores.distance, np.minimum(sandbox, mujoco) * (np.arange(6) != 2))
+    assert list(scores.valid) == [True, True, False, True, True, True]
+    with pytest.raises(ValueError, match="simulates in MuJoCo too"):  # the sandbox alone cannot score it
+        evaluate_genomes(X, STEPS, SIM, objective=Objective.parse("transfer-min"))
 
 
 def test_transfer_min_is_spelt_either_way_and_takes_no_parameter():

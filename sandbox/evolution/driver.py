@@ -24,6 +24,10 @@ from sandbox.evolution.cost import Cost
 from sandbox.evolution.methods.base import Method
 from sandbox.evolution.pareto import HV_REF, hypervolume_2d, non_dominated
 from sandbox.evolution.termination import Progress, Termination
+from sandbox.sim import rollout
+from sandbox.sim.config import SimConfig
+from sandbox.sim.transfer_min import transfer_min_scores
+from sandbox.sim.worlds import Aggregate, check_objective
 
 
 @dataclasses.dataclass
@@ -60,18 +64,14 @@ class Evaluator:
         if self.evaluate is not None:
             scores = self.evaluate(X)
         elif self.worlds is not None:
-            from sandbox.sim.rollout import evaluate_in_worlds
-            from sandbox.sim.worlds import Aggregate
-
-            per_world = evaluate_in_worlds(X, list(self.worlds), steps=self.steps, threads=self.threads,
-                                           objective=self.objective)
+            per_world = rollout.evaluate_in_worlds(X, list(self.worlds), steps=self.steps, threads=self.threads,
+                                                   objective=self.objective)
             scores = Scores((self.aggregate or Aggregate()).apply(per_world.distance), per_world.valid.all(axis=1))
+        elif self.objective is not None and self.objective.uses_mujoco:  # a second engine: transfer_min
+            scores = transfer_min_scores(X, self.steps, self.sim or SimConfig(), self.threads)
         else:
-            from sandbox.sim.config import SimConfig
-            from sandbox.sim.rollout import evaluate_genomes
-
-            scores = evaluate_genomes(X, steps=self.steps, sim=self.sim or SimConfig(), threads=self.threads,
-                                      objective=self.objective)
+            scores = rollout.evaluate_genomes(X, steps=self.steps, sim=self.sim or SimConfig(), threads=self.threads,
+                                              objective=self.objective)
         if np.shape(scores.distance) != (len(X),) or np.shape(scores.valid) != (len(X),):
             raise ValueError(f"the evaluator must return distance and valid of shape ({len(X)},)")
         return scores
@@ -91,8 +91,6 @@ def evaluator_for(steps: int, sim=None, threads: int = 1, objective=None, worlds
         return Evaluator(steps=steps, **where)
     if objective.is_distance:  # long_episode: the distance of a longer episode, costed as such
         return Evaluator(steps=objective.episode_steps(steps), **where)
-    from sandbox.sim.worlds import check_objective
-
     check_objective(worlds, objective.spec)
     return Evaluator(steps=steps, objective=objective.check(steps, sim), **where)
 

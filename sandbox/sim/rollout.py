@@ -98,8 +98,9 @@ def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | list[S
     `sim`'s (one for all), or genome k in world `sim[k]` (a list of one per genome).
 
     `objective` (`sandbox.sim.objectives.Objective`; None: the paper's distance) replaces the
-    distance by what it scores; long_episode simulates its own episode length instead of `steps`,
-    transfer_min each genome in MuJoCo too."""
+    distance by what it scores; long_episode simulates its own episode length instead of `steps`.
+    transfer_min, which simulates in MuJoCo too, is scored a floor above, by
+    `sandbox.sim.transfer_min.transfer_min_scores` (the evolution's `Evaluator` dispatches to it)."""
     from sandbox.sim.simulator import Controller, Simulator
 
     if not isinstance(genomes, Genomes):
@@ -114,16 +115,15 @@ def evaluate_genomes(genomes: Genomes, steps: int = 500, sim: SimConfig | list[S
                         "(a dict of settings: SimConfig(**settings) or SimConfig.from_dict(settings))")
     check_positive_int("threads", threads)
     steps = check_steps(steps)
+    if objective is not None and objective.uses_mujoco:
+        raise ValueError(f"objective {objective.spec} simulates in MuJoCo too: "
+                         "sandbox.sim.transfer_min.transfer_min_scores scores it")
     if objective is not None and objective.is_distance:
         steps, objective = check_steps(objective.episode_steps(steps)), None
     if not genomes.finite.all():
         return _scored_where_finite(genomes, steps, sim, threads, objective)
     if len(genomes) == 0:
         return Scores(np.zeros(0), np.zeros(0, dtype=bool))
-    if objective is not None and objective.uses_mujoco:  # a second engine: sandbox.sim.transfer_min
-        from sandbox.sim.transfer_min import transfer_min_scores
-
-        return transfer_min_scores(genomes, steps, sim or SimConfig(), threads)
     path = () if objective is None else objective.check(steps).path_steps(steps)
     simulator = Simulator(sim or SimConfig(), world_count=len(genomes), steps=steps, checkpoints=path[1:-1])
     batch = simulator.run(Controller.network(genomes), threads=threads)

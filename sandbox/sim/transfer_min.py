@@ -11,7 +11,8 @@ simulated fitness and by how well that simulation predicts reality, here the sec
 
 so a gait that exploits one engine's contact model scores what it walks in the other. The sandbox
 half is the batched simulator's own distance (bitwise `evaluate_genomes`' without an objective); the
-MuJoCo half re-simulates each genome from the same start, `threads` at a time. A genome is valid
+MuJoCo half re-simulates each genome from the same start, `threads` at a time. The evolution's
+`Evaluator` calls it for this objective; `evaluate_genomes`, a floor below, knows only the sandbox. A genome is valid
 when it is valid in both. MuJoCo is an optional extra: `check_available` refuses, in one line, a
 run that would need it on a machine without it, or in a world it cannot reproduce.
 """
@@ -22,6 +23,7 @@ import numpy as np
 
 from sandbox.errors import UsageError
 from sandbox.genome import Genomes, Scores
+from sandbox.sim import rollout
 
 INSTALL_HINT = "pip install 'sandbox[mujoco]'"
 
@@ -47,11 +49,14 @@ def mujoco_distances(genomes: Genomes, steps: int, sim, threads: int = 1) -> Sco
 
 
 def transfer_min_scores(genomes: Genomes, steps: int, sim, threads: int = 1) -> Scores:
-    """min(sandbox distance, MuJoCo distance) of every genome (finite weights), valid in both engines."""
-    from sandbox.sim.rollout import evaluate_genomes
-
-    sandbox = evaluate_genomes(genomes, steps, sim, threads)
-    mujoco = mujoco_distances(genomes, steps, sim, threads)
-    valid = np.asarray(sandbox.valid, bool) & mujoco.valid
-    distance = np.minimum(np.asarray(sandbox.distance, np.float64), mujoco.distance)
+    """min(sandbox distance, MuJoCo distance) of every genome, valid in both engines; a genome with a
+    non-finite weight is invalid (distance 0) and simulated in neither."""
+    sandbox = rollout.evaluate_genomes(genomes, steps, sim, threads)  # the non-finite ones: invalid, unsimulated
+    finite = genomes.finite
+    mujoco, mujoco_valid = np.zeros(len(genomes)), np.zeros(len(genomes), dtype=bool)
+    if finite.any():
+        simulated = mujoco_distances(genomes[np.flatnonzero(finite)], steps, sim, threads)
+        mujoco[finite], mujoco_valid[finite] = simulated.distance, simulated.valid
+    valid = np.asarray(sandbox.valid, bool) & mujoco_valid
+    distance = np.minimum(np.asarray(sandbox.distance, np.float64), mujoco)
     return Scores(np.where(valid, distance, 0.0), valid)
