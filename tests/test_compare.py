@@ -158,12 +158,12 @@ def test_grad_cost_defaults_to_the_measured_constant_and_is_measured_only_when_a
     """Same command, same budgets: no --grad-cost means GRAD_COST; 'measure' measures, but not for
     methods that never take a gradient."""
     from sandbox.grad.timing import GRAD_COST
-    from sandbox.studies import compare as compare_module
+    from sandbox.studies.compare import study as compare_study
 
     def no_measuring(*args):
         raise AssertionError("measured")
 
-    monkeypatch.setattr(compare_module, "measure_grad_cost", no_measuring)
+    monkeypatch.setattr(compare_study, "measure_grad_cost", no_measuring)
     small = ["--seeds", "1", "--budget", "400", "--population", "4", "--steps", "20"]
     assert cli.main(["compare", "--methods", "pde", *small, "--out", str(tmp_path / "a")]) == 0
     saved = json.loads((tmp_path / "a" / "settings.json").read_text())
@@ -171,9 +171,9 @@ def test_grad_cost_defaults_to_the_measured_constant_and_is_measured_only_when_a
     assert cli.main(["compare", "--methods", "pde,random_search", *small, "--grad-cost", "measure", "--out",
                      str(tmp_path / "b")]) == 0
     assert "not measured" in json.loads((tmp_path / "b" / "settings.json").read_text())["grad_cost_source"]
-    monkeypatch.setattr(compare_module, "measure_grad_cost", lambda sim, steps: {"grad_cost": 3.0, "bench": {}})
-    config = compare_module.compare_config(("lamarckian",), seeds=1, budget=2000, population=4, steps=20,
-                                           tune_count=1, iterations=1, horizon=10, grad_cost=None)
+    monkeypatch.setattr(compare_study, "measure_grad_cost", lambda sim, steps: {"grad_cost": 3.0, "bench": {}})
+    config = compare_config(("lamarckian",), seeds=1, budget=2000, population=4, steps=20,
+                            tune_count=1, iterations=1, horizon=10, grad_cost=None)
     assert compare(config, tmp_path / "c")["grad_cost"] == 3.0
 
 

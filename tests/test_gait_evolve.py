@@ -47,7 +47,7 @@ def test_compare_judges_each_cells_farthest_controller_and_counts_walkers(tmp_pa
 
 
 def test_compare_cells_written_before_the_criterion_are_not_judged():
-    from sandbox.studies.compare_report import _walker_lines, compare_walkers
+    from sandbox.studies.compare.report import _walker_lines, compare_walkers
 
     old = [{"best_still_moving": True, "best_distance_5000": 9.0},
            {"best_still_moving": False, "best_distance_5000": 1.0}]

@@ -11,7 +11,7 @@ import pytest
 from scipy.stats import mannwhitneyu, wilcoxon
 
 from sandbox import files
-from sandbox.studies.compare_report import compare_markdown, seed_pairs, summarize_cells, verdict_sentences
+from sandbox.studies.compare.report import compare_markdown, seed_pairs, summarize_cells, verdict_sentences
 from sandbox.studies.statistics import (detectable_shift, hodges_lehmann, holm, mcnemar_exact, paired_effect,
                                         seeds_needed, signed_rank_null, smallest_p)
 

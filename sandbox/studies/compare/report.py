@@ -1,4 +1,4 @@
-"""A comparison's summary, rebuilt from its cells (`sandbox.studies.compare`): per method the
+"""A comparison's summary, rebuilt from its cells (`sandbox.studies.compare.cells`): per method the
 median and quartiles of each metric over seeds, hypervolume-vs-budget curves, each method against
 pure PDE paired by seed (Wilcoxon signed-rank, Holm-corrected; Hodges-Lehmann shifts with exact
 95 % intervals; the power of each test: `sandbox.studies.statistics`), how many runs ended with a
