@@ -12,6 +12,7 @@ from sandbox.errors import UsageError
 from sandbox.genome import Genomes, load_genome
 from sandbox.sim.motion import Motion
 from sandbox.studies import readings
+from sandbox.studies.readings import cells as readings_cells
 
 NAMES = ("original", "search_cr0.5_mr0.2")  # the second shares the first's screen
 
@@ -52,12 +53,12 @@ EXPECTED_LOG = [
 
 @pytest.fixture
 def faked(monkeypatch):
-    monkeypatch.setattr(readings, "run_cell", fake_cell)
-    monkeypatch.setattr(readings, "run_screen", fake_screen)
+    monkeypatch.setattr(readings_cells, "run_cell", fake_cell)
+    monkeypatch.setattr(readings_cells, "run_screen", fake_screen)
 
 
 def test_a_study_logs_each_cell_and_writes_its_directory(faked, tmp_path):
-    from sandbox.studies.readings_report import markdown
+    from sandbox.studies.readings.report import markdown
 
     out = tmp_path / "study"
     lines = []
@@ -86,8 +87,8 @@ def test_a_resumed_study_recomputes_nothing_and_logs_the_same(faked, tmp_path, m
     def never(*args):
         raise AssertionError("a stored cell was recomputed")
 
-    monkeypatch.setattr(readings, "run_cell", never)
-    monkeypatch.setattr(readings, "run_screen", never)
+    monkeypatch.setattr(readings_cells, "run_cell", never)
+    monkeypatch.setattr(readings_cells, "run_screen", never)
     lines = []
     readings.run_readings_study(out, readings.TINY, NAMES, range(2), threads=2, log=lines.append)
     assert lines == EXPECTED_LOG
@@ -141,8 +142,6 @@ def test_a_runs_settings_are_the_studys_with_the_readings_changes():
 
 
 def test_a_cells_run_records_its_figures_and_times(monkeypatch):
-    from sandbox.evolution import evolve
-
     seen = []
     front = [{"id": 11, "distance": 1.0, "hidden_units": 0}, {"id": 7, "distance": 3.0, "hidden_units": 2}]
     run = {"front": front, "config": {"threads": 2, "seed": 5}, "evaluations": 12, "wall_seconds": 0.0}
@@ -152,7 +151,7 @@ def test_a_cells_run_records_its_figures_and_times(monkeypatch):
         seen.append(config)
         return type("Result", (), {"run": run, "population": population})()
 
-    monkeypatch.setattr(evolve, "evolve", fake_evolve)
+    monkeypatch.setattr(readings_cells, "evolve", fake_evolve)
     r = readings.reading("tanh")
     cell, timing, (X, row) = readings.run_cell(readings.TINY, r, 5, threads=2)
     assert seen[0].seed == 5 and seen[0].threads == 2 and seen[0].sim.hidden_activation == "tanh"
@@ -215,11 +214,10 @@ def test_a_bad_plan_is_refused_in_words(names, seeds, confirm, message):
 
 def test_a_reading_the_sandbox_cannot_run_is_refused_by_name(monkeypatch):
     lacking = readings.Reading("lacking", "needs what is not there", "allowed", sim=(("no_such_field", 1),))
-    from sandbox.studies import readings_catalog
+    from sandbox.studies.readings import config
 
-    for module in (readings, readings_catalog):  # the catalog holds them; the study re-exports them
-        monkeypatch.setattr(module, "READINGS", (*readings.READINGS, lacking))
-        monkeypatch.setattr(module, "READING_NAMES", (*readings.READING_NAMES, "lacking"))
+    monkeypatch.setattr(config, "READINGS", (*readings.READINGS, lacking))  # the catalog holds them
+    monkeypatch.setattr(config, "READING_NAMES", (*readings.READING_NAMES, "lacking"))
     with pytest.raises(UsageError, match=r"^reading lacking needs the setting no_such_field, which this sandbox "
                                          r"does not have$"):
         readings.plan(("lacking",), None, confirm=False)

@@ -80,9 +80,9 @@ class FakeRun:
 
 
 def test_a_cells_best_member_is_the_farthest_and_its_genome_is_saved(monkeypatch, tmp_path):
-    from sandbox.evolution import evolve
+    from sandbox.studies.readings import cells
 
-    monkeypatch.setattr(evolve, "evolve", lambda config: FakeRun())
+    monkeypatch.setattr(cells, "evolve", lambda config: FakeRun())
     cell, timing = readings.ensure(tmp_path, readings.TINY, readings.reading("original"), 0, threads=1)
     assert cell["best"] == FakeRun().front[1] and cell["zero_hidden"] == FakeRun().front[0]
     assert "threads" not in cell["config"]
