@@ -33,7 +33,6 @@ DIR/hypervolume_vs_budget.png, DIR/final_metrics.png
 DIR is locked while a comparison runs in it (`sandbox.study_dir.study_directory`).
 """
 
-
 from __future__ import annotations
 
 import json

@@ -24,7 +24,6 @@ A cell is a directory written atomically, so a kill loses only the cells in flig
 the same bytes whenever it is recomputed (the timing lives beside it).
 """
 
-
 from __future__ import annotations
 
 import dataclasses
