@@ -31,6 +31,7 @@ COMMANDS = {
     "transfer": ("sandbox.commands.transfer", "re-simulate a genome or a run's front in MuJoCo and compare the engines"),
     "convergence": ("sandbox.commands.convergence", "the reference motions at every physics step, in the sandbox and MuJoCo"),
     "gait": ("sandbox.commands.gait", "a controller's gait card: footfalls, legs and the gait criterion's verdict"),
+    "sensitivity": ("sandbox.commands.sensitivity", "the study of the constants the paper does not give (motors, step, contact)"),
 }
 
 

@@ -289,14 +289,14 @@ def test_every_threads_option_has_one_help_text_and_one_check():
     """`--threads` is `sandbox.options.add_threads_argument` in every command that simulates."""
     import argparse
 
-    from sandbox.studies import benchmarks, sensitivity
+    from sandbox.studies import benchmarks
 
     parsers = {name: cli.build_parser(name)._subparsers._group_actions[0].choices[name]
-               for name in ("bench", "compare", "evolve", "paper", "robustness", "sweep")}
+               for name in ("bench", "compare", "evolve", "paper", "robustness", "sensitivity", "sweep")}
     parsers["benchmarks"] = argparse.ArgumentParser()
     benchmarks.add_evolve_vs_random_arguments(parsers["benchmarks"])
     for name, parser in parsers.items():
         action = next(a for a in parser._actions if a.dest in ("threads", "threads_per_run"))
         assert action.help.startswith("simulator CPU threads") and action.help.endswith(f"(default {action.default})")
         assert action.type.__name__ == "positive_int" and action.metavar == "K", name
-    assert sensitivity.main(["--out", "unused", "--threads", "0"]) == 2
+    assert cli.main(["sensitivity", "--out", "unused", "--threads", "0"]) == 2

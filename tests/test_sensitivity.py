@@ -8,6 +8,7 @@ import json
 import numpy as np
 import pytest
 
+from sandbox import cli
 from sandbox.studies import sensitivity
 from sandbox.sim.config import SimConfig
 from sandbox.errors import UsageError
@@ -77,7 +78,7 @@ def test_a_second_run_resumes_from_the_cells_and_other_settings_are_refused(tiny
     def no_simulation(*args):
         raise AssertionError("a written cell was run again")
 
-    monkeypatch.setattr(sensitivity, "run_sensitivity_cell", no_simulation)
+    monkeypatch.setattr(sensitivity.study, "run_sensitivity_cell", no_simulation)
     again = sensitivity.run_sensitivity_study(out, sensitivity.TINY, threads=1)
     assert again["rows"] == summary["rows"]
     with pytest.raises(UsageError, match="other settings"):
@@ -85,9 +86,9 @@ def test_a_second_run_resumes_from_the_cells_and_other_settings_are_refused(tiny
 
 
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
-    assert sensitivity.main(["--out", str(tmp_path / "s"), "--readings", "defaults,nope", "--tiny"]) == 2
-    assert sensitivity.main(["--out", str(tmp_path / "s"), "--seeds", "0"]) == 2
-    assert sensitivity.main(["--out", str(tmp_path / "s"), "--bogus"]) == 2
+    assert cli.main(["sensitivity", "--out", str(tmp_path / "s"), "--readings", "defaults,nope", "--tiny"]) == 2
+    assert cli.main(["sensitivity", "--out", str(tmp_path / "s"), "--seeds", "0"]) == 2
+    assert cli.main(["sensitivity", "--out", str(tmp_path / "s"), "--bogus"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 3 and "nope" in err[0] and "seeds" in err[1]
     (tmp_path / "full").mkdir()

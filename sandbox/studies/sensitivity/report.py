@@ -1,7 +1,55 @@
-"""The sensitivity study's summary (`sandbox.studies.sensitivity`) as Markdown: the readings' table, the
-claims' parts per watched controller (judged by `sandbox.studies.paper.claims`), and the path measures behind them."""
+"""The sensitivity study's summary: a row per reading (the median and IQR of the best distance, its
+paired p against the defaults, the 0-hidden-unit member's distance), the readings closest to the
+paper's claim 1, and as Markdown the table, the claims' parts per watched controller (judged by
+`sandbox.studies.paper.claims`) and the path measures behind them."""
 
 from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from sandbox.studies.sensitivity.config import sensitivity_reading
+from sandbox.studies.statistics import wilcoxon_paired
+
+PAPER_BEST, PAPER_ZERO = 10.0, 0.5  # [m] claim 1
+
+
+def paired_p(cells: list[dict], reference: list[dict]) -> float | None:
+    """Two-sided Wilcoxon signed-rank p of the best distances against the reference reading's, seed
+    by seed: a seed fixes the initial population whatever the physics, so the runs are paired."""
+    pairs = {c["seed"]: c["best_distance"] for c in reference}
+    paired = [(c["best_distance"], pairs[c["seed"]]) for c in cells if c["seed"] in pairs]
+    if len(paired) < 2 or all(x == y for x, y in paired):
+        return None
+    return wilcoxon_paired(*zip(*paired))["p"]
+
+
+def summarize_reading(name: str, cells: list[dict], reference: list[dict] | None = None) -> dict:
+    """A table row: median and IQR of the best distance, its paired p against `reference` (the
+    defaults), median 0-unit distance and its count."""
+    best = np.array([c["best_distance"] for c in cells])
+    zero = np.array([c["zero_unit_distance"] for c in cells if c["zero_unit_distance"] is not None])
+    q25, q50, q75 = np.percentile(best, [25, 50, 75])
+    return {"reading": name, "setting": sensitivity_reading(name).setting, "seeds": len(cells),
+            "best_median": float(q50), "best_iqr": [float(q25), float(q75)],
+            "p_vs_defaults": paired_p(cells, reference) if reference and name != "defaults" else None,
+            "zero_median": float(np.median(zero)) if len(zero) else None, "zero_count": int(len(zero)),
+            "wall_seconds": float(sum(c["wall_seconds"] for c in cells))}
+
+
+def median_seed(cells: list[dict]) -> dict:
+    """The cell of the lower-median best distance (a real run, not an average of two)."""
+    ranked = sorted(cells, key=lambda c: (c["best_distance"], c["seed"]))
+    return ranked[(len(ranked) - 1) // 2]
+
+
+def closest(rows: list[dict]) -> dict:
+    """The readings whose medians are nearest the paper's 10 m and 0.5 m, by ratio (log distance)."""
+    def nearest(key, target):
+        scored = [(abs(math.log(r[key] / target)), r["reading"]) for r in rows if r[key] is not None and r[key] > 0]
+        return min(scored)[1] if scored else None
+    return {"best": nearest("best_median", PAPER_BEST), "zero": nearest("zero_median", PAPER_ZERO)}
 
 
 def _m(value) -> str:
@@ -52,7 +100,7 @@ def measures_table(name: str, watch: dict) -> list[str]:
     return lines
 
 
-def render_sensitivity_report(summary: dict) -> str:
+def sensitivity_markdown(summary: dict) -> str:
     lines = ["# Sensitivity of claim 1 to the unknown constants", "", *readings_table(summary), ""]
     steps = summary["study"]["watch_steps"]
     if summary["watches"]:
