@@ -16,7 +16,7 @@ from sandbox.errors import UsageError  # noqa: E402
 from sandbox.genome import Genomes, Scores, save_genome  # noqa: E402
 from sandbox.sim.config import SimConfig  # noqa: E402
 from sandbox.sim.worlds import PAPER_CONDITIONS  # noqa: E402
-from sandbox.studies import robustness_compare as rc  # noqa: E402
+from sandbox.studies import robustness as rc  # noqa: E402
 
 CONDITIONS = tuple(c for c in PAPER_CONDITIONS if c.name in ("unchanged", "friction 0", "moon"))
 

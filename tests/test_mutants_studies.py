@@ -16,7 +16,7 @@ from sandbox.sim.config import ORIGINAL_READINGS, SimConfig
 from sandbox.sim.motion import STILL_MOVING_M, Motion
 from sandbox.sim.worlds import PAPER_CONDITIONS
 from sandbox.studies import readings
-from sandbox.studies import robustness_compare as rc
+from sandbox.studies import robustness as rc
 
 
 def marked(markers) -> Genomes:

@@ -10,8 +10,8 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from sandbox.sim.worlds import PAPER_CONDITIONS  # noqa: E402
-from sandbox.studies.robustness_compare import (KEPT, group_medians, kept_count, plot_shares,  # noqa: E402
-                                                side_by_side_frame, side_by_side_markdown)
+from sandbox.studies.robustness import (KEPT, group_medians, kept_count, plot_shares,  # noqa: E402
+                                        side_by_side_frame, side_by_side_markdown)
 
 NAMES = [c.name for c in PAPER_CONDITIONS]
 

@@ -40,7 +40,7 @@ def _controller(args):
     from sandbox.commands.output import genome_world
     from sandbox.genome import load_genome
     from sandbox.sim.config import sim_config_from_args
-    from sandbox.studies.robustness_compare import genome_of
+    from sandbox.studies.robustness import genome_of
 
     if (args.controller is None) == (args.gait is None):
         raise UsageError("name one controller: a genome file, a run directory, or --gait")

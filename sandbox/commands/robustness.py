@@ -1,6 +1,6 @@
 """`sandbox robustness`: the paper's robustness study of one controller (friction, gravity,
 masses, disabled legs), all conditions in one batched simulation; or of several side by side
-(`sandbox.studies.robustness_compare`): genome files and run directories, labelled, and groups of
+(`sandbox.studies.robustness.side_by_side`): genome files and run directories, labelled, and groups of
 them (a method's seeds) summarised by their median.
 
     sandbox robustness assets/champion.npz --out robust/champion
@@ -79,7 +79,7 @@ def controllers_from_args(args) -> list:
     """The controllers named: positional [LABEL=]PATH ones, then each group's matches in name order."""
     import glob
 
-    from sandbox.studies.robustness_compare import Controller
+    from sandbox.studies.robustness import Controller
 
     controllers = [Controller(*_labelled(text)[:2]) for text in args.controllers]
     for text in args.group:
@@ -124,8 +124,7 @@ def _side_by_side(args, controllers: list, steps: int) -> int:
     from sandbox.files import to_json, versions
     from sandbox.sim.memory import check_fits
     from sandbox.sim.simulator import simulator_bytes
-    from sandbox.studies.robustness import PAPER_CONDITIONS
-    from sandbox.studies.robustness_compare import side_by_side, side_by_side_markdown, write_side_by_side
+    from sandbox.studies.robustness import PAPER_CONDITIONS, side_by_side, side_by_side_markdown, write_side_by_side
 
     bases = [genome_world(args, str(c.genome_path)) for c in controllers]  # each in its own world, changed alike
     check_fits(simulator_bytes(bases[0], len(PAPER_CONDITIONS), steps), f"{len(PAPER_CONDITIONS)} conditions of {steps} steps")
