@@ -19,6 +19,7 @@ from sandbox.errors import NO_ROOM, UsageError
 COMMANDS = {
     "rollout": ("sandbox.commands.rollout", "simulate one creature with a built-in gait or a genome"),
     "bench": ("sandbox.commands.bench", "measure simulator throughput"),
+    "benchmark": ("sandbox.commands.benchmark", "benchmarks of evolution (PDE against random search) and of sweeps"),
     "evolve": ("sandbox.commands.evolve", "run Pareto-frontier Differential Evolution"),
     "view": ("sandbox.commands.view", "replay a genome in meshcat (HTML file or live server)"),
     "grad": ("sandbox.commands.grad", "distance and its gradient w.r.t. a genome's weights"),

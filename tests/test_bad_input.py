@@ -287,14 +287,11 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(argv, pattern, inputs, 
 
 def test_every_threads_option_has_one_help_text_and_one_check():
     """`--threads` is `sandbox.options.add_threads_argument` in every command that simulates."""
-    import argparse
-
-    from sandbox.studies import benchmarks
-
     parsers = {name: cli.build_parser(name)._subparsers._group_actions[0].choices[name]
                for name in ("bench", "compare", "evolve", "paper", "robustness", "sensitivity", "sweep")}
-    parsers["benchmarks"] = argparse.ArgumentParser()
-    benchmarks.add_evolve_vs_random_arguments(parsers["benchmarks"])
+    benchmarks = cli.build_parser("benchmark")._subparsers._group_actions[0].choices["benchmark"]
+    for name, parser in benchmarks._subparsers._group_actions[0].choices.items():
+        parsers[f"benchmark {name}"] = parser
     for name, parser in parsers.items():
         action = next(a for a in parser._actions if a.dest in ("threads", "threads_per_run"))
         assert action.help.startswith("simulator CPU threads") and action.help.endswith(f"(default {action.default})")

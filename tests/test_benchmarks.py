@@ -4,6 +4,7 @@ import json
 
 import pytest
 
+from sandbox import cli
 from sandbox.studies import benchmarks
 
 
@@ -12,7 +13,7 @@ def test_evolve_vs_random_gives_random_search_the_runs_own_budget(tmp_path, caps
     out = tmp_path / "bench"
     argv = ["evolve-vs-random", "--seeds", "2", "--population", "5", "--generations", "3", "--steps", "30",
             "--random-count", "40", "--threads", "1", "--out", str(out)]
-    assert benchmarks.main(argv) == 0
+    assert cli.main(["benchmark", *argv]) == 0
     result = json.loads((out / "benchmark.json").read_text())
     assert [r["seed"] for r in result["rows"]] == [0, 1]
     for row in result["rows"]:

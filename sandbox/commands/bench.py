@@ -12,7 +12,7 @@ import resource
 from sandbox.sim.config import add_sim_arguments, sim_config_from_args
 from sandbox.errors import UsageError
 from sandbox.grad.timing import bench_gradient
-from sandbox.studies.throughput import bench_against_mujoco, bench_forward, bench_worlds
+from sandbox.studies.benchmarks.throughput import bench_against_mujoco, bench_forward, bench_worlds
 from sandbox.options import add_threads_argument
 
 

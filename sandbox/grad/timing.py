@@ -2,7 +2,7 @@
 the constant that equal-budget comparisons charge for a differentiated step (GRAD_COST).
 
 `sandbox bench --grad` prints it; `sandbox compare --grad-cost measure` measures it; the forward
-throughput figures are `sandbox.studies.throughput`'s. Each
+throughput figures are `sandbox.studies.benchmarks.throughput`'s. Each
 figure is the best of `repeats` timed runs after one warm-up run (which also loads or compiles the
 kernels and is reported as `first_run_seconds`): on a shared machine other work only ever adds
 time, so the minimum is the stable estimate.

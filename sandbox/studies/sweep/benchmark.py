@@ -1,12 +1,12 @@
 """Sweep benchmarks: the split of cores between runs and simulator threads, the per-cell overhead,
 and the paper grid's wall time.
 
-    python -m sandbox.studies.sweep.benchmark split --cells 16 --rounds 2      # workers x threads, interleaved
-    python -m sandbox.studies.sweep.benchmark overhead --cells 480             # everything but the run itself
-    python -m sandbox.studies.sweep.benchmark paper --engine local             # the whole 480-run grid, timed
-    python -m sandbox.studies.sweep.benchmark engines --cells 48 --rounds 2     # local against ray, interleaved
+    sandbox benchmark sweep-split --cells 16 --rounds 2      # workers x threads, interleaved
+    sandbox benchmark sweep-overhead --cells 480             # everything but the run itself
+    sandbox benchmark sweep-paper --engine local             # the whole 480-run grid, timed
+    sandbox benchmark sweep-engines --cells 48 --rounds 2    # local against ray, interleaved
 
-`engines` and `paper --engine ray` start Ray: run them only inside a loopback-only network
+`sweep-engines` and `sweep-paper --engine ray` start Ray: run them only inside a loopback-only network
 namespace (docs/sweep.md shows the `unshare` line).
 
 Each prints one JSON object with the settings, the `uptime` load averages before and after, and
@@ -16,7 +16,6 @@ reports every round, so compare ratios within a round and the best of each.
 
 from __future__ import annotations
 
-import argparse
 import functools
 import os
 import pathlib
@@ -29,8 +28,6 @@ from sandbox.studies.sweep import cells as cell_io
 from sandbox.studies.sweep.driver import run_sweep
 from sandbox.studies.sweep.engines import available_cores, make_engine
 from sandbox.studies.sweep.grid import load_grid
-from sandbox.files import to_json
-from sandbox.options import add_threads_argument
 
 
 def _load() -> list[float]:
@@ -126,19 +123,4 @@ def engines(args) -> dict:
             "ray_over_local": best["ray"] / best["local"], "load_before": load_before, "load_after": _load()}
 
 
-def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0], allow_abbrev=False)
-    parser.add_argument("benchmark", choices=("split", "overhead", "paper", "engines"))
-    parser.add_argument("--cells", type=int, default=16)
-    parser.add_argument("--rounds", type=int, default=2)
-    parser.add_argument("--engine", choices=("local", "ray"), default="local")
-    parser.add_argument("--workers", type=int, default=None)
-    add_threads_argument(parser, 1)
-    parser.add_argument("--work", type=pathlib.Path, default=pathlib.Path(tempfile.gettempdir()))
-    args = parser.parse_args(argv)
-    args.work.mkdir(parents=True, exist_ok=True)
-    print(to_json({"split": split, "overhead": overhead, "paper": paper, "engines": engines}[args.benchmark](args)))
-
-
-if __name__ == "__main__":
-    main()
+BENCHMARKS = {"split": split, "overhead": overhead, "paper": paper, "engines": engines}
