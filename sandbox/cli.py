@@ -19,6 +19,7 @@ from sandbox.errors import NO_ROOM, UsageError
 COMMANDS = {
     "rollout": ("sandbox.commands.rollout", "simulate one creature with a built-in gait or a genome"),
     "bench": ("sandbox.commands.bench", "measure simulator throughput"),
+    "benchmark": ("sandbox.commands.benchmark", "benchmarks of evolution (PDE against random search) and of sweeps"),
     "evolve": ("sandbox.commands.evolve", "run Pareto-frontier Differential Evolution"),
     "view": ("sandbox.commands.view", "replay a genome in meshcat (HTML file or live server)"),
     "grad": ("sandbox.commands.grad", "distance and its gradient w.r.t. a genome's weights"),
@@ -31,6 +32,7 @@ COMMANDS = {
     "transfer": ("sandbox.commands.transfer", "re-simulate a genome or a run's front in MuJoCo and compare the engines"),
     "convergence": ("sandbox.commands.convergence", "the reference motions at every physics step, in the sandbox and MuJoCo"),
     "gait": ("sandbox.commands.gait", "a controller's gait card: footfalls, legs and the gait criterion's verdict"),
+    "sensitivity": ("sandbox.commands.sensitivity", "the study of the constants the paper does not give (motors, step, contact)"),
 }
 
 

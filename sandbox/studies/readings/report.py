@@ -1,4 +1,4 @@
-"""The readings study's tables (`sandbox.studies.readings`), rebuilt from the cells of its directory:
+"""The readings study's tables (`sandbox.studies.readings.study`), rebuilt from the cells of its directory:
 one row per reading and seed group (seeds 0-9 choose, seeds 10-29 confirm), as JSON and Markdown."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ import pathlib
 import numpy as np
 
 from sandbox import files
-from sandbox.studies.readings_catalog import CONFIRM_FIRST, READING_NAMES, TEXT, UNSEEN_FIRST, reading, screen_source
+from sandbox.studies.readings.config import CONFIRM_FIRST, READING_NAMES, TEXT, UNSEEN_FIRST, reading, screen_source
 from sandbox.studies.statistics import wilcoxon_paired
 
 

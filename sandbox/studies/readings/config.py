@@ -1,7 +1,7 @@
-"""The readings of the readings study: every open reading of the paper as a named `Reading` (its
+"""What the readings study runs: every open reading of the paper as a named `Reading` (its
 SimConfig and PDE-method changes, a one-line justification, what the paper's text says of it), the
-seeds that choose and those that confirm, and the screen a reading shares. The study
-(`sandbox.studies.readings`) runs them; its report (`readings_report`) describes them.
+seeds that choose and those that confirm, the screen a reading shares, the settings every cell of a
+study directory shares (`ReadingsConfig`), and a reading's world and run settings.
 """
 
 from __future__ import annotations
@@ -9,7 +9,10 @@ from __future__ import annotations
 import dataclasses
 
 from sandbox.errors import UsageError
-from sandbox.sim.config import SimConfig
+from sandbox.evolution.evolve import evolve_config
+from sandbox.evolution.methods.pde import PDE
+from sandbox.evolution.methods.settings import options
+from sandbox.sim.config import ORIGINAL_READINGS, SimConfig
 
 TEXT = {  # what the paper's text says of a reading (docs/paper-choices.md, decision rule 1)
     "original": "the sandbox's original reading",
@@ -108,9 +111,38 @@ def screen_source(r: Reading) -> Reading:
 
 def missing_settings(r: Reading) -> list[str]:
     """The settings a reading needs that this sandbox does not have (so the study cannot run it)."""
-    from sandbox.evolution.methods.pde import PDE
-    from sandbox.evolution.methods.settings import options
-
     sim_fields = {f.name for f in dataclasses.fields(SimConfig)}
     return ([k for k, _ in r.sim if k not in sim_fields] +
             [k for k, _ in r.method if k not in options(PDE.Config)])
+
+
+@dataclasses.dataclass(frozen=True)
+class ReadingsConfig:
+    """What every cell of a study directory shares; the readings and seeds are chosen per command."""
+
+    population: int = 30
+    generations: int = 20
+    crossover: float = 0.2  # a reading's method changes override the rates
+    mutation: float = 0.1
+    steps: int = 500  # control steps per evaluation (the fitness; the re-simulation is sandbox.sim.motion's)
+    screen_genomes: int = 300  # random genomes of the initial distribution per reading
+    screen_seed: int = 12345
+
+
+TINY = ReadingsConfig(population=6, generations=2, steps=20, screen_genomes=6)
+
+
+def sim_config(r: Reading) -> SimConfig:
+    """A reading's world: its changes on top of the original readings (not the current defaults,
+    which are this study's choice), so the study measures the same worlds whatever the defaults."""
+    return SimConfig().replace(**{**dict(ORIGINAL_READINGS), **dict(r.sim)})
+
+
+def evolve_settings(study: ReadingsConfig, r: Reading, seed: int, threads: int, population: int | None = None,
+                    generations: int | None = None):
+    """The EvolveConfig of a reading's run (`population` for the screen's one draw)."""
+    settings = {"population": population or study.population, "crossover": study.crossover,
+                "mutation": study.mutation, **dict(r.method)}
+    return evolve_config("pde", settings, generations=generations or study.generations, seed=seed,
+                         steps=study.steps, threads=threads, sim=sim_config(r), where=f"reading {r.name}",
+                         motion="front")
