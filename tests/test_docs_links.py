@@ -14,7 +14,7 @@ HEADING = re.compile(r"^#{1,6}\s+(.*?)\s*#*\s*$", re.M)
 
 
 def pages() -> list[pathlib.Path]:
-    return [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+    return [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 
 
 def links(text: str) -> list[str]:
@@ -56,12 +56,12 @@ def test_every_relative_link_of_the_readme_and_docs_resolves():
 def test_the_readme_links_every_page_of_docs():
     readme = ROOT / "README.md"
     linked = {(readme.parent / t.partition("#")[0]).resolve() for t in links(readme.read_text())}
-    unlinked = [p.name for p in pages()[1:] if p.resolve() not in linked]
+    unlinked = [p.name for p in pages()[1:] if p.parent.name in ("reference", "studies") and p.resolve() not in linked]
     assert unlinked == []
 
 
 def test_a_missing_file_or_heading_is_reported_and_code_is_ignored():
-    page = ROOT / "docs" / "evolution.md"
+    page = ROOT / "docs" / "reference" / "evolution.md"
     text = (
         "[ok](commands.md) [gone](no-such-file.md) [web](https://example.org/x)\n"
         "[anchor](commands.md#sandbox-evolve-the-papers-pde) [bad anchor](commands.md#no-such-heading)\n"
