@@ -53,7 +53,7 @@ def add_objective_argument(parser) -> None:
                              "more, default 5), min_windows[:K] (K times the smallest of K windows' displacements), "
                              "long_episode[:S] (distance over S steps, default 2500; costs S creature-steps), "
                              "transfer_min (also transfer-min: the smaller of the sandbox's and MuJoCo's distances; "
-                             "needs sandbox[mujoco]); formulas in docs/evolution.md")
+                             "needs sandbox[mujoco]); formulas in docs/reference/evolution.md")
 
 
 def aggregate_spec(text: str) -> str:
@@ -70,7 +70,7 @@ def aggregate_spec(text: str) -> str:
 def add_world_arguments(parser, test: bool = False) -> None:
     """Evolution over a set of worlds, asked for alike by evolve, compare and sweep (`test`: and the
     held-out set the final front is re-scored in)."""
-    group = parser.add_argument_group("a set of worlds (docs/robust.md)")
+    group = parser.add_argument_group("a set of worlds (docs/reference/worlds.md)")
     group.add_argument("--worlds", metavar="SET", default=None,
                        help="score every genome in each world of SET, in one batch, changed from the run's world: "
                             "paper (the robustness study's 14 perturbed worlds), random:N (N worlds drawn from the "

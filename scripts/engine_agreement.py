@@ -1,4 +1,4 @@
-"""The engines' agreement check of docs/physics.md ("A second engine: MuJoCo"): the creature standing,
+"""The engines' agreement check of docs/studies/engine-agreement.md: the creature standing,
 dropped, with motors off and with the sine trot, the shipped champion, and the rank correlation of
 the two engines' distances over random genomes (the paper's N(0, 1) initial population, seed 0).
 

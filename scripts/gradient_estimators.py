@@ -1,4 +1,4 @@
-"""The gradient-estimator diagnostics of docs/gradients.md: cosine to a 2000-pair zeroth-order
+"""The gradient-estimator diagnostics of docs/studies/estimators.md: cosine to a 2000-pair zeroth-order
 reference against cost, at random, evolved and champion genomes, horizons 20 to 500 steps.
 
     .venv/bin/python scripts/gradient_estimators.py --out runs/estimators            # a few minutes

@@ -1,4 +1,4 @@
-"""Print the gradient tables of docs/gradients-and-hybrids.md: norm against horizon, tape against
+"""Print the gradient tables of docs/studies/gradient-tables.md: norm against horizon, tape against
 finite differences, and fine-tuning of random genomes. Everything is seeded; timings are not part
 of the tables.
 

@@ -1,12 +1,12 @@
 """One-at-a-time sweep of the Lamarckian hybrid's settings at the paper's budget; prints the sweep
-table of docs/gradients-and-hybrids.md. Each variant changes one setting of `sandbox compare`'s
+table of docs/studies/hybrid-sweep.md. Each variant changes one setting of `sandbox compare`'s
 default and is compared with pure PDE on the same 10 seeds (pure PDE's cells are computed once,
 in the first directory).
 
     .venv/bin/python scripts/hybrid_sweep.py --work runs/hybrid-sweep --threads 2
 
 The cost of a differentiated step is fixed (--grad-cost, default `sandbox.grad.timing.GRAD_COST`, the value measured on this
-project's machine for the comparison in docs/gradients-and-hybrids.md), so budgets do not depend
+project's machine for the comparison in docs/studies/hybrids.md), so budgets do not depend
 on the machine.
 """
 

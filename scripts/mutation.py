@@ -7,7 +7,7 @@ sandbox/checkpoint.py against the whole fast tier (`.venv/bin/mutmut run --max-c
 takes hours on two cores. This runs the same tool on the modules given, with only the tests given
 (always with --fast), on one process, in a copy of the checkout (its files as they are now, edits
 included), so the checkout's own mutants/ and settings are left alone. It prints each status's
-count and every mutant that was not killed, with its change; docs/reproducibility.md says how each
+count and every mutant that was not killed, with its change; docs/reference/reproducibility.md says how each
 survivor was judged.
 """
 

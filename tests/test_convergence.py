@@ -29,7 +29,7 @@ def test_standing_creature_carries_its_whole_weight_on_its_feet():
 
 
 def test_the_trot_kneels_on_its_back_upper_limbs_and_the_measure_says_so():
-    """The sine trot folds its back legs until their upper limbs touch the ground (docs/physics.md):
+    """The sine trot folds its back legs until their upper limbs touch the ground (docs/studies/convergence.md):
     part of the weight on boxes that are not feet; a resting creature has none of that."""
     half, weight = MORPH.body_half_extents, MORPH.total_mass * 9.81
     trot = rollout("sine", steps=600).trajectory

@@ -81,7 +81,7 @@ def strict_json(text: str):
 
 def exploding_genomes():
     """Random genomes x 0.1 over 200 steps at the original readings (ORIGINAL): #0 has a gradient
-    norm of 1e20 (its float32 square overflows), #1 a non-finite gradient (docs/gradients.md)."""
+    norm of 1e20 (its float32 square overflows), #1 a non-finite gradient (docs/studies/nan-gradient.md)."""
     return tape.small_weights(Genomes.random(np.random.default_rng(0), 6), 0.1)[[1, 4]]
 
 

@@ -129,7 +129,7 @@ def test_box_gradients_agree_with_central_differences_on_smoothed_contact(mu):
     differences as well as the cone does (a cone at the same settings: relative error 0.11-0.14)."""
     genome = tape.small_weights(Genomes.random(np.random.default_rng(1), 1, 15), 0.1)
     # binary touch: force touch feeds 1 mm of depth back as about 0.4 of a touch input, a loop whose
-    # central differences are noise at any eps (docs/gradients.md); this test is the friction's
+    # central differences are noise at any eps (docs/studies/force-touch-gradients.md); this test is the friction's
     # and the semi-implicit servos: the implicit servo's switch where it saturates (MuJoCo's rule: a
     # clamped servo has no velocity derivative) is a jump that central differences straddle
     cfg = SimConfig(friction_model="box", friction=mu, contact_smoothing=0.01, touch="contact",

@@ -163,7 +163,7 @@ def test_an_invalid_creature_fails_every_part_without_a_value():
 
 
 def test_the_thresholds_are_the_documented_ones():
-    """docs/walking.md states them; a change here is a change of the criterion and of that page."""
+    """docs/reference/gait.md states them; a change here is a change of the criterion and of that page."""
     assert (gaits.SWING_RAD, gaits.CYCLE_RATE_HZ, gaits.CYCLING_LEGS) == (0.2, 0.25, 3)
     assert (gaits.CLEARANCE_M, gaits.STEP_SHARE, gaits.SLIP_SHARE) == (0.02, 0.5, 0.25)
     assert (gaits.PACE_STEPS, gaits.PACE_M, gaits.TILT_DEG, gaits.AIRBORNE_SHARE) == (1000, 1.0, 45.0, 0.05)

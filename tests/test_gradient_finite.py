@@ -83,7 +83,8 @@ def test_front_gradients_are_finite_or_overflow_never_undefined(paper_fronts):
                 assert result.finite.all(), (steps, horizon)
             for k in np.flatnonzero(~result.finite):
                 causes += [row["cause"] for row in tape.non_finite_origin(front[k], steps, SimConfig(), horizon)]
-    assert causes and set(causes) == {"overflow"}  # seed 0's one-unit member explodes (docs/gradients.md)
+    # seed 0's one-unit member explodes (docs/studies/gradient-overflow.md)
+    assert causes and set(causes) == {"overflow"}
 
 
 def test_forward_objective_is_bitwise_the_taped_distance():

@@ -18,7 +18,8 @@ def test_estimate_equals_the_arrays_of_a_real_simulator(differentiable, record):
 
 
 def test_the_tape_costs_about_16_mb_per_1000_steps_of_one_creature():
-    """As measured (docs/performance.md: 7.9 MB of tape for 500 steps), and 8 x as much at 8 x the substeps."""
+    """As measured (docs/reference/performance.md: 7.9 MB of tape for 500 steps), and 8 x as much at 8 x
+    the substeps."""
     per_1000 = simulator_bytes(SimConfig(), 1, 2000, differentiable=True) - simulator_bytes(SimConfig(), 1, 1000, True)
     assert 14e6 < per_1000 < 18e6
     ratio = simulator_bytes(SimConfig(substeps=64), 1, 1000, True) / simulator_bytes(SimConfig(), 1, 1000, True)

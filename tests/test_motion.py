@@ -18,7 +18,7 @@ CHAMPION = "assets/champion.npz"
 
 def test_the_champion_still_moves_and_random_genomes_at_the_original_readings_do_not():
     """The shipped champion walks through steps 4000-5000; none of a random batch at the original
-    readings does (they lunge and stop: 0 of 300 in docs/walking.md's screen)."""
+    readings does (they lunge and stop: 0 of 300 in docs/studies/readings.md's screen)."""
     champion = measure_motion(load_genome(CHAMPION), threads=2)
     assert champion.still_moving[0] and champion.last_fifth[0] > 10 * STILL_MOVING_M
     assert champion.distance_5000[0] > 3 * champion.distance_500[0]  # it walks on, not only at first

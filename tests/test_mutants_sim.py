@@ -84,7 +84,7 @@ def test_a_creature_that_blew_up_scores_nothing_under_any_objective():
 
 # -- random worlds
 
-RANGES = {  # docs/robust.md and sandbox.sim.worlds: each setting's range, drawn log-uniformly
+RANGES = {  # docs/reference/worlds.md and sandbox.sim.worlds: each setting's range, drawn log-uniformly
     "friction": (0.5, 20.0), "gravity": (1.3, 31.0), "mass_scale": (0.4, 2.5), "motor_torque_scale": (0.5, 2.0)}
 DRAWS = 4000
 

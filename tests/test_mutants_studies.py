@@ -177,7 +177,7 @@ def row(label, group, shares: dict) -> dict:
 
 
 def test_a_share_of_exactly_a_half_is_kept_and_just_below_it_is_not():
-    assert rc.KEPT == 0.5  # "a half", as the module and docs/robust.md define keeping a condition
+    assert rc.KEPT == 0.5  # "a half", as the module and docs/reference/worlds.md define keeping a condition
     just_below = float(np.nextafter(0.5, 0.0))
     share = {name: 0.0 for name in NAMES}
     share.update({"friction 0": 0.5, "friction 5": just_below, "friction 10": 0.47, "moon": None, "mars": 3.0})

@@ -1,7 +1,7 @@
 """The physics step converges: the servos are stable at the default step, friction holds and
 slides as Coulomb's law says, a drop comes to rest, and the open-loop trot goes as far at the
 default step as at a 4x finer one. Each check also names what the earlier semi-implicit physics did
-where that is the point (docs/physics.md, "The integrator")."""
+where that is the point (docs/reference/physics.md, "The integrator")."""
 
 import math
 

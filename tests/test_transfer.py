@@ -6,7 +6,7 @@ heading (-x, the headings' cosine 0.999); over 5000 steps it walks 8.08 m in MuJ
 33.25 m (ratio 0.243): it goes on past the first 500 steps but slows down far more than in the
 sandbox (0.12 m over the last 1000 steps against 2.70 m), its torso up at 1.81 m (1.78 m in
 the sandbox; standing: 2.5 m).
-docs/physics.md, "A second engine: MuJoCo".
+docs/reference/physics.md, "A second engine: MuJoCo".
 """
 
 import json

@@ -38,7 +38,7 @@ def add_arguments(parser) -> None:
     where = parser.add_argument_group("where the cells run (sandbox.studies.sweep.engines, as for sandbox sweep)")
     where.add_argument("--engine", choices=("serial", "local", "ray"), default="serial",
                        help="serial: one cell after another in this process (default); local: a process per "
-                            "core; ray: a Ray cluster (see docs/sweep.md)")
+                            "core; ray: a Ray cluster (see docs/reference/sweep.md)")
     where.add_argument("--workers", type=int, default=None, help="parallel cells (default: cores / threads)")
     where.add_argument("--address", default=None, help="with --engine ray: join this cluster (auto|HOST:PORT)")
     parser.add_argument("--out", required=True, metavar="DIR", help="comparison directory (resumed if it exists)")

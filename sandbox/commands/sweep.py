@@ -30,7 +30,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="runs at once (default: the cores divided by --threads-per-run)")
     parser.add_argument("--address", metavar="auto|HOST:PORT", default=None,
                         help="join this Ray cluster (default: start a local Ray instance)")
-    add_threads_argument(parser, 1, "--threads-per-run", each=" of each run (1 measured fastest: docs/sweep.md)")
+    add_threads_argument(parser, 1, "--threads-per-run",
+                         each=" of each run (1 measured fastest: docs/studies/sweep-speed.md)")
     add_world_arguments(parser)  # every cell's, unless the grid has worlds or aggregate axes
     parser.add_argument("--json", action="store_true", help="print the summary as JSON on stdout")
 

@@ -9,7 +9,7 @@ so that a run is the same bit for bit whoever calls it.
 
 A child is a dict of float64 arrays named as `Genomes`' fields (w_ih, w_ho, rho and the extras
 w_io, w_ch, w_co); the caller casts it back to a genome. The settings' meanings and why each
-default reads the paper as it does: `sandbox.evolution.methods.pde` and docs/evolution.md.
+default reads the paper as it does: `sandbox.evolution.methods.pde` and docs/reference/evolution.md.
 """
 
 from __future__ import annotations

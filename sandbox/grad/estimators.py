@@ -37,7 +37,7 @@ the tolerated error). The unconstrained minimum alpha* = var0 / (var0 + var1) is
 the constraint, else alpha = (gamma - eps) / ||g1 - g0||, and 0 if that is negative. Here the slack
 gamma - eps is `bias_tolerance` standard errors of g0, bias_tolerance * sqrt(var0): a disagreement
 larger than the zeroth-order noise can explain reduces alpha. This makes the rule scale-free, which
-matters here: gradient norms span 30 orders of magnitude over horizons (docs/gradients.md). A
+matters here: gradient norms span 30 orders of magnitude over horizons (docs/reference/gradients.md). A
 non-finite g1 gives alpha = 0 (and exactly g0).
 
 Non-finite samples are not dropped: an estimate with a non-finite entry is reported as such

@@ -16,7 +16,7 @@ import numpy as np
 
 # What a differentiated creature-step (tape forward + backward) costs in forward ones: the ratio
 # `sandbox bench --grad` measured for one genome's 500-step rollout on a quiet 2-core machine
-# (docs/verdict.md). Every budget and estimate that prices a gradient defaults to it, so the same
+# (docs/studies/verdict.md). Every budget and estimate that prices a gradient defaults to it, so the same
 # command gives the same budgets; `sandbox compare --grad-cost measure` measures it afresh instead.
 GRAD_COST = 5.49
 

@@ -19,12 +19,12 @@ from sandbox.errors import UsageError
 from sandbox.sim.morphology import BODY_NAMES, DEFAULT_MJCF, LEG_NAMES, MorphologyError, checked_morphology
 
 FRICTION_MODELS = ("cone", "box")  # index = the kernel's Contact.friction_model
-# How a physics step integrates the servos (docs/physics.md, "The integrator"); index = the
+# How a physics step integrates the servos (docs/reference/physics.md, "The integrator"); index = the
 # kernel's Model.implicit_servos. "semi_implicit": servo torques explicit, the physics every page
 # measured before the implicit step existed; "implicit": unsaturated servos at the end of the step.
 INTEGRATORS = ("semi_implicit", "implicit")
 GRAVITY_PRESETS = {"moon": 1.62, "mars": 3.71, "earth": 9.81, "jupiter": 24.79}
-# The readings of the sensors and the network that the paper leaves open (docs/paper-choices.md,
+# The readings of the sensors and the network that the paper leaves open (docs/reference/paper-choices.md,
 # "Readings that decide between a push and a gait"); the first choice of each is the original one.
 # The defaults are the readings study's choice (force touch, tanh hidden units); ORIGINAL_READINGS
 # is what the sandbox read before it, one setting away.
@@ -94,8 +94,8 @@ class SimConfig:
     # A creature is invalid (scores nothing) once its state is non-finite or beyond these.
     max_position: float = 1.0e4  # [m]
     max_speed: float = 1.0e3  # [m/s] or [rad/s]
-    # Readings the paper leaves open (docs/paper-choices.md). touch and hidden_activation default to
-    # the readings study's choice ("force", "tanh": docs/walking.md); the others to the original reading.
+    # Readings the paper leaves open (docs/reference/paper-choices.md). touch and hidden_activation default to
+    # the readings study's choice ("force", "tanh": docs/studies/readings.md); the others to the original reading.
     # Touch sensors: "contact" reads 1 while a corner of the lower limb is below the ground, else 0;
     # "force" reads the foot's normal spring force, contact_stiffness * sum over its 8 corners of
     # max(0, -z) [N] (the damping term left out, so it is not velocity noise), over a quarter of the
@@ -400,9 +400,9 @@ def add_sim_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--substeps", type=int, default=None, help="physics steps per 1/60 s control step (default 8)")
     group.add_argument("--integrator", choices=INTEGRATORS, default=None,
                        help="implicit: servos at the end of each physics step (default); semi_implicit: explicit "
-                            "servos, the earlier physics (docs/physics.md)")
+                            "servos, the earlier physics (docs/reference/physics.md)")
     group.add_argument("--contact-smoothing", type=float, default=None, help="softplus width [m] of contact for gradients (default 0: exact)")
-    readings = parser.add_argument_group("sensor and network readings (docs/paper-choices.md)")
+    readings = parser.add_argument_group("sensor and network readings (docs/reference/paper-choices.md)")
     helps = {"touch": "contact: 1 while the foot touches; force: normal force over a quarter of the weight",
              "hidden_activation": "activation of the hidden units", "angle_encoding":
              "raw: radians; unit: each joint's range scaled to [-1, 1]",

@@ -179,7 +179,7 @@ def joint_drive(q: float, qd: float, u: float, motor_on: float, kv: float, tau_m
     The servo is a damper of rate kv towards the target u, capped at tau_max. Explicit
     (`implicit_servo` 0, the semi-implicit integrator) it is unstable beyond kv dt lambda_max(M^-1)
     = 2, and that product is 1.9 to 2.5 at 8 substeps for this creature (light 1 m limbs, kv 50;
-    docs/physics.md): the joints chatter against the torque cap. Implicit (1), an unsaturated
+    docs/reference/physics.md): the joints chatter against the torque cap. Implicit (1), an unsaturated
     servo's torque is kv (u - qd_new), stable at any step, as MuJoCo's implicitfast integrates
     velocity actuators; a saturated one gives its cap whatever the velocity, as before.
     """

@@ -11,7 +11,7 @@ import warp as wp
 # Warp's default CPU flags raise LLVM's inlining threshold to 9000. On the rollout kernel that
 # inlines the step into one very large function, and the forward pass takes 1.5 times as long as
 # with a threshold of 500, at which the backward pass is also a little faster (measured with
-# `sandbox bench --grad`; docs/performance.md). The flags change no result: both give bitwise the
+# `sandbox bench --grad`; docs/reference/performance.md). The flags change no result: both give bitwise the
 # same trajectories. SANDBOX_CPU_FLAGS replaces them, e.g. to try other values on another CPU.
 CPU_COMPILER_FLAGS = os.environ.get("SANDBOX_CPU_FLAGS", "-march=native -mllvm=-inline-threshold=500")
 

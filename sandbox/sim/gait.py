@@ -10,7 +10,7 @@
 creature that skids, rocks or hops passes it. The criterion asks what a gait is made of, from the
 locomotion literature (Hildebrand's footfall diagrams: stance and swing per foot, duty factor,
 stride frequency; stance feet that do not slide; Alexander's Froude number for what a walk is at
-a given speed). Every quantity, threshold and the reason for it: docs/walking.md, "The gait
+a given speed). Every quantity, threshold and the reason for it: docs/reference/gait.md, "The gait
 criterion". The measure needs only a recorded `Trajectory`: no physics of its own.
 """
 
@@ -25,7 +25,7 @@ from sandbox.sim.trajectory import Trajectory
 
 LONG_STEPS = 5000  # the re-simulation, as long as the paper's Figure 4 paths and still-moving's
 WINDOW = (1000, 5000)  # control steps measured: after the start-up push of the first 1000
-# The criterion's thresholds; why each: docs/walking.md, "The gait criterion".
+# The criterion's thresholds; why each: docs/reference/gait.md, "The gait criterion".
 SWING_RAD = 0.2  # [rad] a joint's cycle is a rise and a fall of at least this much
 CYCLE_RATE_HZ = 0.25  # [1/s] a leg cycles when its hip or knee makes this many such cycles a second
 CYCLING_LEGS = 3  # legs that must cycle: all four step in a gait; the paper disables one and asks again

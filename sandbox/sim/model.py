@@ -78,7 +78,7 @@ class Model:
     fixed_base: int
     motors: int
     implicit_servos: int  # 1: unsaturated servos at the end of the step (SimConfig.integrator "implicit")
-    # The readings (SimConfig fields of the same names; docs/paper-choices.md), as numbers.
+    # The readings (SimConfig fields of the same names; docs/reference/paper-choices.md), as numbers.
     readings: int  # 1: a sensor or network reading differs from the original: the kernel's extended path
     touch_force: int  # 1: touch reads the foot's normal spring force times touch_scale; 0: contact
     touch_scale: float  # [1/N] 4 / (total mass * 9.81 m/s^2), so a quarter of the standing weight reads 1

@@ -84,7 +84,7 @@ def substep(model: Model, wg: int, w: int, slot_in: int, slot_out: int, u: vec8,
     One function on purpose, its phases marked 1-6: with phase 1 and phases 5-6 moved into
     `wp.func`s of their own (bitwise the same results), a forward step ran 1.4 % more instructions
     (callgrind) and a gradient took about 10 % longer, because Warp's adjoint of every function
-    call re-runs that function's forward pass (docs/simulator-state.md).
+    call re-runs that function's forward pass (docs/reference/simulator-state.md).
     """
     if alive_in[w, slot_in] == 0:
         copy_state(w, slot_in, slot_out, base_pos_in, base_rot_in, joint_q_in, joint_qd_in, momentum_in, anchors_in,

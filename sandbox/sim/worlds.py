@@ -90,7 +90,7 @@ PAPER_CONDITIONS = (
     Condition("BL leg disabled", "failure", disabled_legs=("BL",)),
 )
 
-# random:N's ranges, each drawn log-uniformly (docs/robust.md says why these). Every paper condition
+# random:N's ranges, each drawn log-uniformly (docs/reference/worlds.md says why these). Every paper condition
 # but friction 0 and the disabled legs lies inside them, none on an edge.
 RANDOM_RANGES = {
     "friction": (0.5, 20.0),  # the paper's 20 at the top; the champion keeps a fifth of its distance at 0.5, 5 % at 0.25

@@ -274,7 +274,7 @@ def _walker_lines(summary: dict) -> list[str]:
     table = summary.get("walkers") or {}
     lines = ["", f"Sustained walkers: runs whose farthest controller, re-simulated for 5000 steps, still moves "
              f"more than {STILL_MOVING_M} m over steps 4000-5000; runs whose farthest controller walks by the gait "
-             "criterion over steps 1000-5000 (docs/walking.md); and that controller's median 5000-step distance:", "",
+             "criterion over steps 1000-5000 (docs/reference/gait.md); and that controller's median 5000-step distance:", "",
              "| method | runs with a walker (still moving) | runs whose best walks (gait criterion) | "
              "median 5000-step distance [m] |", "|---|---|---|---|"]
     for m in summary["methods"]:

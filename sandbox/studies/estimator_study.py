@@ -1,6 +1,6 @@
 """How good is each gradient estimator, for what it costs? Cosine similarity to a high-sample
 reference gradient against cost in creature-steps, at random, evolved and champion genomes, over
-horizons (docs/gradients.md, notebook 02).
+horizons (docs/studies/estimators.md, notebook 02).
 
     rows = study(EstimatorStudyConfig.tiny())              # or EstimatorStudyConfig() for the docs' figures
     print(estimator_markdown(rows, config)); figure(rows)

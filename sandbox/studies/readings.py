@@ -3,7 +3,7 @@ in the combinations that help, evolved at the paper's settings and judged by sus
 
 A `Reading` is a named set of settings (SimConfig changes and PDE-method changes) with a one-line
 justification and what the paper's text says of it (`TEXT`; the table and the decision rule in
-docs/paper-choices.md). For each reading and seed: one PDE run at the paper's settings (population
+docs/reference/paper-choices.md). For each reading and seed: one PDE run at the paper's settings (population
 30, 20 generations, CR 0.2, MR 0.1, 500-step episodes), its final front re-simulated for 5000
 steps; the best member (largest 500-step distance) still moves when its torso travels more than
 the threshold over the last fifth. A screen per reading: of 300 genomes of the initial

@@ -11,7 +11,7 @@ import dataclasses
 from sandbox.errors import UsageError
 from sandbox.sim.config import SimConfig
 
-TEXT = {  # what the paper's text says of a reading (docs/paper-choices.md, decision rule 1)
+TEXT = {  # what the paper's text says of a reading (docs/reference/paper-choices.md, decision rule 1)
     "original": "the sandbox's original reading",
     "allowed": "the text allows it (says nothing against it)",
     "adds": "the text has no such thing (eqs 1-8 list no such weights): a setting, never a default",

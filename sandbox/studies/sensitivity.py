@@ -243,7 +243,7 @@ def run_sensitivity_study(out: str | os.PathLike, study: SensitivityConfig = Sen
             watches[name] = watch(out, study, name, median_seed(cells[name]), threads)
             log(f"watched {name}: claim 5 {watches[name]['claim5']['verdict']}, "
                 f"claim 7 {watches[name]['claim7']['verdict']}")
-        champion = {}  # a controller that walks (docs/champion.md), for paths worth measuring
+        champion = {}  # a controller that walks (docs/studies/champion.md), for paths worth measuring
         for name in (n for n in CHAMPION_WORLDS if n in study.readings):
             champion[name] = claims(load_genome(CHAMPION), sensitivity_reading(name).sim(), study.watch_steps, threads)[1]
             log(f"champion in {name}: claim 5 {champion[name]['claim5']['verdict']}, "

@@ -25,7 +25,7 @@ returned by `tell`; `next_cost` includes one gradient whenever the next generati
 budget is never overrun. Every random draw comes from the rng passed to ask.
 
 Defaults (`GuidedConfig`) from a quick measurement at the paper's budget, 5 seeds, median
-hypervolume (docs/methods.md): sigma 0.3 alpha 0.5: 49.9; sigma 1.0 alpha 0.5: 51.3; sigma 0.3
+hypervolume (docs/studies/methods-settings.md): sigma 0.3 alpha 0.5: 49.9; sigma 1.0 alpha 0.5: 51.3; sigma 0.3
 alpha 0.1: 51.6 (the default); sigma 1.0 alpha 0.5 every 3: 48.5; pure PDE 54.3. The differences
 are within the seeds' spread (IQR about 5 to 10).
 """

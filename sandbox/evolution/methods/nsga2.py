@@ -11,7 +11,7 @@ Encoding, n_var = 13 H + 8 (H + 1) + H = 338 reals for H = 15:
   SBX and polynomial mutation need bounds and scale their steps to them. b = 10 puts the paper's
   N(0, 1) start well inside (clipping changes none of its draws in practice). PDE, unbounded,
   reaches |w| of 18 to 39 in its final populations at the paper's budget (5 seeds), but in a
-  quick measurement (docs/methods.md) b = 40, which covers that, gave NSGA-II the same
+  quick measurement (docs/studies/methods-settings.md) b = 40, which covers that, gave NSGA-II the same
   hypervolume as b = 10 (medians 56.5 and 55.0 over 5 seeds) and b = 5 a lower one (49.9);
 - each hidden-unit switch rho_h as a real s_h in [0, 1], on when s_h >= 0.5. SBX and mutation move
   s_h like any variable, so a switch flips when its real crosses 0.5; the unit's weights stay in

@@ -21,7 +21,7 @@ scores (the simulation is deterministic), so `ask` returns only the children to 
 generations a run has and its seed are the run's (`sandbox.evolution.evolve.EvolveConfig`), not
 PDE's: `ask` and `tell` go on for as long as they are called, drawing from the rng they are given.
 
-The paper leaves four things open; each is a `PDEConfig` setting (docs/evolution.md repeats the reasons):
+The paper leaves four things open; each is a `PDEConfig` setting (docs/reference/evolution.md repeats the reasons):
 - `step`: the N(0, 1) ratio of eqs 1, 2, 5 drawn per "unit" (default), per "child" or per
   "weight". The crossover decision is per unit, so one ratio per unit moves a unit's whole
   incoming weight vector (and its bit) along the supporting parents' difference, the
@@ -39,7 +39,7 @@ The paper leaves four things open; each is a `PDEConfig` setting (docs/evolution
   that probability and the standard deviation of the noise N(0, MR), and lies in [0, 1].
 - `fill`: step 2(b) labels one non-dominated member of the rest at a time ("one", the paper's
   wording) or the whole next front ("front"); see `sandbox.evolution.pareto.pde_survivors`.
-- `connectivity`, `init_scale`, `clock_inputs`: the network's reading (docs/paper-choices.md).
+- `connectivity`, `init_scale`, `clock_inputs`: the network's reading (docs/reference/paper-choices.md).
   "direct" genomes carry input-to-output weights w_io: crossover treats column w_io[:, o] as part
   of output unit o's incoming vector (the mask and ratio of eq 5), mutation adds N(0, MR) per weight
   as eq 8. Clock weights (`clock_inputs` "on", beyond the paper) belong to the unit they feed: w_ch's

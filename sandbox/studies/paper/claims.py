@@ -3,7 +3,7 @@
 Teo & Abbass (2002), "Results and Discussion". A claim is a list of parts; each part is one
 statement of the paper (quoted), the measure, the threshold, the measured number and whether it
 meets the threshold. Exactly one part is central: the statement the paper draws its conclusion
-from (docs/paper-choices.md, "Grading the paper's claims", says which and why). The verdict
+from (docs/reference/paper-choices.md, "Grading the paper's claims", says which and why). The verdict
 follows from the parts by this rule, fixed before any claim was graded by it (`grade`):
 
     holds             every part holds
@@ -16,7 +16,7 @@ follows from the parts by this rule, fixed before any claim was graded by it (`g
 `sandbox.studies.sweep.claims`'s tests of the sweep's table.
 
 The thresholds were chosen before any typical-run number was seen (the champion's robustness
-table in docs/analyses.md was known); they are round numbers meant to separate a change the
+table in docs/studies/champion-robustness.md was known); they are round numbers meant to separate a change the
 paper would describe in words from noise.
 """
 

@@ -257,7 +257,7 @@ def paper_walker_lines(data: dict) -> list[str]:
     lines = ["### Sustained walkers", "",
              f"Re-simulated for 5000 steps; still moving: the torso moves more than {STILL_MOVING_M} m over steps "
              "4000-5000 (`sandbox.sim.motion`); walks: every part of the gait criterion holds over steps 1000-5000 "
-             "(`sandbox.sim.gait`, docs/walking.md).", "", "| controllers | still moving | walks (gait criterion) |",
+             "(`sandbox.sim.gait`, docs/reference/gait.md).", "", "| controllers | still moving | walks (gait criterion) |",
              "|---|---|---|"]
     for label, key in rows:
         lines.append(f"| {label} | {_count(walkers.get(key, (0, 0, 0)), 'measured')} | "
@@ -307,7 +307,7 @@ def paper_report_markdown(data: dict, results: dict, runs: dict, subjects: dict)
              "## Verdicts", "", *grading_lines(), "", *verdict_table(results), "", *paper_walker_lines(data), "",
              "## How the words are measured", "",
              "Thresholds chosen before any typical-run number was seen (the champion's robustness table in "
-             "docs/analyses.md was known), as named constants in `sandbox/studies/paper/claims.py` and "
+             "docs/studies/champion-robustness.md was known), as named constants in `sandbox/studies/paper/claims.py` and "
              "`sandbox/studies/paper/measures.py`. The reference of every robustness comparison is the same controller in "
              "the unchanged world (friction 20, Earth).", "", *definitions(), "",
              "## The typical run", "",

@@ -7,7 +7,7 @@ and the paper grid's wall time.
     python -m sandbox.studies.sweep.benchmark engines --cells 48 --rounds 2     # local against ray, interleaved
 
 `engines` and `paper --engine ray` start Ray: run them only inside a loopback-only network
-namespace (docs/sweep.md shows the `unshare` line).
+namespace (docs/reference/sweep.md shows the `unshare` line).
 
 Each prints one JSON object with the settings, the `uptime` load averages before and after, and
 the figures. The machine may be shared: `split` alternates its candidates round by round and

@@ -177,7 +177,7 @@ def sweep_gait_lines(df) -> list[str]:
         return []
     lines = ["## Walkers by the gait criterion", "",
              "The run's farthest member, re-simulated for 5000 steps, walks: every part of the gait criterion "
-             "holds over steps 1000-5000 (`sandbox.sim.gait`, docs/walking.md). "
+             "holds over steps 1000-5000 (`sandbox.sim.gait`, docs/reference/gait.md). "
              f"{int(flags.sum())} of {judged} judged runs" + (f"; {len(df) - judged} runs were not judged (older "
                                                                 "cells) and are left out." if judged < len(df) else "."), ""]
     for population, generations in populations(df):
