@@ -1,16 +1,22 @@
-"""Every relative link in README.md and docs/*.md points at a file that exists (and at a heading
-that exists, for a `#fragment`), and the README links every page of docs/: a moved or renamed
-file breaks a test, not a reader's click."""
+"""Every relative link in README.md and docs/**/*.md points at a file that exists (and at a heading
+that exists, for a `#fragment`); the README links both indexes, docs/reference/README.md and
+docs/studies/README.md, and each index links every page of its directory; every docs/ path that
+code, tests, scripts, notebooks or CI name exists. A moved or renamed file breaks a test, not a
+reader's click."""
 
 from __future__ import annotations
 
 import pathlib
 import re
+import subprocess
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 LINK = re.compile(r"\]\(([^)\s]+)\)")  # [text](target), the only link form these files use
 FENCE = re.compile(r"^(```|~~~).*?^\1", re.S | re.M)
 HEADING = re.compile(r"^#{1,6}\s+(.*?)\s*#*\s*$", re.M)
+# A docs/ path in code or text: docs/reference/physics.md, docs/walking/confirm.toml, ...
+DOCS_PATH = re.compile(r"(?<![\w.-])docs/[\w./-]*\w\.(?:md|toml|json|png)\b")
+INDEXED = ("reference", "studies")  # the directories whose README.md indexes every page
 
 
 def pages() -> list[pathlib.Path]:
@@ -48,16 +54,58 @@ def broken_links(page: pathlib.Path, text: str) -> list[str]:
     return broken
 
 
+def linked_from(page: pathlib.Path) -> set[pathlib.Path]:
+    return {(page.parent / t.partition("#")[0]).resolve() for t in links(page.read_text())
+            if not re.match(r"^[a-z][a-z0-9+.-]*:", t)}
+
+
+def named_docs_paths(names: list[str], root: pathlib.Path = ROOT) -> dict[str, list[str]]:
+    """File -> the docs/ paths its text names that do not exist."""
+    missing = {}
+    for name in names:
+        try:
+            body = (root / name).read_text(encoding="utf-8")
+        except (UnicodeDecodeError, FileNotFoundError, IsADirectoryError):
+            continue
+        gone = sorted({m.group(0) for m in DOCS_PATH.finditer(body) if not (root / m.group(0)).exists()})
+        if gone:
+            missing[name] = gone
+    return missing
+
+
+def tracked_text_files() -> list[str]:
+    """The checkout's tracked text files (git), or every file of the usual directories and docs/."""
+    try:
+        done = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, check=True)
+        names = [n for n in done.stdout.decode().split("\0") if n]
+    except (OSError, subprocess.CalledProcessError):
+        names = []
+    if not names:  # an unpacked source tree without .git
+        names = [str(p.relative_to(ROOT)) for d in ("sandbox", "tests", "scripts", "examples", "notebooks", ".ci", "docs")
+                 for p in (ROOT / d).rglob("*") if p.is_file()]
+        names += ["README.md", "pyproject.toml", "setup.sh"]
+    this = str(pathlib.Path(__file__).resolve().relative_to(ROOT))  # its examples are made up
+    return sorted(n for n in names if n != this and not n.endswith((".png", ".npz", ".stl", ".obj")))
+
+
 def test_every_relative_link_of_the_readme_and_docs_resolves():
     broken = {str(p.relative_to(ROOT)): broken_links(p, p.read_text()) for p in pages()}
     assert {page: targets for page, targets in broken.items() if targets} == {}
 
 
-def test_the_readme_links_every_page_of_docs():
-    readme = ROOT / "README.md"
-    linked = {(readme.parent / t.partition("#")[0]).resolve() for t in links(readme.read_text())}
-    unlinked = [p.name for p in pages()[1:] if p.parent.name in ("reference", "studies") and p.resolve() not in linked]
-    assert unlinked == []
+def test_the_readme_links_both_indexes_and_each_index_links_every_page_of_its_directory():
+    readme = linked_from(ROOT / "README.md")
+    assert {(ROOT / "docs" / d / "README.md").resolve() for d in INDEXED} <= readme
+    unlinked = {}
+    for d in INDEXED:
+        index = ROOT / "docs" / d / "README.md"
+        listed = linked_from(index)
+        unlinked[d] = [p.name for p in sorted(index.parent.glob("*.md")) if p != index and p.resolve() not in listed]
+    assert unlinked == {d: [] for d in INDEXED}
+
+
+def test_every_docs_path_that_code_tests_scripts_notebooks_or_ci_name_exists():
+    assert named_docs_paths(tracked_text_files()) == {}
 
 
 def test_a_missing_file_or_heading_is_reported_and_code_is_ignored():
@@ -68,6 +116,14 @@ def test_a_missing_file_or_heading_is_reported_and_code_is_ignored():
         "```\n[in code](also-missing.md)\n```\n"
     )
     assert broken_links(page, text) == ["no-such-file.md", "commands.md#no-such-heading"]
+
+
+def test_a_docs_path_that_does_not_exist_is_reported(tmp_path):
+    """A comment naming a page that moved (docs/walking.md) is found; an existing one is not."""
+    (tmp_path / "docs" / "reference").mkdir(parents=True)
+    (tmp_path / "docs" / "reference" / "gait.md").write_text("# Gait\n")
+    (tmp_path / "a.py").write_text("# docs/reference/gait.md and docs/walking.md, `docs/` alone\n")
+    assert named_docs_paths(["a.py"], tmp_path) == {"a.py": ["docs/walking.md"]}
 
 
 def test_anchors_follow_github_heading_ids():
