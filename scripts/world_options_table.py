@@ -1,4 +1,4 @@
-"""Write the world-option table of docs/commands.md from the SimConfig declarations.
+"""Write the world-option table of docs/reference/commands.md from the SimConfig declarations.
 
     .venv/bin/python scripts/world_options_table.py            # rewrite the table in place
     .venv/bin/python scripts/world_options_table.py --check    # exit 1 if the table is out of date
@@ -17,7 +17,7 @@ from sandbox.files import write_text
 from sandbox.sim import world_options
 from sandbox.sim.config import SimConfig
 
-DOC = pathlib.Path(__file__).resolve().parents[1] / "docs" / "commands.md"
+DOC = pathlib.Path(__file__).resolve().parents[1] / "docs" / "reference" / "commands.md"
 
 
 def main(argv: list[str] | None = None) -> int:

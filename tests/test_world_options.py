@@ -14,11 +14,11 @@ from sandbox.sim import config, model, mujoco_engine, world_options, worlds
 from sandbox.sim.config import SimConfig
 from sandbox.sim.world_options import names, world_option
 
-DOC = pathlib.Path(__file__).resolve().parent.parent / "docs" / "commands.md"
+DOC = pathlib.Path(__file__).resolve().parent.parent / "docs" / "reference" / "commands.md"
 
 
 def test_the_docs_table_is_the_declarations():
-    """docs/commands.md's world-option table is what scripts/world_options_table.py writes."""
+    """docs/reference/commands.md's world-option table is what scripts/world_options_table.py writes."""
     text = DOC.read_text(encoding="utf-8")
     assert world_options.with_table(text, SimConfig) == text, "run scripts/world_options_table.py"
 

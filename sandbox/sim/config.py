@@ -20,12 +20,12 @@ from sandbox.sim.morphology import BODY_NAMES, DEFAULT_MJCF, LEG_NAMES, Morpholo
 from sandbox.sim.world_options import FLOAT32_MAX, FLOAT32_TINY, SettingError, fail, real, world_option  # noqa: F401
 
 FRICTION_MODELS = ("cone", "box")  # index = the kernel's Contact.friction_model
-# How a physics step integrates the servos (docs/physics.md, "The integrator"); index = the
+# How a physics step integrates the servos (docs/reference/physics.md, "The integrator"); index = the
 # kernel's Model.implicit_servos. "semi_implicit": servo torques explicit, the physics every page
 # measured before the implicit step existed; "implicit": unsaturated servos at the end of the step.
 INTEGRATORS = ("semi_implicit", "implicit")
 GRAVITY_PRESETS = {"moon": 1.62, "mars": 3.71, "earth": 9.81, "jupiter": 24.79}
-# The readings of the sensors and the network that the paper leaves open (docs/paper-choices.md,
+# The readings of the sensors and the network that the paper leaves open (docs/reference/paper-choices.md,
 # "Readings that decide between a push and a gait"); the first choice of each is the original one.
 # The defaults are the readings study's choice (force touch, tanh hidden units); ORIGINAL_READINGS
 # is what the sandbox read before it, one setting away.
@@ -105,9 +105,9 @@ class SimConfig:
     # "implicit": unsaturated velocity servos taken at the end of each physics step (stable at any
     # step); "semi_implicit": explicit servos, unstable near 8 substeps (the earlier physics).
     integrator: str = world_option(
-        "implicit", "how a physics step integrates the servos (docs/physics.md)", choices=INTEGRATORS, mujoco="own",
+        "implicit", "how a physics step integrates the servos (docs/reference/physics.md)", choices=INTEGRATORS, mujoco="own",
         help="implicit: servos at the end of each physics step (default); semi_implicit: explicit servos, the "
-             "earlier physics (docs/physics.md)")
+             "earlier physics (docs/reference/physics.md)")
     gravity: float = world_option(  # bounded at 40 Jupiters
         9.81, "gravity along -z; presets moon, mars, earth, jupiter", unit="m/s^2", sign="non_negative",
         bounds=(0.0, 1.0e3), batch="per_world", mujoco="rebuilt", parse=parse_gravity,
@@ -179,8 +179,8 @@ class SimConfig:
                                        kernel="scalar", mujoco="rebuilt")
     max_speed: float = world_option(1.0e3, "a creature faster is invalid", unit="m/s, rad/s", sign="positive",
                                     kernel="scalar", mujoco="rebuilt")
-    # Readings the paper leaves open (docs/paper-choices.md). touch and hidden_activation default to
-    # the readings study's choice ("force", "tanh": docs/walking.md); the others to the original reading.
+    # Readings the paper leaves open (docs/reference/paper-choices.md). touch and hidden_activation default to
+    # the readings study's choice ("force", "tanh": docs/studies/readings.md); the others to the original reading.
     # Touch sensors: "contact" reads 1 while a corner of the lower limb is below the ground, else 0;
     # "force" reads the foot's normal spring force, contact_stiffness * sum over its 8 corners of
     # max(0, -z) [N] (the damping term left out, so it is not velocity noise), over a quarter of the
@@ -367,7 +367,7 @@ def option_name(field: str) -> str:
 
 
 def add_sim_arguments(parser: argparse.ArgumentParser) -> None:
-    """The world options, for every command that simulates a world (docs/commands.md, "World options")."""
+    """The world options, for every command that simulates a world (docs/reference/commands.md, "World options")."""
     world_options.add_arguments(parser, SimConfig)
 
 

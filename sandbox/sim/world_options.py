@@ -11,9 +11,9 @@ rebuilds it and its command-line option. Nothing else lists world options; each 
     bounds(SimConfig)                    config.WORLD_BOUNDS
     add_arguments / changes_from_args    the command line (`config.add_sim_arguments`)
     check_kinds, check_signs_and_choices, check_bounds   what `config.validate` checks of every field
-    table(SimConfig)                     the world-option table of docs/commands.md
+    table(SimConfig)                     the world-option table of docs/reference/commands.md
 
-Adding a world option is its field plus the kernel line that reads it (docs/commands.md, "Adding
+Adding a world option is its field plus the kernel line that reads it (docs/reference/commands.md, "Adding
 a world option"). The functions take the dataclass, so a test can declare an option of its own.
 """
 
@@ -52,7 +52,7 @@ SIGNS = {"": None, "positive": "> 0", "non_negative": ">= 0"}
 # How a world of a world set meets its base world's value: it replaces it, comes after it (mass
 # factors, applied in order), or is added to it once (legs).
 COMBINES = ("replace", "append", "add")
-GROUPS = {"world": "world and creature", "readings": "sensor and network readings (docs/paper-choices.md)"}
+GROUPS = {"world": "world and creature", "readings": "sensor and network readings (docs/reference/paper-choices.md)"}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -305,7 +305,7 @@ def table(cls) -> str:
 
 
 def with_table(text: str, cls) -> str:
-    """`text` (docs/commands.md) with the generated table between its markers."""
+    """`text` (docs/reference/commands.md) with the generated table between its markers."""
     pattern = re.compile(re.escape(TABLE_START) + r"\n(?:.*?\n)?" + re.escape(TABLE_END), re.S)
     if not pattern.search(text):
         raise ValueError("the text has no world-option table between the markers")

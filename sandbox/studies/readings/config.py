@@ -14,7 +14,7 @@ from sandbox.evolution.methods.pde import PDE
 from sandbox.evolution.methods.settings import options
 from sandbox.sim.config import ORIGINAL_READINGS, SimConfig
 
-TEXT = {  # what the paper's text says of a reading (docs/paper-choices.md, decision rule 1)
+TEXT = {  # what the paper's text says of a reading (docs/reference/paper-choices.md, decision rule 1)
     "original": "the sandbox's original reading",
     "allowed": "the text allows it (says nothing against it)",
     "adds": "the text has no such thing (eqs 1-8 list no such weights): a setting, never a default",

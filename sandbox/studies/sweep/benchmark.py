@@ -7,7 +7,7 @@ and the paper grid's wall time.
     sandbox benchmark sweep-engines --cells 48 --rounds 2    # local against ray, interleaved
 
 `sweep-engines` and `sweep-paper --engine ray` start Ray: run them only inside a loopback-only network
-namespace (docs/sweep.md shows the `unshare` line).
+namespace (docs/reference/sweep.md shows the `unshare` line).
 
 Each prints one JSON object with the settings, the `uptime` load averages before and after, and
 the figures. The machine may be shared: `split` alternates its candidates round by round and
