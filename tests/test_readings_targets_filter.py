@@ -113,7 +113,7 @@ def test_tape_gradient_covers_the_reading(reading):
     (dict(touch_filter=11.0), r"touch_filter must be in \[0, 10\]"),
     (dict(motor_targets="torque"), "motor_targets must be one of velocity, position"),
     (dict(position_gain=0.0), r"position_gain must be a positive number \[1/s\]"),
-    (dict(position_gain=1e4), r"position_gain must be in \[0, 1000\]"),
+    (dict(position_gain=1e4), r"position_gain must be in \[0.001, 1000\]"),
 ])
 def test_bad_values_are_one_line_usage_errors(changes, message):
     with pytest.raises(UsageError, match=message):

@@ -121,6 +121,7 @@ WORLD_OPTION_VALUES = {  # one valid value of every world option of `add_sim_arg
     "--mass-scale": "torso=2", "--disable-leg": "FR", "--drop-height": "0.1", "--substeps": "4",
     "--contact-smoothing": "0.001", "--touch": "force", "--hidden-activation": "tanh", "--angle-encoding": "unit",
     "--joint-orientation": "both", "--sensor-delay": "2", "--clock-frequency": "1",
+    "--touch-filter": "0.05", "--motor-targets": "position", "--position-gain": "5",
     "--mjcf": str(ASSETS_DIR / "quadruped.xml"), "--integrator": "semi_implicit",
 }
 

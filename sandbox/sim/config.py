@@ -235,7 +235,7 @@ class SimConfig:
     # Bounded at 1000 /s, beyond the physics step's rate (480 Hz): the servo would only chatter.
     position_gain: float = world_option(  # a 0.3 rad error asks for the full 3 rad/s
         10.0, "position targets only: servo velocity per radian of error", unit="1/s", sign="positive",
-        bounds=(0.0, POSITION_GAIN_MAX), mujoco="rebuilt", group="readings", metavar="PER_SECOND",
+        bounds=(1.0e-3, POSITION_GAIN_MAX), mujoco="rebuilt", group="readings", metavar="PER_SECOND",
         help="position targets: servo velocity per radian of error (default {default})")
 
     @property
