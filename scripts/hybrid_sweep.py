@@ -26,7 +26,7 @@ from sandbox.options import add_threads_argument
 
 VARIANTS = {
     "default": {},
-    "every 5": {"every": 5},
+    "every 2": {"every": 2},  # the default before docs/studies/hybrid-retune.md
     "1 child": {"tune_count": 1},
     "1 iteration": {"iterations": 1},
     "10 iterations": {"iterations": 10},

@@ -32,7 +32,7 @@ def test_a_hybrid_run_is_the_driver_run_of_its_method(tmp_path):
     result = evolve(config, out_dir=tmp_path / "run")
     run = json.loads((tmp_path / "run" / "run.json").read_text())
     assert run["config"]["lamarckian"]["tune_count"] == 1 and run["config"]["lamarckian"]["seed"] == 3
-    assert result.state.tuned == 1  # tune_count 1 in generation 0 only (every: 2)
+    assert result.state.tuned == 1  # tune_count 1 in generation 0 only (every: 5)
     ids = [int(line.split(",")[1]) for line in (tmp_path / "run" / "evaluations.csv").read_text().splitlines()[1:]]
     assert len(ids) == run["evaluations"]
     assert np.array_equal(result.population.ids, result.state.pde.ids)

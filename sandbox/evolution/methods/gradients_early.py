@@ -25,6 +25,7 @@ class GradientsEarly(Lamarckian):
     @dataclasses.dataclass(frozen=True)
     class Config(Lamarckian.Config):
         tune_until: int = UNTIL  # fine-tune only in generations below this, >= 1
+        every: int = 2  # its own, not the hybrids' re-tuned 5: with UNTIL, generations 0, 2 and 4
 
         def __post_init__(self):
             super().__post_init__()

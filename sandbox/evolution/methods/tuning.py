@@ -55,7 +55,10 @@ class GradientTuned(PDE):
         """PDE's settings and the fine-tuning's, flat (`tuning()` builds the TuningConfig)."""
 
         tune_count: int = 2  # children fine-tuned per tuning generation (the farthest valid ones), >= 1
-        every: int = 2  # tune every N generations (the initial population is generation 0), >= 1
+        # Tune every N generations (the initial population is generation 0), >= 1. 5: on the implicit
+        # physics both hybrids come closest to PDE at 5 of the one-setting variants tried
+        # (docs/studies/hybrid-retune.md); the pages measured before it ran used 2.
+        every: int = 5
         iterations: int = 3  # fine-tuning iterations (Adam steps) per child, >= 0
         horizon: int = 50  # fine-tuning window [control steps], >= 1; 0: the whole episode
         lr: float = 0.02  # Adam learning rate, > 0
