@@ -228,3 +228,12 @@ def test_a_reading_the_sandbox_cannot_run_is_refused_by_name(monkeypatch):
     with pytest.raises(UsageError, match=r"^reading lacking needs the setting no_such_field, which this sandbox "
                                          r"does not have$"):
         readings.plan(("lacking",), None, confirm=False)
+
+
+def test_a_foreign_directory_is_refused_as_not_a_readings_study(tmp_path):
+    out = tmp_path / "study"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    with pytest.raises(UsageError, match=r"exists and is not a readings study directory \(no study.json"):
+        readings.run_readings_study(out, readings.TINY, ("original",), range(1), threads=1)
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt"]
