@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import pathlib
 import re
-import subprocess
+
+from repository_files import git_files
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 LINK = re.compile(r"\]\(([^)\s]+)\)")  # [text](target), the only link form these files use
@@ -75,11 +76,7 @@ def named_docs_paths(names: list[str], root: pathlib.Path = ROOT) -> dict[str, l
 
 def tracked_text_files() -> list[str]:
     """The checkout's tracked text files (git), or every file of the usual directories and docs/."""
-    try:
-        done = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, check=True)
-        names = [n for n in done.stdout.decode().split("\0") if n]
-    except (OSError, subprocess.CalledProcessError):
-        names = []
+    names = git_files(ROOT)
     if not names:  # an unpacked source tree without .git
         names = [str(p.relative_to(ROOT)) for d in ("sandbox", "tests", "scripts", "examples", "notebooks", ".ci", "docs")
                  for p in (ROOT / d).rglob("*") if p.is_file()]

@@ -6,7 +6,8 @@ from __future__ import annotations
 
 import pathlib
 import re
-import subprocess
+
+from repository_files import git_files
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
@@ -25,11 +26,7 @@ BINARY_SUFFIXES = {".png", ".npz", ".stl", ".obj", ".pyc"}
 
 def tracked_files() -> list[str]:
     """The checkout's tracked files (git), or every file outside hidden and output directories."""
-    try:
-        done = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, check=True)
-        names = [n for n in done.stdout.decode().split("\0") if n]
-    except (OSError, subprocess.CalledProcessError):
-        names = []
+    names = git_files(ROOT)
     if not names:  # an unpacked source tree without .git
         names = [str(p.relative_to(ROOT)) for p in ROOT.rglob("*") if p.is_file()
                  and not any(part.startswith(".") or part in ("runs", "__pycache__", "build")
