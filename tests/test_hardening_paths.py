@@ -61,20 +61,13 @@ def test_robustness_into_a_symlinked_out_is_refused_before_the_simulation(tmp_pa
     assert err.startswith("sandbox: error: ") and "symbolic link" in err and "\n" not in err
 
 
-def test_a_checkpoint_that_is_a_symlink_to_a_directory_is_one_line(tmp_path, victim, capsys, fake_simulator):
+# a checkpoint that is a symlink to a directory, and any other symlink left in a partial directory
+@pytest.mark.parametrize("name", ["checkpoint.pkl", "genomes"])
+def test_a_symlink_in_a_partial_directory_is_refused_in_one_line_not_followed(tmp_path, victim, capsys,
+                                                                               fake_simulator, name):
     partial = tmp_path / ".X.partial"
     partial.mkdir()
-    (partial / "checkpoint.pkl").symlink_to(victim)
-    before = listing(tmp_path)
-    assert cli.main([*ARGS, "--out", str(tmp_path / "X")]) == 2
-    assert "symbolic link" in one_error_line(capsys)
-    assert listing(tmp_path) == before
-
-
-def test_a_symlink_left_in_a_partial_directory_is_refused_not_followed(tmp_path, victim, capsys, fake_simulator):
-    partial = tmp_path / ".X.partial"
-    partial.mkdir()
-    (partial / "genomes").symlink_to(victim)
+    (partial / name).symlink_to(victim)
     before = listing(tmp_path)
     assert cli.main([*ARGS, "--out", str(tmp_path / "X")]) == 2
     assert "symbolic link" in one_error_line(capsys)
